@@ -1,0 +1,37 @@
+//! # rrss-core
+//!
+//! Trajectory planning for high-speed 4-DOF parallel pick-and-place
+//! robots of the 4-RR(SS)2 type (three translations and one rotation
+//! about z), after Lai, Wang et al., "Trajectory planning of 4-RR(S)2
+//! parallel robot based on 345-corrected trapezoidal motion law" (2024).
+//!
+//! * [`law`] and [`profile`]: point-to-point motion laws in closed form
+//!   (3-4-5, 4-5-6-7, cycloidal, modified sine, modified trapezoid,
+//!   constant acceleration, the paper's 345-corrected trapezoid).
+//! * [`geometry`], [`kinematics`], [`forward`]: the robot model (inverse
+//!   and forward position kinematics, Jacobian, arm velocity and
+//!   acceleration).
+//! * [`gate`], [`kmix`], [`scaling`]: the gate (up/over/down) move with
+//!   interpolation superposition and the choice of the overlap `k_mix`.
+//! * [`setpoint`]: the fixed-period setpoint stream for the drives.
+//!
+//! The crate is `no_std` without the `std` feature, allocates nothing,
+//! never panics on bad input (every fallible call returns [`Error`]), and
+//! is generic over `f32` and `f64`. Units are SI: m, rad, s.
+#![cfg_attr(not(feature = "std"), no_std)]
+#![deny(missing_docs)]
+#![forbid(unsafe_code)]
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!("rrss-core needs the `std` feature or, on a microcontroller, the `libm` feature");
+
+pub mod error;
+pub mod law;
+mod peak;
+pub mod profile;
+pub mod real;
+
+pub use error::{Error, Limit};
+pub use law::{Coefficients, Law};
+pub use profile::{MotionState, Profile};
+pub use real::Real;

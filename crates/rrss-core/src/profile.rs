@@ -1,0 +1,413 @@
+//! A planned point-to-point motion: a short list of closed-form segments.
+//!
+//! Every law in [`crate::law`] is built as a sequence of at most
+//! [`MAX_SEGMENTS`] segments. In local time `u = t - start` a segment's
+//! position is a degree-7 polynomial plus one optional harmonic term,
+//!
+//! ```text
+//! s(u) = sum_k c_k u^k + h sin(omega u + phi)
+//! ```
+//!
+//! so position, velocity, acceleration and jerk are exact closed forms.
+//! Segments are chained at build time: each starts from the exact end
+//! state of the previous one, so s and v are continuous by construction
+//! (and a too, for the laws whose acceleration shapes meet).
+
+use crate::law::Law;
+use crate::real::{c, non_negative, positive, Real};
+use crate::Error;
+
+/// Most segments any law needs (the 345-corrected trapezoid with cruise).
+pub const MAX_SEGMENTS: usize = 7;
+
+/// Position, velocity, acceleration and jerk along the path of one move
+/// (m, m/s, m/s^2, m/s^3, or rad and its derivatives for a rotation).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MotionState<T> {
+    /// Distance travelled.
+    pub s: T,
+    /// Velocity.
+    pub v: T,
+    /// Acceleration.
+    pub a: T,
+    /// Jerk.
+    pub j: T,
+}
+
+/// A harmonic position term `amplitude * sin(omega * u + phase)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Harmonic<T> {
+    /// Amplitude of the position term (m).
+    pub amplitude: T,
+    /// Angular frequency (rad/s).
+    pub omega: T,
+    /// Phase at the segment start (rad).
+    pub phase: T,
+}
+
+/// One closed-form piece of a motion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment<T> {
+    /// Start time of the segment (s).
+    pub start: T,
+    /// Position polynomial coefficients in local time (SI units per s^k).
+    pub poly: [T; 8],
+    /// Optional harmonic term (amplitude 0 when absent).
+    pub harmonic: Harmonic<T>,
+}
+
+impl<T: Real> Segment<T> {
+    fn empty() -> Self {
+        let z = T::zero();
+        Segment {
+            start: z,
+            poly: [z; 8],
+            harmonic: Harmonic {
+                amplitude: z,
+                omega: z,
+                phase: z,
+            },
+        }
+    }
+
+    /// Exact state at local time `u` (s after the segment start).
+    #[inline]
+    pub fn state(&self, u: T) -> MotionState<T> {
+        // Horner's scheme for the value and first three derivatives:
+        // after the loop s, v, a2, j6 are p, p', p''/2, p'''/6.
+        let p = &self.poly;
+        let (mut s, mut v, mut a2, mut j6) = (p[7], T::zero(), T::zero(), T::zero());
+        for &ck in p[..7].iter().rev() {
+            j6 = j6 * u + a2;
+            a2 = a2 * u + v;
+            v = v * u + s;
+            s = s * u + ck;
+        }
+        let mut out = MotionState {
+            s,
+            v,
+            a: a2 * c(2.0),
+            j: j6 * c(6.0),
+        };
+        let h = &self.harmonic;
+        if h.amplitude != T::zero() {
+            let (sn, cs) = (h.omega * u + h.phase).sin_cos();
+            let w = h.omega;
+            out.s += h.amplitude * sn;
+            out.v += h.amplitude * w * cs;
+            out.a -= h.amplitude * w * w * sn;
+            out.j -= h.amplitude * w * w * w * cs;
+        }
+        out
+    }
+}
+
+/// Builds a chain of segments from acceleration shapes, carrying the
+/// exact end state of each segment into the next.
+pub(crate) struct Builder<T> {
+    pub(crate) segments: [Segment<T>; MAX_SEGMENTS],
+    pub(crate) len: usize,
+    /// Time, position and velocity at the end of the last segment.
+    pub(crate) t: T,
+    pub(crate) s: T,
+    pub(crate) v: T,
+}
+
+impl<T: Real> Builder<T> {
+    pub(crate) fn new() -> Self {
+        let z = T::zero();
+        Builder {
+            segments: [Segment::empty(); MAX_SEGMENTS],
+            len: 0,
+            t: z,
+            s: z,
+            v: z,
+        }
+    }
+
+    /// Appends a segment of `duration` whose acceleration is
+    /// `sum_k acc[k] u^k + b sin(omega u + phase)`.
+    ///
+    /// Integrating twice from the current end state (s0, v0):
+    /// `c_{k+2} = acc[k] / ((k+1)(k+2))`; the harmonic acceleration
+    /// `b sin(.)` integrates to the position term `-(b/omega^2) sin(.)`,
+    /// whose own value and slope at u = 0 are removed from `c_0`, `c_1`.
+    /// Zero-length segments are skipped.
+    pub(crate) fn push(&mut self, duration: T, acc: [T; 6], harmonic: Option<(T, T, T)>) {
+        if !(duration > T::zero()) || self.len == MAX_SEGMENTS {
+            return;
+        }
+        let mut seg = Segment::empty();
+        seg.start = self.t;
+        seg.poly[0] = self.s;
+        seg.poly[1] = self.v;
+        for (k, &ak) in acc.iter().enumerate() {
+            let kk: T = c(((k + 1) * (k + 2)) as f64);
+            seg.poly[k + 2] = ak / kk;
+        }
+        if let Some((b, omega, phase)) = harmonic {
+            let amplitude = -b / (omega * omega);
+            let (sn, cs) = phase.sin_cos();
+            seg.poly[0] -= amplitude * sn;
+            seg.poly[1] -= amplitude * omega * cs;
+            seg.harmonic = Harmonic {
+                amplitude,
+                omega,
+                phase,
+            };
+        }
+        let end = seg.state(duration);
+        self.segments[self.len] = seg;
+        self.len += 1;
+        self.t += duration;
+        self.s = end.s;
+        self.v = end.v;
+    }
+
+    /// Appends a polynomial-acceleration segment.
+    pub(crate) fn poly(&mut self, duration: T, acc: [T; 6]) {
+        self.push(duration, acc, None);
+    }
+
+    /// Appends a constant-acceleration segment.
+    pub(crate) fn constant(&mut self, duration: T, a: T) {
+        let z = T::zero();
+        self.push(duration, [a, z, z, z, z, z], None);
+    }
+
+    /// Appends a segment with acceleration `b sin(omega u + phase)`.
+    pub(crate) fn sine(&mut self, duration: T, b: T, omega: T, phase: T) {
+        self.push(duration, [T::zero(); 6], Some((b, omega, phase)));
+    }
+}
+
+/// Finds the segment that holds time `t` (0 <= t < end) by a linear scan
+/// (at most [`MAX_SEGMENTS`] entries).
+#[inline]
+pub(crate) fn locate<T: Real>(segments: &[Segment<T>], t: T) -> Option<&Segment<T>> {
+    let mut found = segments.first()?;
+    for seg in segments.iter().skip(1) {
+        if t >= seg.start {
+            found = seg;
+        } else {
+            break;
+        }
+    }
+    Some(found)
+}
+
+/// A planned point-to-point motion of one law over one distance.
+///
+/// Built by [`Profile::from_acceleration`] or [`Profile::from_duration`];
+/// evaluated in closed form by [`Profile::state`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Profile<T> {
+    law: Law<T>,
+    distance: T,
+    duration: T,
+    segments: [Segment<T>; MAX_SEGMENTS],
+    len: usize,
+}
+
+/// Peak magnitudes of a profile (m/s, m/s^2, m/s^3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Peaks<T> {
+    /// Peak |velocity|.
+    pub v: T,
+    /// Peak |acceleration|.
+    pub a: T,
+    /// Peak |jerk|, `None` when the acceleration jumps.
+    pub j: Option<T>,
+}
+
+/// What a law's unit shape (peak acceleration 1, time scale 1, no
+/// cruise) covers: its distance `K` and its peak (mid-move) velocity `G`.
+fn unit_shape<T: Real>(law: &Law<T>) -> (T, T) {
+    let b = law.build(T::one(), T::one(), T::zero());
+    let half: T = c(0.5);
+    let mid = locate(&b.segments[..b.len], half).map_or(T::zero(), |s| s.state(half - s.start).v);
+    (b.s, mid)
+}
+
+impl<T: Real> Profile<T> {
+    fn rest(law: Law<T>, duration: T) -> Self {
+        Profile {
+            law,
+            distance: T::zero(),
+            duration,
+            segments: [Segment::empty(); MAX_SEGMENTS],
+            len: 0,
+        }
+    }
+
+    fn from_builder(law: Law<T>, distance: T, b: Builder<T>) -> Self {
+        Profile {
+            law,
+            distance,
+            duration: b.t,
+            segments: b.segments,
+            len: b.len,
+        }
+    }
+
+    /// Plans the shortest motion of `distance` (m or rad, >= 0) whose
+    /// peak acceleration is `a_max` (> 0), with an optional peak-velocity
+    /// limit `v_max` (> 0).
+    ///
+    /// Without a velocity limit the duration is `T = sqrt(Ca L / a_max)`
+    /// (eq. 9, 10, 16). When the velocity limit binds, the cruise laws
+    /// (345-corrected trapezoid, constant acceleration) insert a cruise at
+    /// `v_max` (t3..t4 of eq. 11-13); the other laws are stretched in time
+    /// to `T = Cv L / v_max`, which lowers their peak acceleration.
+    /// A zero distance is a valid move of zero duration.
+    pub fn from_acceleration(law: Law<T>, distance: T, a_max: T, v_max: Option<T>) -> Result<Self, Error> {
+        law.validate()?;
+        let distance = non_negative(distance, "distance")?;
+        let a_max = positive(a_max, "a_max")?;
+        let v_max = v_max.map(|v| positive(v, "v_max")).transpose()?;
+        if distance == T::zero() {
+            return Ok(Self::rest(law, T::zero()));
+        }
+        let (k, g) = unit_shape(&law);
+        // Distance scales as a t^2 K, peak velocity as a t G.
+        let t = (distance / (a_max * k)).sqrt();
+        let b = match v_max {
+            Some(v) if a_max * t * g > v => {
+                if law.has_cruise() {
+                    let t = v / (a_max * g);
+                    let cruise = (distance - a_max * t * t * k) / v;
+                    law.build(a_max, t, cruise.max(T::zero()))
+                } else {
+                    let t = distance * g / (k * v);
+                    law.build(distance / (k * t * t), t, T::zero())
+                }
+            }
+            _ => law.build(a_max, t, T::zero()),
+        };
+        Ok(Self::from_builder(law, distance, b))
+    }
+
+    /// Plans the motion of `distance` (>= 0) that takes exactly
+    /// `duration` (s, >= 0), with an optional peak-velocity limit.
+    ///
+    /// For a cruise law whose no-cruise peak velocity exceeds `v_max`,
+    /// the peak acceleration is solved from
+    /// `T = v/(a G) + (L - K v^2/(a G^2)) / v`, i.e.
+    /// `a = v (G - K) / (G^2 (T - L/v))`; this needs `v_max T > L`.
+    /// The other laws cannot cruise and report an impossible duration.
+    pub fn from_duration(law: Law<T>, distance: T, duration: T, v_max: Option<T>) -> Result<Self, Error> {
+        law.validate()?;
+        let distance = non_negative(distance, "distance")?;
+        let duration = non_negative(duration, "duration")?;
+        let v_max = v_max.map(|v| positive(v, "v_max")).transpose()?;
+        if distance == T::zero() {
+            return Ok(Self::rest(law, duration));
+        }
+        if duration == T::zero() {
+            return Err(Error::ImpossibleDuration);
+        }
+        let (k, g) = unit_shape(&law);
+        let a = distance / (k * duration * duration);
+        let b = match v_max {
+            Some(v) if a * duration * g > v => {
+                if !law.has_cruise() || v * duration <= distance {
+                    return Err(Error::ImpossibleDuration);
+                }
+                let a = v * (g - k) / (g * g * (duration - distance / v));
+                let t = v / (a * g);
+                law.build(a, t, (duration - t).max(T::zero()))
+            }
+            _ => law.build(a, duration, T::zero()),
+        };
+        Ok(Self::from_builder(law, distance, b))
+    }
+
+    /// The law this profile follows.
+    pub fn law(&self) -> Law<T> {
+        self.law
+    }
+
+    /// Distance of the move (m or rad).
+    pub fn distance(&self) -> T {
+        self.distance
+    }
+
+    /// Duration of the move (s).
+    pub fn duration(&self) -> T {
+        self.duration
+    }
+
+    /// The closed-form segments, in time order.
+    pub fn segments(&self) -> &[Segment<T>] {
+        &self.segments[..self.len]
+    }
+
+    /// Exact state at time `t` (s). Before the start (and for NaN) the
+    /// move rests at 0; from `duration` on it rests at `distance`.
+    #[inline]
+    pub fn state(&self, t: T) -> MotionState<T> {
+        if !(t > T::zero()) {
+            return MotionState::default_zero();
+        }
+        if t >= self.duration {
+            return MotionState {
+                s: self.distance,
+                ..MotionState::default_zero()
+            };
+        }
+        match locate(self.segments(), t) {
+            Some(seg) => seg.state(t - seg.start),
+            None => MotionState::default_zero(),
+        }
+    }
+
+    /// Peak |v|, |a| and |j| over the move, found per segment by a scan
+    /// of 64 samples refined by golden-section search; the jerk peak is
+    /// `None` when the acceleration jumps at a segment boundary or at
+    /// either end.
+    pub fn peaks(&self) -> Peaks<T> {
+        let mut peaks = Peaks {
+            v: T::zero(),
+            a: T::zero(),
+            j: Some(T::zero()),
+        };
+        let segs = self.segments();
+        let mut jerk = T::zero();
+        let mut jump = T::zero();
+        let mut prev_a = T::zero();
+        for (i, seg) in segs.iter().enumerate() {
+            let end = segs.get(i + 1).map_or(self.duration, |n| n.start);
+            let d = end - seg.start;
+            peaks.v = peaks.v.max(segment_peak(seg, d, |m| m.v));
+            peaks.a = peaks.a.max(segment_peak(seg, d, |m| m.a));
+            jerk = jerk.max(segment_peak(seg, d, |m| m.j));
+            jump = jump.max((seg.state(T::zero()).a - prev_a).abs());
+            prev_a = seg.state(d).a;
+        }
+        jump = jump.max(prev_a.abs());
+        if jump > c::<T>(1e-6) * peaks.a {
+            peaks.j = None;
+        } else {
+            peaks.j = Some(jerk);
+        }
+        peaks
+    }
+}
+
+/// Peak of |quantity| over one segment of length `d`.
+fn segment_peak<T: Real>(seg: &Segment<T>, d: T, q: impl Fn(&MotionState<T>) -> T) -> T {
+    let f = |u: T| q(&seg.state(u)).abs();
+    crate::peak::maximize(f, T::zero(), d, 64)
+}
+
+impl<T: Real> MotionState<T> {
+    /// All zero.
+    pub fn default_zero() -> Self {
+        MotionState {
+            s: T::zero(),
+            v: T::zero(),
+            a: T::zero(),
+            j: T::zero(),
+        }
+    }
+}

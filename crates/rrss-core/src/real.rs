@@ -1,0 +1,45 @@
+//! The scalar type every computation in the crate is generic over.
+
+use nalgebra::RealField;
+
+/// A floating-point scalar: `f32` or `f64`.
+///
+/// Float functions come from `std` on the host and from `libm` on a
+/// microcontroller (enable the `libm` feature there).
+pub trait Real: RealField + Copy {}
+
+impl<T: RealField + Copy> Real for T {}
+
+/// Converts an `f64` constant into the scalar type (exact for `f64`,
+/// rounded to nearest for `f32`).
+#[inline(always)]
+pub(crate) fn c<T: Real>(x: f64) -> T {
+    nalgebra::convert(x)
+}
+
+/// Checks that `value` is finite, naming `param` otherwise.
+pub(crate) fn finite<T: Real>(value: T, param: &'static str) -> Result<T, crate::Error> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(crate::Error::NonFinite(param))
+    }
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn positive<T: Real>(value: T, param: &'static str) -> Result<T, crate::Error> {
+    if finite(value, param)? > T::zero() {
+        Ok(value)
+    } else {
+        Err(crate::Error::NotPositive(param))
+    }
+}
+
+/// Checks that `value` is finite and not negative.
+pub(crate) fn non_negative<T: Real>(value: T, param: &'static str) -> Result<T, crate::Error> {
+    if finite(value, param)? >= T::zero() {
+        Ok(value)
+    } else {
+        Err(crate::Error::Negative(param))
+    }
+}
