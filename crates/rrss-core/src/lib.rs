@@ -27,7 +27,7 @@ compile_error!("rrss-core needs the `std` feature or, on a microcontroller, the 
 
 pub mod error;
 pub mod law;
-mod peak;
+mod maximize;
 pub mod profile;
 pub mod real;
 
@@ -35,3 +35,9 @@ pub use error::{Error, Limit};
 pub use law::{Coefficients, Law};
 pub use profile::{MotionState, Profile};
 pub use real::Real;
+pub mod forward;
+pub mod geometry;
+pub mod kinematics;
+pub use forward::ForwardOptions;
+pub use geometry::{Branch, Geometry, Robot, RobotLimits};
+pub use kinematics::{Conditioning, JointState};

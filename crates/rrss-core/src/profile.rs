@@ -397,7 +397,7 @@ impl<T: Real> Profile<T> {
 /// Peak of |quantity| over one segment of length `d`.
 fn segment_peak<T: Real>(seg: &Segment<T>, d: T, q: impl Fn(&MotionState<T>) -> T) -> T {
     let f = |u: T| q(&seg.state(u)).abs();
-    crate::peak::maximize(f, T::zero(), d, 64)
+    crate::maximize::maximize(f, T::zero(), d, 64)
 }
 
 impl<T: Real> MotionState<T> {

@@ -1,0 +1,200 @@
+//! The robot's dimensions and limits (paper section 2, Fig. 2).
+
+use crate::real::{c, finite, positive, Real};
+use crate::Error;
+use nalgebra::{Vector2, Vector3};
+
+/// Which of the two inverse solutions of every chain the robot is built in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Branch {
+    /// Elbow out: the arm points outward and down (`cos(alpha) > 0` over
+    /// the usual workspace); the minus sign of the half-angle formula.
+    ElbowOut,
+    /// Elbow in: the other root.
+    ElbowIn,
+}
+
+/// Dimensions of a 4-RR(SS)2 robot in the paper's symbols (m, rad).
+///
+/// The prototype's dimensions are not published; [`Geometry::default`]
+/// is an illustrative robot of the same type, not the paper's prototype.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geometry<T> {
+    /// Static-platform radius R1: |a_i| (m).
+    pub r1: T,
+    /// Moving-platform radius R2: |p_i| (m).
+    pub r2: T,
+    /// Active-arm length L1 (m).
+    pub l1: T,
+    /// Parallelogram-rod length L2 (m).
+    pub l2: T,
+    /// Moving-platform structure angle zeta1: the obtuse angle between
+    /// P'1P'3 and P'2P'4 (rad, in (pi/2, pi)).
+    pub zeta1: T,
+    /// Moving-platform offset angle zeta2 (rad, acute).
+    pub zeta2: T,
+    /// Static-platform offset angle zeta3 (rad, acute).
+    pub zeta3: T,
+}
+
+impl<T: Real> Default for Geometry<T> {
+    /// r1 = 0.15, r2 = 0.06, l1 = 0.20, l2 = 0.45 m, zeta1 = 120 deg,
+    /// zeta2 = zeta3 = 10 deg (illustrative; see the type's docs).
+    fn default() -> Self {
+        Geometry {
+            r1: c(0.15),
+            r2: c(0.06),
+            l1: c(0.20),
+            l2: c(0.45),
+            zeta1: c(120f64.to_radians()),
+            zeta2: c(10f64.to_radians()),
+            zeta3: c(10f64.to_radians()),
+        }
+    }
+}
+
+impl<T: Real> Geometry<T> {
+    /// Checks that the dimensions describe a physical robot.
+    pub fn validate(&self) -> Result<(), Error> {
+        for (v, n) in [(self.r1, "r1"), (self.r2, "r2"), (self.l1, "l1"), (self.l2, "l2")] {
+            positive(v, n)?;
+        }
+        let zeta1 = finite(self.zeta1, "zeta1")?;
+        if !(zeta1 > T::frac_pi_2() && zeta1 < T::pi()) {
+            return Err(Error::OutOfRange("zeta1", "must be an obtuse angle in (pi/2, pi)"));
+        }
+        for (v, n) in [(self.zeta2, "zeta2"), (self.zeta3, "zeta3")] {
+            let v = finite(v, n)?;
+            if !(v.abs() < T::frac_pi_2()) {
+                return Err(Error::OutOfRange(n, "must be an acute angle in (-pi/2, pi/2)"));
+            }
+        }
+        if !(self.l2 > self.l1) {
+            return Err(Error::Geometry("l2 must be longer than l1"));
+        }
+        if !(self.r2 < self.r1 + self.l1) {
+            return Err(Error::Geometry("r2 must be smaller than r1 + l1"));
+        }
+        Ok(())
+    }
+}
+
+/// Validated robot: geometry, assembly branch, joint limits and
+/// singularity margins, with the constant vectors of eq. (1) cached.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Robot<T> {
+    geometry: Geometry<T>,
+    limits: RobotLimits<T>,
+    /// a_i: O to A'_i (m).
+    pub(crate) anchors: [Vector3<T>; 4],
+    /// p_i at theta = 0: O' to P'_i in the platform frame (m).
+    pub(crate) platform: [Vector2<T>; 4],
+}
+
+/// Joint limits, branch and singularity margins of a robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotLimits<T> {
+    /// Assembly branch of every chain.
+    pub branch: Branch,
+    /// Lowest allowed arm angle alpha_i (rad; 0 is horizontal, positive down).
+    pub alpha_min: T,
+    /// Highest allowed arm angle alpha_i (rad).
+    pub alpha_max: T,
+    /// Least transmission index `|w_i . (v_i x u_i)|` in [0, 1] (the sine
+    /// of the arm-rod transmission angle); below it a chain is reported
+    /// as serially singular.
+    pub min_transmission: T,
+    /// Least normalized determinant of `J_x` (rows scaled to unit length,
+    /// rotation column divided by r2) in [0, 1]; below it the pose is
+    /// reported as parallel-singular.
+    pub min_parallel: T,
+    /// Height of the work plane (m, negative: below the static platform);
+    /// the default pick and place height and the forward-kinematics seed.
+    pub work_plane_z: T,
+}
+
+impl<T: Real> Default for RobotLimits<T> {
+    /// Elbow out, alpha in [-60, 100] deg, transmission >= 0.1,
+    /// parallel measure >= 0.01, work plane at z = -0.45 m.
+    fn default() -> Self {
+        RobotLimits {
+            branch: Branch::ElbowOut,
+            alpha_min: c((-60f64).to_radians()),
+            alpha_max: c(100f64.to_radians()),
+            min_transmission: c(0.1),
+            min_parallel: c(0.01),
+            work_plane_z: c(-0.45),
+        }
+    }
+}
+
+impl<T: Real> RobotLimits<T> {
+    /// Checks the limits.
+    pub fn validate(&self) -> Result<(), Error> {
+        let lo = finite(self.alpha_min, "alpha_min")?;
+        let hi = finite(self.alpha_max, "alpha_max")?;
+        if !(lo < hi) {
+            return Err(Error::OutOfRange("alpha_max", "must be greater than alpha_min"));
+        }
+        for (v, n) in [(self.min_transmission, "min_transmission"), (self.min_parallel, "min_parallel")] {
+            let v = finite(v, n)?;
+            if !(v >= T::zero() && v < T::one()) {
+                return Err(Error::OutOfRange(n, "must lie in [0, 1)"));
+            }
+        }
+        if !(finite(self.work_plane_z, "work_plane_z")? < T::zero()) {
+            return Err(Error::OutOfRange("work_plane_z", "must be below the static platform (< 0)"));
+        }
+        Ok(())
+    }
+}
+
+impl<T: Real> Default for Robot<T> {
+    /// The illustrative default robot ([`Geometry::default`],
+    /// [`RobotLimits::default`]).
+    fn default() -> Self {
+        Self::build(Geometry::default(), RobotLimits::default())
+    }
+}
+
+impl<T: Real> Robot<T> {
+    /// Validates geometry and limits and caches the constant vectors.
+    pub fn try_new(geometry: Geometry<T>, limits: RobotLimits<T>) -> Result<Self, Error> {
+        geometry.validate()?;
+        limits.validate()?;
+        Ok(Self::build(geometry, limits))
+    }
+
+    fn build(g: Geometry<T>, limits: RobotLimits<T>) -> Self {
+        let z = T::zero();
+        let mut anchors = [Vector3::zeros(); 4];
+        let mut platform = [Vector2::zeros(); 4];
+        for i in 0..4 {
+            // gamma_i = (i-1) pi/2; a_i = R1 (cos, sin)(gamma_i + zeta3).
+            let gamma = T::frac_pi_2() * c(i as f64);
+            let (s, co) = (gamma + g.zeta3).sin_cos();
+            anchors[i] = Vector3::new(g.r1 * co, g.r1 * s, z);
+            // beta_i - theta = (i-1-eps_i) pi/2 + eps_i zeta1 + zeta2, eps_i = 1 for chains 2, 4.
+            let eps = (i % 2) as f64;
+            let beta = T::frac_pi_2() * c(i as f64 - eps) + g.zeta1 * c(eps) + g.zeta2;
+            let (s, co) = beta.sin_cos();
+            platform[i] = Vector2::new(g.r2 * co, g.r2 * s);
+        }
+        Robot {
+            geometry: g,
+            limits,
+            anchors,
+            platform,
+        }
+    }
+
+    /// The robot's dimensions.
+    pub fn geometry(&self) -> &Geometry<T> {
+        &self.geometry
+    }
+
+    /// The robot's limits and branch.
+    pub fn limits(&self) -> &RobotLimits<T> {
+        &self.limits
+    }
+}
