@@ -1,0 +1,29 @@
+"""rrss: trajectory planning for 4-RR(SS)2 parallel pick-and-place robots.
+
+A thin Python layer over the Rust crate ``rrss-core``: motion laws,
+kinematics, gate (up/over/down) moves with the choice of the overlap
+``k_mix``, and fixed-period setpoints, with numpy arrays (float64) in and
+out. Units are SI: m, rad, s. Every rejected input raises
+:class:`PlanError` (a ``ValueError``) whose message names the bad
+argument.
+"""
+
+from ._rrss import (
+    LAW_NAMES,
+    Coefficients,
+    Law,
+    PlanError,
+    Profile,
+    Robot,
+    __version__,
+)
+
+__all__ = [
+    "LAW_NAMES",
+    "Coefficients",
+    "Law",
+    "PlanError",
+    "Profile",
+    "Robot",
+    "__version__",
+]

@@ -1,0 +1,28 @@
+//! The `rrss` Python module (`rrss._rrss`): a thin translation layer over
+//! `rrss-core`. Arguments are converted to float64, the core decides, and
+//! every failure becomes `rrss.PlanError` in [`error`].
+//!
+//! Built with maturin (`pip install ./crates/rrss-py`); see the crate's
+//! README.
+
+mod convert;
+mod error;
+mod law;
+mod robot;
+
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+/// The compiled part of the ``rrss`` package.
+#[pymodule]
+fn _rrss(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("PlanError", py.get_type::<error::PlanError>())?;
+    m.add("LAW_NAMES", PyTuple::new(py, rrss_core::law::LAW_NAMES)?)?;
+    m.add_class::<robot::PyRobot>()?;
+    m.add_class::<law::PyLaw>()?;
+    m.add_class::<law::PyCoefficients>()?;
+    m.add_class::<law::PyProfile>()?;
+    Ok(())
+}

@@ -1,0 +1,438 @@
+//! `rrss.Robot`: geometry, limits and the kinematics of rrss-core.
+
+use crate::convert::{array, rows4, rows4_like, scalar_or_array, zeros};
+use crate::error::{Fail, Res};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rrss_core::{Branch, ForwardOptions, Geometry, Robot, RobotLimits};
+use serde::Deserialize;
+use std::path::PathBuf;
+
+/// The `[geometry]` table of a robot file (m, rad); missing keys keep the
+/// core's defaults, unknown keys are errors.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeometrySpec {
+    pub r1: Option<f64>,
+    pub r2: Option<f64>,
+    pub l1: Option<f64>,
+    pub l2: Option<f64>,
+    pub zeta1: Option<f64>,
+    pub zeta2: Option<f64>,
+    pub zeta3: Option<f64>,
+}
+
+/// The `[limits]` table of a robot file (rad, m, dimensionless).
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsSpec {
+    pub alpha_min: Option<f64>,
+    pub alpha_max: Option<f64>,
+    pub min_transmission: Option<f64>,
+    pub min_parallel: Option<f64>,
+    pub work_plane_z: Option<f64>,
+    pub branch: Option<String>,
+}
+
+/// A robot file: `[geometry]` and `[limits]`, both optional.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    #[serde(default)]
+    pub geometry: GeometrySpec,
+    #[serde(default)]
+    pub limits: LimitsSpec,
+}
+
+impl RobotSpec {
+    /// Fills the core's defaults and lets the core validate.
+    pub fn build(&self) -> Res<Robot<f64>> {
+        let mut g = Geometry::<f64>::default();
+        let s = &self.geometry;
+        for (dst, src) in [
+            (&mut g.r1, s.r1),
+            (&mut g.r2, s.r2),
+            (&mut g.l1, s.l1),
+            (&mut g.l2, s.l2),
+            (&mut g.zeta1, s.zeta1),
+            (&mut g.zeta2, s.zeta2),
+            (&mut g.zeta3, s.zeta3),
+        ] {
+            if let Some(v) = src {
+                *dst = v;
+            }
+        }
+        let mut l = RobotLimits::<f64>::default();
+        let s = &self.limits;
+        for (dst, src) in [
+            (&mut l.alpha_min, s.alpha_min),
+            (&mut l.alpha_max, s.alpha_max),
+            (&mut l.min_transmission, s.min_transmission),
+            (&mut l.min_parallel, s.min_parallel),
+            (&mut l.work_plane_z, s.work_plane_z),
+        ] {
+            if let Some(v) = src {
+                *dst = v;
+            }
+        }
+        if let Some(b) = &s.branch {
+            l.branch = parse_branch(b)?;
+        }
+        Ok(Robot::try_new(g, l)?)
+    }
+}
+
+fn parse_branch(name: &str) -> Res<Branch> {
+    match name {
+        "elbow-out" => Ok(Branch::ElbowOut),
+        "elbow-in" => Ok(Branch::ElbowIn),
+        other => Err(Fail::arg(format!(
+            "branch must be \"elbow-out\" or \"elbow-in\" (got {other:?})"
+        ))),
+    }
+}
+
+fn branch_name(b: Branch) -> &'static str {
+    match b {
+        Branch::ElbowOut => "elbow-out",
+        Branch::ElbowIn => "elbow-in",
+    }
+}
+
+fn parse_toml(text: &str, origin: &str) -> Res<Robot<f64>> {
+    let spec: RobotSpec = toml::from_str(text).map_err(|e| Fail::arg(format!("{origin}: {e}")))?;
+    spec.build().map_err(|e| match e {
+        Fail::Plan(m) => Fail::Plan(format!("{origin}: {m}")),
+        other => other,
+    })
+}
+
+/// A validated 4-RR(SS)2 robot: dimensions, joint limits, assembly branch
+/// and singularity margins.
+///
+/// ``Robot()`` is the core's illustrative default robot (r1 = 0.15 m,
+/// r2 = 0.06 m, l1 = 0.20 m, l2 = 0.45 m, zeta1 = 120 deg,
+/// zeta2 = zeta3 = 10 deg, alpha in [-60, 100] deg, elbow out, work plane
+/// at z = -0.45 m). Every keyword overrides one value: lengths in m,
+/// angles in rad, ``min_transmission`` and ``min_parallel`` in [0, 1),
+/// ``branch`` ``"elbow-out"`` or ``"elbow-in"``.
+///
+/// Poses are ``(x, y, z, theta)`` in m and rad; arm angles
+/// ``(alpha_1, .., alpha_4)`` in rad (0 horizontal, positive down).
+/// Array methods take one row of shape ``(4,)`` or a batch ``(N, 4)`` and
+/// return float64 arrays with the same leading shape.
+#[pyclass(frozen, name = "Robot", module = "rrss")]
+#[derive(Clone)]
+pub struct PyRobot {
+    pub inner: Robot<f64>,
+}
+
+#[pymethods]
+impl PyRobot {
+    #[new]
+    #[pyo3(signature = (*, r1=None, r2=None, l1=None, l2=None, zeta1=None, zeta2=None, zeta3=None,
+        alpha_min=None, alpha_max=None, min_transmission=None, min_parallel=None, work_plane_z=None,
+        branch=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        r1: Option<f64>,
+        r2: Option<f64>,
+        l1: Option<f64>,
+        l2: Option<f64>,
+        zeta1: Option<f64>,
+        zeta2: Option<f64>,
+        zeta3: Option<f64>,
+        alpha_min: Option<f64>,
+        alpha_max: Option<f64>,
+        min_transmission: Option<f64>,
+        min_parallel: Option<f64>,
+        work_plane_z: Option<f64>,
+        branch: Option<String>,
+    ) -> Res<Self> {
+        let spec = RobotSpec {
+            geometry: GeometrySpec {
+                r1,
+                r2,
+                l1,
+                l2,
+                zeta1,
+                zeta2,
+                zeta3,
+            },
+            limits: LimitsSpec {
+                alpha_min,
+                alpha_max,
+                min_transmission,
+                min_parallel,
+                work_plane_z,
+                branch,
+            },
+        };
+        Ok(PyRobot {
+            inner: spec.build()?,
+        })
+    }
+
+    /// Reads a robot from a TOML file: a ``[geometry]`` table (r1, r2, l1,
+    /// l2 in m; zeta1, zeta2, zeta3 in rad) and a ``[limits]`` table
+    /// (alpha_min, alpha_max in rad; min_transmission, min_parallel in
+    /// [0, 1); work_plane_z in m; branch "elbow-out" or "elbow-in").
+    /// Missing keys keep the defaults; an unknown key is a PlanError that
+    /// names it.
+    #[staticmethod]
+    fn from_toml(path: PathBuf) -> Res<Self> {
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| Fail::arg(format!("path: cannot read {origin:?}: {e}")))?;
+        Ok(PyRobot {
+            inner: parse_toml(&text, &origin)?,
+        })
+    }
+
+    /// Like :meth:`from_toml`, from the text of a robot file.
+    #[staticmethod]
+    fn from_toml_str(text: &str) -> Res<Self> {
+        Ok(PyRobot {
+            inner: parse_toml(text, "text")?,
+        })
+    }
+
+    /// The dimensions: dict of r1, r2, l1, l2 (m) and zeta1, zeta2, zeta3 (rad).
+    #[getter]
+    fn geometry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let g = self.inner.geometry();
+        let d = PyDict::new(py);
+        for (k, v) in [
+            ("r1", g.r1),
+            ("r2", g.r2),
+            ("l1", g.l1),
+            ("l2", g.l2),
+            ("zeta1", g.zeta1),
+            ("zeta2", g.zeta2),
+            ("zeta3", g.zeta3),
+        ] {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// The limits: dict of alpha_min, alpha_max (rad), min_transmission,
+    /// min_parallel (1), work_plane_z (m) and branch (str).
+    #[getter]
+    fn limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let l = self.inner.limits();
+        let d = PyDict::new(py);
+        for (k, v) in [
+            ("alpha_min", l.alpha_min),
+            ("alpha_max", l.alpha_max),
+            ("min_transmission", l.min_transmission),
+            ("min_parallel", l.min_parallel),
+            ("work_plane_z", l.work_plane_z),
+        ] {
+            d.set_item(k, v)?;
+        }
+        d.set_item("branch", branch_name(l.branch))?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        let g = self.inner.geometry();
+        let l = self.inner.limits();
+        format!(
+            "Robot(r1={}, r2={}, l1={}, l2={}, zeta1={}, zeta2={}, zeta3={}, alpha_min={}, alpha_max={}, \
+             min_transmission={}, min_parallel={}, work_plane_z={}, branch={:?})",
+            g.r1,
+            g.r2,
+            g.l1,
+            g.l2,
+            g.zeta1,
+            g.zeta2,
+            g.zeta3,
+            l.alpha_min,
+            l.alpha_max,
+            l.min_transmission,
+            l.min_parallel,
+            l.work_plane_z,
+            branch_name(l.branch)
+        )
+    }
+
+    /// Inverse kinematics: arm angles (rad) for poses ``(x, y, z, theta)``
+    /// (m, rad), shape (4,) or (N, 4) in, same shape out. A pose out of
+    /// reach, too close to a serial singularity or outside the joint
+    /// limits is a PlanError naming the chain (and the row of a batch).
+    fn ik<'py>(&self, py: Python<'py>, pose: &Bound<'py, PyAny>) -> Res<Bound<'py, PyAny>> {
+        let x = rows4(pose, "pose")?;
+        let robot = self.inner;
+        let shape = x.shape(&[4]);
+        let out = py.detach(|| -> Res<Vec<f64>> {
+            let mut out = zeros(x.rows.len() * 4, "the arm angles")?;
+            for (i, (row, dst)) in x.rows.iter().zip(out.chunks_exact_mut(4)).enumerate() {
+                let q = robot
+                    .inverse(row)
+                    .map_err(|e| row_fail(e, "pose", i, x.single))?;
+                dst.copy_from_slice(q.as_slice());
+            }
+            Ok(out)
+        })?;
+        array(py, out, &shape)
+    }
+
+    /// Forward kinematics: poses ``(x, y, z, theta)`` (m, rad) for arm
+    /// angles ``alpha`` (rad), shape (4,) or (N, 4). Newton's method from
+    /// ``seed`` (a pose, (4,) or (N, 4); default (0, 0, work_plane_z, 0))
+    /// to ``tolerance`` (m; default 100 machine epsilons) within
+    /// ``max_iterations`` (default 50). A solution of another assembly
+    /// mode is rejected (PlanError), never returned.
+    #[pyo3(signature = (alpha, *, seed=None, tolerance=None, max_iterations=None))]
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        alpha: &Bound<'py, PyAny>,
+        seed: Option<&Bound<'py, PyAny>>,
+        tolerance: Option<f64>,
+        max_iterations: Option<i64>,
+    ) -> Res<Bound<'py, PyAny>> {
+        let a = rows4(alpha, "alpha")?;
+        let seeds = match seed {
+            Some(s) => Some(rows4_like(Some(s), "seed", &a)?),
+            None => None,
+        };
+        let mut opts = ForwardOptions::<f64>::default();
+        if let Some(t) = tolerance {
+            opts.tolerance = t;
+        }
+        if let Some(n) = max_iterations {
+            opts.max_iterations = u32::try_from(n).map_err(|_| {
+                Fail::arg(format!(
+                    "max_iterations must lie in [0, {}] (got {n})",
+                    u32::MAX
+                ))
+            })?;
+        }
+        let robot = self.inner;
+        let shape = a.shape(&[4]);
+        let out = py.detach(|| -> Res<Vec<f64>> {
+            let mut out = zeros(a.rows.len() * 4, "the poses")?;
+            for (i, (row, dst)) in a.rows.iter().zip(out.chunks_exact_mut(4)).enumerate() {
+                let mut o = opts;
+                o.seed = seeds.as_ref().map(|s| s[i]);
+                let x = robot
+                    .forward(row, &o)
+                    .map_err(|e| row_fail(e, "alpha", i, a.single))?;
+                dst.copy_from_slice(x.as_slice());
+            }
+            Ok(out)
+        })?;
+        array(py, out, &shape)
+    }
+
+    /// The Jacobian ``J`` of ``alpha' = J x'`` at poses ``(x, y, z, theta)``:
+    /// shape (4, 4) for one pose, (N, 4, 4) for N; row i is chain i + 1,
+    /// columns x, y, z (rad/m) and theta (rad/rad).
+    fn jacobian<'py>(&self, py: Python<'py>, pose: &Bound<'py, PyAny>) -> Res<Bound<'py, PyAny>> {
+        let x = rows4(pose, "pose")?;
+        let robot = self.inner;
+        let shape = x.shape(&[4, 4]);
+        let out = py.detach(|| -> Res<Vec<f64>> {
+            let mut out = zeros(x.rows.len() * 16, "the Jacobians")?;
+            for (i, (row, dst)) in x.rows.iter().zip(out.chunks_exact_mut(16)).enumerate() {
+                let j = robot
+                    .jacobian(row)
+                    .map_err(|e| row_fail(e, "pose", i, x.single))?;
+                for r in 0..4 {
+                    for c in 0..4 {
+                        dst[4 * r + c] = j[(r, c)];
+                    }
+                }
+            }
+            Ok(out)
+        })?;
+        array(py, out, &shape)
+    }
+
+    /// Arm angles, angular velocities and angular accelerations
+    /// ``(q, qd, qdd)`` (rad, rad/s, rad/s^2) for a pose (m, rad), its
+    /// velocity (m/s, rad/s) and acceleration (m/s^2, rad/s^2). Each is
+    /// (4,) or (N, 4); ``velocity`` and ``acceleration`` default to zero
+    /// and a (4,) value is used for every row of a batch. A pose near a
+    /// parallel singularity is a PlanError.
+    #[pyo3(signature = (pose, velocity=None, acceleration=None))]
+    fn joint_state<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+        velocity: Option<&Bound<'py, PyAny>>,
+        acceleration: Option<&Bound<'py, PyAny>>,
+    ) -> Res<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let x = rows4(pose, "pose")?;
+        let xd = rows4_like(velocity, "velocity", &x)?;
+        let xdd = rows4_like(acceleration, "acceleration", &x)?;
+        let robot = self.inner;
+        let shape = x.shape(&[4]);
+        let n = x.rows.len() * 4;
+        let (q, qd, qdd) = py.detach(|| -> Res<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+            let (mut q, mut qd, mut qdd) = (zeros(n, "q")?, zeros(n, "qd")?, zeros(n, "qdd")?);
+            for i in 0..x.rows.len() {
+                let js = robot
+                    .joint_state(&x.rows[i], &xd[i], &xdd[i])
+                    .map_err(|e| row_fail(e, "pose", i, x.single))?;
+                q[4 * i..4 * i + 4].copy_from_slice(js.q.as_slice());
+                qd[4 * i..4 * i + 4].copy_from_slice(js.qd.as_slice());
+                qdd[4 * i..4 * i + 4].copy_from_slice(js.qdd.as_slice());
+            }
+            Ok((q, qd, qdd))
+        })?;
+        Ok((
+            array(py, q, &shape)?,
+            array(py, qd, &shape)?,
+            array(py, qdd, &shape)?,
+        ))
+    }
+
+    /// Distance from singularities at poses (m, rad): ``(condition,
+    /// transmission, parallel)`` with the 2-norm condition number of J
+    /// (rotation column divided by r2), the transmission index of each
+    /// chain (0 serial-singular .. 1 best; shape (4,) or (N, 4)) and the
+    /// normalized ``|det J_x|`` (0 parallel-singular .. 1 best).
+    fn conditioning<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+    ) -> Res<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let x = rows4(pose, "pose")?;
+        let robot = self.inner;
+        let n = x.rows.len();
+        let (cond, trans, par) = py.detach(|| -> Res<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+            let (mut cond, mut trans, mut par) = (
+                zeros(n, "condition")?,
+                zeros(4 * n, "transmission")?,
+                zeros(n, "parallel")?,
+            );
+            for (i, row) in x.rows.iter().enumerate() {
+                let c = robot
+                    .conditioning(row)
+                    .map_err(|e| row_fail(e, "pose", i, x.single))?;
+                cond[i] = c.condition;
+                trans[4 * i..4 * i + 4].copy_from_slice(c.transmission.as_slice());
+                par[i] = c.parallel;
+            }
+            Ok((cond, trans, par))
+        })?;
+        let scalar_shape = x.shape(&[]);
+        Ok((
+            scalar_or_array(py, cond, &scalar_shape)?,
+            array(py, trans, &x.shape(&[4]))?,
+            scalar_or_array(py, par, &scalar_shape)?,
+        ))
+    }
+}
+
+/// A core error for one row of a batch, or for the single value.
+fn row_fail(e: rrss_core::Error, name: &str, row: usize, single: bool) -> Fail {
+    if single {
+        e.into()
+    } else {
+        Fail::at_row(e, name, row)
+    }
+}

@@ -1,0 +1,4 @@
+import rrss
+
+def test_version():
+    assert rrss.__version__
