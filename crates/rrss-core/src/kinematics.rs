@@ -67,6 +67,19 @@ pub struct Conditioning<T> {
     pub parallel: T,
 }
 
+/// The arm angle of one chain with the intermediate results of eq. (4).
+#[derive(Clone, Copy)]
+struct Solved<T> {
+    alpha: T,
+    /// R^2 cos(alpha) and R^2 sin(alpha), and R^2.
+    rc: T,
+    rs: T,
+    r2: T,
+    dir: (T, T),
+    p: Vector3<T>,
+    m: Vector3<T>,
+}
+
 /// One chain solved at one pose.
 #[derive(Clone, Copy)]
 struct Chain<T> {
@@ -90,6 +103,25 @@ impl<T: Real> Chain<T> {
     }
     fn v(&self) -> Vector3<T> {
         Vector3::new(-self.dir.1, self.dir.0, T::zero())
+    }
+}
+
+/// atan2 through atan, which is several times cheaper than the libm or
+/// glibc atan2 and exact to a few ulp: for x > 0 it is atan(y/x), the
+/// other half-plane adds +-pi.
+#[inline]
+fn atan2<T: Real>(y: T, x: T) -> T {
+    if x > T::zero() {
+        (y / x).atan()
+    } else if x < T::zero() {
+        let a = (y / x).atan();
+        if y >= T::zero() {
+            a + T::pi()
+        } else {
+            a - T::pi()
+        }
+    } else {
+        y.atan2(x)
     }
 }
 
@@ -119,9 +151,10 @@ pub(crate) fn check_pose<T: Real>(x: &Vector4<T>, name: &'static str) -> Result<
 }
 
 impl<T: Real> Robot<T> {
-    /// Solves chain `i` (0-based) at position `r` with (sin, cos) of theta.
+    /// Solves the arm angle of chain `i` (0-based) at position `r` with
+    /// (sin, cos) of theta; everything the velocity level needs is kept.
     #[inline]
-    fn chain(&self, i: usize, r: &Vector3<T>, st: T, ct: T) -> Result<Chain<T>, Error> {
+    fn solve(&self, i: usize, r: &Vector3<T>, st: T, ct: T) -> Result<Solved<T>, Error> {
         let g = self.geometry();
         let lim = self.limits();
         let chain = (i + 1) as u8;
@@ -133,31 +166,52 @@ impl<T: Real> Robot<T> {
         let e = two_l1 * (m.x * dir.0 + m.y * dir.1);
         let f = -two_l1 * m.z;
         let cc = m.norm_squared() + g.l1 * g.l1 - g.l2 * g.l2;
-        let d2 = e * e + f * f - cc * cc;
+        let r2 = e * e + f * f;
+        let d2 = r2 - cc * cc;
         if !(d2 >= T::zero()) {
             return Err(Error::Unreachable { chain });
         }
-        let d = d2.sqrt();
-        if d < lim.min_transmission * two_l1 * g.l2 {
+        // Transmission D / (2 l1 l2) >= margin, compared squared.
+        let margin = lim.min_transmission * two_l1 * g.l2;
+        if d2 < margin * margin {
             return Err(Error::SerialSingularity { chain });
         }
+        let d = d2.sqrt();
         let s = match lim.branch {
             Branch::ElbowOut => -T::one(),
             Branch::ElbowIn => T::one(),
         };
-        let alpha = (f * cc + s * e * d).atan2(e * cc - s * f * d);
+        // R^2 (cos a, sin a): the solution of E cos + F sin = C on the
+        // circle of radius R = sqrt(E^2 + F^2), taken with branch sign s.
+        let (rc, rs) = (e * cc - s * f * d, f * cc + s * e * d);
+        let alpha = atan2(rs, rc);
         if !(alpha >= lim.alpha_min && alpha <= lim.alpha_max) {
             return Err(Error::JointLimit { chain });
         }
-        let (sa, ca) = alpha.sin_cos();
-        let u = Vector3::new(dir.0 * ca, dir.1 * ca, -sa);
-        Ok(Chain {
+        Ok(Solved {
             alpha,
+            rc,
+            rs,
+            r2,
             dir,
+            p,
+            m,
+        })
+    }
+
+    /// Solves chain `i` with its direction vectors, for the velocity level.
+    #[inline]
+    fn chain(&self, i: usize, r: &Vector3<T>, st: T, ct: T) -> Result<Chain<T>, Error> {
+        let k = self.solve(i, r, st, ct)?;
+        let (ca, sa) = (k.rc / k.r2, k.rs / k.r2);
+        let u = Vector3::new(k.dir.0 * ca, k.dir.1 * ca, -sa);
+        Ok(Chain {
+            alpha: k.alpha,
+            dir: k.dir,
             sa,
             ca,
-            p,
-            q: m - u * g.l1,
+            p: k.p,
+            q: k.m - u * self.geometry().l1,
         })
     }
 
@@ -188,8 +242,15 @@ impl<T: Real> Robot<T> {
     /// assert!(q.iter().all(|a| a.cos() > 0.0));
     /// ```
     pub fn inverse(&self, x: &Vector4<T>) -> Result<Vector4<T>, Error> {
-        let ch = self.chains(x)?;
-        Ok(Vector4::new(ch[0].alpha, ch[1].alpha, ch[2].alpha, ch[3].alpha))
+        check_pose(x, "pose")?;
+        let r = x.xyz();
+        let (st, ct) = x.w.sin_cos();
+        Ok(Vector4::new(
+            self.solve(0, &r, st, ct)?.alpha,
+            self.solve(1, &r, st, ct)?.alpha,
+            self.solve(2, &r, st, ct)?.alpha,
+            self.solve(3, &r, st, ct)?.alpha,
+        ))
     }
 
     /// Arm angles, angular velocities and angular accelerations for a

@@ -27,7 +27,7 @@ pub(crate) fn maximize<T: Real>(f: impl Fn(T) -> T, a: T, b: T, n: usize) -> T {
         let next = f(at(i + 1));
         best_sample = best_sample.max(next);
         if cur >= prev && cur >= next && cur >= best_sample * c(0.9) {
-            best = best.max(golden(&f, at(i - 1), at(i + 1)));
+            best = best.max(golden(&f, at(i - 1), at(i + 1), GOLDEN_STEPS).0);
         }
         prev = cur;
         cur = next;
@@ -35,15 +35,15 @@ pub(crate) fn maximize<T: Real>(f: impl Fn(T) -> T, a: T, b: T, n: usize) -> T {
     best.max(best_sample)
 }
 
-/// Golden-section maximization of a unimodal `f` on `[lo, hi]`; returns
-/// the best value seen.
-pub(crate) fn golden<T: Real>(f: &impl Fn(T) -> T, mut lo: T, mut hi: T) -> T {
+/// Golden-section maximization of a unimodal `f` on `[lo, hi]` in
+/// `steps` steps; returns the best value seen and where.
+pub(crate) fn golden<T: Real>(f: &impl Fn(T) -> T, mut lo: T, mut hi: T, steps: usize) -> (T, T) {
     let r: T = c(0.618_033_988_749_894_8);
     let mut x1 = hi - r * (hi - lo);
     let mut x2 = lo + r * (hi - lo);
     let (mut f1, mut f2) = (f(x1), f(x2));
-    let mut best = f1.max(f2);
-    for _ in 0..GOLDEN_STEPS {
+    let mut best = if f1 >= f2 { (f1, x1) } else { (f2, x2) };
+    for _ in 0..steps {
         if f1 < f2 {
             lo = x1;
             x1 = x2;
@@ -57,7 +57,12 @@ pub(crate) fn golden<T: Real>(f: &impl Fn(T) -> T, mut lo: T, mut hi: T) -> T {
             x1 = hi - r * (hi - lo);
             f1 = f(x1);
         }
-        best = best.max(f1).max(f2);
+        if f1 > best.0 {
+            best = (f1, x1);
+        }
+        if f2 > best.0 {
+            best = (f2, x2);
+        }
     }
     best
 }

@@ -1,0 +1,326 @@
+//! The gate (Adept) move with interpolation superposition (paper
+//! section 4, eq. 18-20, Fig. 5 and 7).
+//!
+//! A gate move lifts from the pick pose, traverses horizontally (turning
+//! theta on the way) and descends onto the place pose. Each leg is a
+//! point-to-point motion law; with superposition the traverse starts
+//! before the lift ends and the descent before the traverse ends, and the
+//! three displacements are added (eq. 20).
+//!
+//! ## Timing, generalized to different lift and descent durations
+//! The traverse starts at `t21 = k_mix T1` (eq. 20). The descent starts
+//! so that the second overlap is the time mirror of the first: the
+//! traverse ends when the descent has run `(1 - k_mix) T3`, i.e.
+//! `t32 = k_mix T1 + T2 - (1 - k_mix) T3` and the move lasts
+//! `T_sum = k_mix (T1 + T3) + T2`. For `T1 = T3` this is the paper's
+//! `t32 = T2 - T1 (1 - 2 k_mix)`, `T_sum = T2 + 2 k_mix T1`. Reversing
+//! time swaps the two corners and keeps `k_mix`.
+//!
+//! ## Lower bound on k_mix (eq. 18-19, generalized)
+//! The descent must not start before the lift ends, `t32 >= T1`, so
+//! `k_mix >= 1 - T2 / (T1 + T3)` (eq. 19 for `T1 = T3`), and `k_mix >= 0`.
+
+use crate::law::Law;
+use crate::profile::Profile;
+use crate::real::{c, non_negative, positive, Real};
+use crate::Error;
+use nalgebra::Vector4;
+
+/// A pick-and-place gate move. Poses are `(x, y, z, theta)` (m, rad).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GateMove<T> {
+    /// Start pose.
+    pub pick: Vector4<T>,
+    /// End pose.
+    pub place: Vector4<T>,
+    /// Lift height above the pick pose (m, >= 0). The traverse runs at
+    /// `pick.z + lift`; the descent height is derived from it.
+    pub lift: T,
+}
+
+impl<T: Real> GateMove<T> {
+    /// The paper's standard cycle path, 25 x 300 x 25 mm: from
+    /// (-0.15, 0, z) to (0.15, 0, z) at the work plane `z`, theta 0.
+    pub fn standard(work_plane_z: T) -> Self {
+        let z = T::zero();
+        GateMove {
+            pick: Vector4::new(c(-0.15), z, work_plane_z, z),
+            place: Vector4::new(c(0.15), z, work_plane_z, z),
+            lift: c(0.025),
+        }
+    }
+
+    /// Descent height above the place pose (m): `pick.z + lift - place.z`.
+    pub fn descent(&self) -> T {
+        self.pick.z + self.lift - self.place.z
+    }
+
+    /// The way back: from place to pick, lifting by this move's descent.
+    pub fn reversed(&self) -> Self {
+        GateMove {
+            pick: self.place,
+            place: self.pick,
+            lift: self.descent(),
+        }
+    }
+
+    /// Checks the move.
+    pub fn validate(&self) -> Result<(), Error> {
+        crate::kinematics::check_pose(&self.pick, "pick")?;
+        crate::kinematics::check_pose(&self.place, "place")?;
+        non_negative(self.lift, "lift")?;
+        if self.descent() < T::zero() {
+            return Err(Error::OutOfRange(
+                "lift",
+                "the traverse height pick.z + lift is below the place pose",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Motion law and limits of one leg.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LegSpec<T> {
+    /// Motion law of the leg.
+    pub law: Law<T>,
+    /// Peak Cartesian acceleration (m/s^2).
+    pub a_max: T,
+    /// Optional peak Cartesian velocity (m/s).
+    pub v_max: Option<T>,
+}
+
+/// Laws and limits of the three legs and of the rotation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GateSpec<T> {
+    /// Leg 1, the lift (A to B).
+    pub lift: LegSpec<T>,
+    /// Leg 2, the horizontal traverse (B to C), which also turns theta.
+    pub traverse: LegSpec<T>,
+    /// Leg 3, the descent (C to D).
+    pub descent: LegSpec<T>,
+    /// Peak angular acceleration of the rotation about z (rad/s^2).
+    pub rotation_a_max: T,
+    /// Optional peak angular velocity of the rotation (rad/s).
+    pub rotation_v_max: Option<T>,
+}
+
+impl<T: Real> GateSpec<T> {
+    /// All three legs with one law and one peak acceleration, no velocity
+    /// limits, and a rotation limit of 100 rad/s^2.
+    pub fn uniform(law: Law<T>, a_max: T) -> Self {
+        let leg = LegSpec { law, a_max, v_max: None };
+        GateSpec {
+            lift: leg,
+            traverse: leg,
+            descent: leg,
+            rotation_a_max: c(100.0),
+            rotation_v_max: None,
+        }
+    }
+
+    /// The same spec with every acceleration limit multiplied by `scale`.
+    pub fn scaled(&self, scale: T) -> Self {
+        let mut s = *self;
+        for leg in [&mut s.lift, &mut s.traverse, &mut s.descent] {
+            leg.a_max *= scale;
+        }
+        s.rotation_a_max *= scale;
+        s
+    }
+}
+
+/// One planned leg: its displacement is `direction * profile.s(t)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Leg<T> {
+    /// Motion along the leg's leading axis (m, or rad when the rotation
+    /// takes longer than the translation).
+    pub profile: Profile<T>,
+    /// Displacement of (x, y, z, theta) per unit of `profile` distance.
+    pub direction: Vector4<T>,
+}
+
+impl<T: Real> Leg<T> {
+    fn plan(law_spec: &LegSpec<T>, delta: Vector4<T>, rot: Option<(T, Option<T>)>) -> Result<Self, Error> {
+        let d = delta.xyz().norm();
+        let lin = Profile::from_acceleration(law_spec.law, d, law_spec.a_max, law_spec.v_max)?;
+        if let Some((ra, rv)) = rot {
+            let dth = delta.w.abs();
+            let turn = Profile::from_acceleration(law_spec.law, dth, ra, rv)?;
+            if turn.duration() > lin.duration() {
+                return Ok(Leg {
+                    profile: turn,
+                    direction: delta / dth,
+                });
+            }
+        }
+        let direction = if d > T::zero() { delta / d } else { Vector4::zeros() };
+        Ok(Leg { profile: lin, direction })
+    }
+
+    /// Duration of the leg (s).
+    pub fn duration(&self) -> T {
+        self.profile.duration()
+    }
+}
+
+/// The three legs of a gate move, planned but not yet overlapped.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GateLegs<T> {
+    /// The move they were planned for.
+    pub gate: GateMove<T>,
+    /// Lift, traverse, descent.
+    pub legs: [Leg<T>; 3],
+}
+
+impl<T: Real> GateLegs<T> {
+    /// Plans the three legs of `gate` with the laws and limits of `spec`.
+    pub fn plan(gate: &GateMove<T>, spec: &GateSpec<T>) -> Result<Self, Error> {
+        gate.validate()?;
+        positive(spec.rotation_a_max, "rotation_a_max")?;
+        let z = T::zero();
+        let up = Vector4::new(z, z, gate.lift, z);
+        let down = Vector4::new(z, z, -gate.descent(), z);
+        let d = gate.place - gate.pick;
+        let across = Vector4::new(d.x, d.y, z, d.w);
+        Ok(GateLegs {
+            gate: *gate,
+            legs: [
+                Leg::plan(&spec.lift, up, None)?,
+                Leg::plan(&spec.traverse, across, Some((spec.rotation_a_max, spec.rotation_v_max)))?,
+                Leg::plan(&spec.descent, down, None)?,
+            ],
+        })
+    }
+
+    /// Leg durations T1, T2, T3 (s).
+    pub fn durations(&self) -> [T; 3] {
+        [self.legs[0].duration(), self.legs[1].duration(), self.legs[2].duration()]
+    }
+
+    /// Lower bound of k_mix, `max(0, 1 - T2 / (T1 + T3))` (eq. 19, generalized).
+    pub fn k_mix_min(&self) -> T {
+        let [t1, t2, t3] = self.durations();
+        if t1 + t3 > T::zero() {
+            (T::one() - t2 / (t1 + t3)).max(T::zero())
+        } else {
+            T::zero()
+        }
+    }
+}
+
+/// Pose, velocity and acceleration of the end effector
+/// (`(x, y, z, theta)` and derivatives: m, m/s, m/s^2, rad, rad/s, rad/s^2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CartesianState<T> {
+    /// Pose.
+    pub pose: Vector4<T>,
+    /// Velocity.
+    pub velocity: Vector4<T>,
+    /// Acceleration.
+    pub acceleration: Vector4<T>,
+}
+
+/// A gate move with its legs overlapped by `k_mix` (eq. 20).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GatePlan<T> {
+    legs: GateLegs<T>,
+    k_mix: T,
+    starts: [T; 3],
+    duration: T,
+}
+
+impl<T: Real> GatePlan<T> {
+    /// Overlaps the legs with `k_mix` in `[k_mix_min, 1]`; 1 is the
+    /// unblended Adept gate.
+    pub fn new(legs: GateLegs<T>, k_mix: T) -> Result<Self, Error> {
+        let k = crate::real::finite(k_mix, "k_mix")?;
+        // A rounding-level tolerance, so that a grid point computed as
+        // k_min + i dk is not refused.
+        let slack: T = T::default_epsilon() * c(64.0);
+        if k > T::one() + slack {
+            return Err(Error::OutOfRange("k_mix", "must not exceed 1"));
+        }
+        if k < legs.k_mix_min() - slack {
+            return Err(Error::OutOfRange(
+                "k_mix",
+                "below the lower bound 1 - T2/(T1 + T3) of eq. 19: the descent would start before the lift ends",
+            ));
+        }
+        let k = k.min(T::one()).max(legs.k_mix_min());
+        let [t1, t2, t3] = legs.durations();
+        let t21 = k * t1;
+        let t32 = (t21 + t2 - (T::one() - k) * t3).max(t1);
+        let duration = (t32 + t3).max(t21 + t2).max(t1);
+        Ok(GatePlan {
+            legs,
+            k_mix: k,
+            starts: [T::zero(), t21, t32],
+            duration,
+        })
+    }
+
+    /// The overlap ratio.
+    pub fn k_mix(&self) -> T {
+        self.k_mix
+    }
+
+    /// Total time `T_sum` (s).
+    pub fn duration(&self) -> T {
+        self.duration
+    }
+
+    /// The legs.
+    pub fn legs(&self) -> &GateLegs<T> {
+        &self.legs
+    }
+
+    /// Start times of the three legs (0, t21, t32) (s).
+    pub fn starts(&self) -> [T; 3] {
+        self.starts
+    }
+
+    /// Pose, velocity and acceleration at time `t` (s), clamped to the
+    /// move: at and after the end it is exactly the place pose at rest.
+    #[inline]
+    pub fn state(&self, t: T) -> CartesianState<T> {
+        let gate = &self.legs.gate;
+        if t >= self.duration {
+            return CartesianState {
+                pose: gate.place,
+                velocity: Vector4::zeros(),
+                acceleration: Vector4::zeros(),
+            };
+        }
+        let mut out = CartesianState {
+            pose: gate.pick,
+            velocity: Vector4::zeros(),
+            acceleration: Vector4::zeros(),
+        };
+        for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
+            let m = leg.profile.state(t - start);
+            out.pose += leg.direction * m.s;
+            out.velocity += leg.direction * m.v;
+            out.acceleration += leg.direction * m.a;
+        }
+        out
+    }
+
+    /// Pose only at time `t` (s).
+    #[inline]
+    pub fn pose(&self, t: T) -> Vector4<T> {
+        self.state(t).pose
+    }
+
+    /// Every time (s) at which some leg changes segment, starts or ends:
+    /// the places where joint accelerations may have kinks. Calls `f`
+    /// once per time, in no particular order.
+    pub fn for_each_breakpoint(&self, mut f: impl FnMut(T)) {
+        for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
+            for seg in leg.profile.segments() {
+                f(start + seg.start);
+            }
+            f(start + leg.duration());
+        }
+    }
+}

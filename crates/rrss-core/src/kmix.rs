@@ -1,0 +1,352 @@
+//! Choosing the overlap ratio k_mix (paper section 4, eq. 21-25, Fig. 8-9).
+//!
+//! Every rule works on the grid `k_min, k_min + dk, ..., 1` (the last
+//! point is exactly 1), with `k_min` the lower bound of eq. 19.
+//!
+//! * [`KMix::Constrained`] (the default; not in the paper): the smallest
+//!   grid k_mix, hence the shortest move, whose arm velocity and
+//!   acceleration peaks stay within limits and, optionally, whose path
+//!   stays above a clearance height away from the pick and place points.
+//! * [`KMix::Entropy`]: the paper's entropy-weight method, reading its
+//!   composite index as a score to maximize. Eq. 21-22 normalize both
+//!   criteria so that 1 is best (the shortest time, the lowest peak), so
+//!   the best compromise is the largest index.
+//! * [`KMix::EntropyLiteral`]: the paper's printed rule, the smallest
+//!   composite index, which by the same normalization is the worst
+//!   compromise; kept to reproduce the paper (docs/paper-errata.md).
+//! * [`KMix::Fixed`]: a given value.
+
+use crate::arm_peaks::{arm_maxima, arm_peaks, scan, violation, ArmLimits, ArmPeaks, Scan};
+use crate::error::Limit;
+use crate::gate::{GateLegs, GatePlan};
+use crate::geometry::Robot;
+use crate::real::{c, finite, positive, Real};
+use crate::Error;
+
+/// The paper's grid step, 0.01.
+pub const DEFAULT_DK: f64 = 0.01;
+/// Most grid points a sweep may have.
+pub const MAX_GRID: usize = 100_001;
+
+/// An obstacle: outside a horizontal radius around the pick and the
+/// place point the end effector must stay at or above `z_min`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clearance<T> {
+    /// Lowest allowed height in the guarded region (m, absolute z).
+    pub z_min: T,
+    /// Horizontal distance from the pick and from the place point inside
+    /// which the height is free (m, >= 0).
+    pub radius: T,
+}
+
+/// Limits of the constrained k_mix rule.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Constraints<T> {
+    /// Arm velocity and acceleration limits.
+    pub arms: ArmLimits<T>,
+    /// Optional obstacle clearance.
+    pub clearance: Option<Clearance<T>>,
+}
+
+/// How to choose k_mix.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum KMix<T> {
+    /// Use this value (checked against the lower bound).
+    Fixed(T),
+    /// Smallest grid value that keeps the constraints.
+    Constrained(Constraints<T>),
+    /// Entropy-weight method, best compromise (largest composite index).
+    Entropy,
+    /// Entropy-weight method as printed in the paper (smallest index).
+    EntropyLiteral,
+}
+
+/// One point of a k_mix sweep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweepRow<T> {
+    /// The overlap ratio.
+    pub k_mix: T,
+    /// Total time T_sum (s).
+    pub duration: T,
+    /// Peak arm angular velocity (rad/s).
+    pub peak_qd: T,
+    /// Peak arm angular acceleration (rad/s^2).
+    pub peak_qdd: T,
+    /// Composite entropy-weight index M_i of eq. 25 (larger is better).
+    pub score: T,
+}
+
+/// A chosen k_mix with its plan and peaks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Selection<T> {
+    /// The overlapped plan.
+    pub plan: GatePlan<T>,
+    /// Its arm peaks.
+    pub peaks: ArmPeaks<T>,
+}
+
+/// The k_mix grid of a set of legs.
+#[derive(Clone, Copy, Debug)]
+struct Grid<T> {
+    k_min: T,
+    dk: T,
+    len: usize,
+}
+
+impl<T: Real> Grid<T> {
+    fn new(legs: &GateLegs<T>, dk: T) -> Result<Self, Error> {
+        let dk = positive(dk, "dk")?;
+        if dk > T::one() {
+            return Err(Error::OutOfRange("dk", "must not exceed 1"));
+        }
+        let k_min = legs.k_mix_min();
+        let steps = ((T::one() - k_min) / dk + c(1e-9)).floor();
+        let steps = nalgebra::try_convert::<T, f64>(steps).unwrap_or(f64::INFINITY);
+        if !(steps < (MAX_GRID - 1) as f64) {
+            return Err(Error::OutOfRange("dk", "too small: more than 100001 grid points"));
+        }
+        let mut len = steps as usize + 1;
+        if k_min + dk * c(steps) < T::one() - dk * c(1e-6) {
+            len += 1;
+        }
+        Ok(Grid { k_min, dk, len })
+    }
+
+    fn k(&self, i: usize) -> T {
+        if i + 1 >= self.len {
+            T::one()
+        } else {
+            self.k_min + self.dk * c(i as f64)
+        }
+    }
+}
+
+/// Number of grid points (rows) a sweep of `legs` with step `dk` fills.
+pub fn grid_len<T: Real>(legs: &GateLegs<T>, dk: T) -> Result<usize, Error> {
+    Ok(Grid::new(legs, dk)?.len)
+}
+
+/// Sweeps k_mix over the grid, filling `rows[..n]` with time, arm peaks
+/// and the entropy-weight score; returns `n`.
+pub fn sweep<T: Real>(robot: &Robot<T>, legs: &GateLegs<T>, dk: T, rows: &mut [SweepRow<T>]) -> Result<usize, Error> {
+    let grid = Grid::new(legs, dk)?;
+    let rows = rows
+        .get_mut(..grid.len)
+        .ok_or(Error::BufferTooSmall { needed: grid.len })?;
+    for (i, row) in rows.iter_mut().enumerate() {
+        let plan = GatePlan::new(*legs, grid.k(i))?;
+        let p = arm_peaks(robot, &plan)?;
+        *row = SweepRow {
+            k_mix: plan.k_mix(),
+            duration: plan.duration(),
+            peak_qd: p.qd,
+            peak_qdd: p.qdd,
+            score: T::zero(),
+        };
+    }
+    entropy_scores(rows);
+    Ok(grid.len)
+}
+
+/// Fills the composite index of eq. 21-25 into `rows` from their
+/// durations and peak arm accelerations.
+///
+/// Both criteria are normalized to `(max - x) / (max - min)` (1 best,
+/// eq. 21-22), turned into shares `f_ij = P_ij / sum_i P_ij`, weighted by
+/// `w_j = (1 - H_j) / (2 - H_1 - H_2)` with the entropies
+/// `H_j = -sum_i f_ij ln f_ij / ln n` (eq. 23-24; `0 ln 0 = 0`), and
+/// summed, `M_i = sum_j w_j f_ij` (eq. 25). A criterion that does not
+/// vary carries no information: its shares are uniform and its weight 0.
+pub fn entropy_scores<T: Real>(rows: &mut [SweepRow<T>]) {
+    let n = rows.len();
+    if n < 2 {
+        for r in rows.iter_mut() {
+            r.score = T::one();
+        }
+        return;
+    }
+    let criteria: [fn(&SweepRow<T>) -> T; 2] = [|r| r.peak_qdd, |r| r.duration];
+    let ln_n = c::<T>(n as f64).ln();
+    let mut weights = [T::zero(); 2];
+    let mut sums = [T::zero(); 2];
+    let mut ranges = [(T::zero(), T::zero()); 2];
+    for (j, crit) in criteria.iter().enumerate() {
+        let (lo, hi) = rows.iter().fold((crit(&rows[0]), crit(&rows[0])), |(lo, hi), r| {
+            (lo.min(crit(r)), hi.max(crit(r)))
+        });
+        ranges[j] = (lo, hi);
+        let norm = |r: &SweepRow<T>| if hi > lo { (hi - crit(r)) / (hi - lo) } else { T::one() };
+        sums[j] = rows.iter().fold(T::zero(), |s, r| s + norm(r));
+        let mut h = T::zero();
+        for r in rows.iter() {
+            let f = norm(r) / sums[j];
+            if f > T::zero() {
+                h -= f * f.ln();
+            }
+        }
+        weights[j] = T::one() - h / ln_n;
+    }
+    let total = weights[0] + weights[1];
+    let w = if total > T::zero() {
+        [weights[0] / total, weights[1] / total]
+    } else {
+        [c(0.5), c(0.5)]
+    };
+    for r in rows.iter_mut() {
+        let mut m = T::zero();
+        for (j, crit) in criteria.iter().enumerate() {
+            let (lo, hi) = ranges[j];
+            let p = if hi > lo { (hi - crit(r)) / (hi - lo) } else { T::one() };
+            m += w[j] * p / sums[j];
+        }
+        r.score = m;
+    }
+}
+
+/// Lowest height (m) of the end effector inside the guarded region of
+/// `clearance` (farther than `radius` horizontally from both the pick
+/// and the place point), or `None` when the region is empty.
+///
+/// Exact, not sampled: the traverse moves monotonically along a straight
+/// line, so the region is one time window `[t_a, t_b]`; the height rises
+/// during the lift, holds, and falls during the descent, which starts
+/// after the lift has ended (eq. 18), so its minimum over the window is
+/// at one of the two ends. The ends are found by bisection on the
+/// traverse profile.
+pub fn clearance_z<T: Real>(plan: &GatePlan<T>, clearance: &Clearance<T>) -> Option<T> {
+    let (u_a, u_b) = guarded_window(plan.legs(), clearance)?;
+    let t21 = plan.starts()[1];
+    Some(plan.pose(t21 + u_a).z.min(plan.pose(t21 + u_b).z))
+}
+
+/// Times into the traverse at which the horizontal distance from the
+/// pick reaches `radius` and the distance to the place falls to it.
+fn guarded_window<T: Real>(legs: &GateLegs<T>, clearance: &Clearance<T>) -> Option<(T, T)> {
+    let leg = &legs.legs[1];
+    let rate = leg.direction.xy().norm();
+    let total = leg.profile.distance() * rate;
+    if !(total > clearance.radius + clearance.radius) {
+        return None;
+    }
+    let time_at = |dist: T| {
+        let (mut lo, mut hi) = (T::zero(), leg.duration());
+        for _ in 0..60 {
+            let mid = (lo + hi) / c(2.0);
+            if leg.profile.state(mid).s * rate < dist {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        (lo + hi) / c(2.0)
+    };
+    Some((time_at(clearance.radius), time_at(total - clearance.radius)))
+}
+
+impl<T: Real> Constraints<T> {
+    /// Checks the limits.
+    pub fn validate(&self) -> Result<(), Error> {
+        self.arms.validate()?;
+        if let Some(cl) = &self.clearance {
+            finite(cl.z_min, "z_min")?;
+            crate::real::non_negative(cl.radius, "radius")?;
+        }
+        Ok(())
+    }
+}
+
+/// The smallest grid k_mix that keeps `constraints` (see [`KMix::Constrained`]).
+///
+/// Grid points are tried from the lower bound up, so the first feasible
+/// one is the shortest move and the point one step below violates a
+/// limit. The clearance is checked exactly; the arm limits by
+/// [`arm_peaks`]. A rejected point remembers when (relative to its
+/// nearest corner) it broke a limit, and the next point is tried there
+/// first, so infeasible points usually cost one evaluation. Points whose
+/// path leaves the workspace count as infeasible; if none is feasible the
+/// error names the limit (or the kinematic failure) at k_mix = 1.
+pub fn constrained<T: Real>(
+    robot: &Robot<T>,
+    legs: &GateLegs<T>,
+    constraints: &Constraints<T>,
+    dk: T,
+) -> Result<Selection<T>, Error> {
+    constraints.validate()?;
+    let grid = Grid::new(legs, dk)?;
+    let limits = &constraints.arms;
+    let window = constraints.clearance.map(|cl| (cl, guarded_window(legs, &cl)));
+    let mut last = Error::Infeasible(Limit::Clearance);
+    let mut witness: Option<(usize, T)> = None;
+    for i in 0..grid.len {
+        let plan = GatePlan::new(*legs, grid.k(i))?;
+        if let Some((cl, win)) = &window {
+            let z = match win {
+                Some((ua, ub)) => {
+                    let t21 = plan.starts()[1];
+                    plan.pose(t21 + *ua).z.min(plan.pose(t21 + *ub).z)
+                }
+                None => cl.z_min,
+            };
+            if z < cl.z_min {
+                last = Error::Infeasible(Limit::Clearance);
+                continue;
+            }
+        }
+        if let Some((corner, offset)) = witness {
+            let t = plan.starts()[corner] + offset;
+            if t > T::zero() && t < plan.duration() {
+                if let Ok(m) = arm_maxima(robot, &plan, t) {
+                    if let Some((limit, _)) = violation(Some(limits), &m, t) {
+                        last = Error::Infeasible(limit);
+                        continue;
+                    }
+                }
+            }
+        }
+        match scan(robot, &plan, Some(limits)) {
+            Ok(Scan::Peaks(peaks)) => return Ok(Selection { plan, peaks }),
+            Ok(Scan::Violated(limit, t)) => {
+                last = Error::Infeasible(limit);
+                let [_, t21, t32] = plan.starts();
+                let corner = if (t - t21).abs() <= (t - t32).abs() { 1 } else { 2 };
+                witness = Some((corner, t - plan.starts()[corner]));
+            }
+            Err(e) => last = e,
+        }
+    }
+    Err(last)
+}
+
+/// Chooses k_mix by `rule` and returns the plan with its arm peaks.
+/// The entropy rules sweep into `rows` (see [`grid_len`] for the size
+/// needed); the other rules do not touch it.
+pub fn select<T: Real>(
+    robot: &Robot<T>,
+    legs: &GateLegs<T>,
+    rule: &KMix<T>,
+    dk: T,
+    rows: &mut [SweepRow<T>],
+) -> Result<Selection<T>, Error> {
+    let k = match rule {
+        KMix::Fixed(k) => *k,
+        KMix::Constrained(cons) => return constrained(robot, legs, cons, dk),
+        KMix::Entropy | KMix::EntropyLiteral => {
+            let n = sweep(robot, legs, dk, rows)?;
+            let rows = &rows[..n];
+            let better = |a: T, b: T| match rule {
+                KMix::Entropy => a > b,
+                _ => a < b,
+            };
+            let mut best = 0;
+            for (i, r) in rows.iter().enumerate() {
+                if better(r.score, rows[best].score) {
+                    best = i;
+                }
+            }
+            rows[best].k_mix
+        }
+    };
+    let plan = GatePlan::new(*legs, k)?;
+    let peaks = arm_peaks(robot, &plan)?;
+    Ok(Selection { plan, peaks })
+}

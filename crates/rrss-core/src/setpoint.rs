@@ -1,0 +1,170 @@
+//! The fixed-period setpoint stream for the drives (paper section 5).
+
+use crate::gate::{CartesianState, GateMove, GatePlan};
+use crate::geometry::Robot;
+use crate::kinematics::JointState;
+use crate::real::{c, non_negative, positive, Real};
+use crate::Error;
+use nalgebra::Vector4;
+
+/// A trajectory in Cartesian space that setpoints can be drawn from.
+pub trait Trajectory<T: Real> {
+    /// Duration (s).
+    fn duration(&self) -> T;
+    /// Pose, velocity and acceleration at `t` (s), at rest outside `[0, duration]`.
+    fn state(&self, t: T) -> CartesianState<T>;
+}
+
+impl<T: Real> Trajectory<T> for GatePlan<T> {
+    fn duration(&self) -> T {
+        GatePlan::duration(self)
+    }
+    fn state(&self, t: T) -> CartesianState<T> {
+        GatePlan::state(self, t)
+    }
+}
+
+/// One setpoint for the drives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Setpoint<T> {
+    /// Time (s).
+    pub t: T,
+    /// End-effector pose, velocity and acceleration.
+    pub cartesian: CartesianState<T>,
+    /// Arm angles, angular velocities and accelerations.
+    pub joints: JointState<T>,
+}
+
+/// Full-state setpoint of `path` at time `t` (s).
+#[inline]
+pub fn setpoint_at<T: Real, P: Trajectory<T>>(robot: &Robot<T>, path: &P, t: T) -> Result<Setpoint<T>, Error> {
+    let cartesian = path.state(t);
+    let joints = robot.joint_state(&cartesian.pose, &cartesian.velocity, &cartesian.acceleration)?;
+    Ok(Setpoint { t, cartesian, joints })
+}
+
+/// Pose and arm angles of `path` at time `t` (s): the positions-only setpoint.
+#[inline]
+pub fn positions_at<T: Real, P: Trajectory<T>>(robot: &Robot<T>, path: &P, t: T) -> Result<(Vector4<T>, Vector4<T>), Error> {
+    let pose = path.state(t).pose;
+    Ok((pose, robot.inverse(&pose)?))
+}
+
+/// Iterator over the setpoints of a trajectory at a fixed period.
+///
+/// Yields `t_i = i dt` for `i = 0 ..= ceil(T / dt)`: the last setpoint is
+/// at or just after the end, exactly on the final pose at rest. Stops
+/// after the first error.
+#[derive(Clone, Debug)]
+pub struct Setpoints<'a, T: Real, P> {
+    robot: &'a Robot<T>,
+    path: &'a P,
+    dt: T,
+    next: u32,
+    count: u32,
+}
+
+/// Most setpoints one stream may have.
+pub const MAX_SETPOINTS: u32 = 1 << 30;
+
+impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
+    /// A stream of `path` at period `dt` (s, > 0).
+    pub fn new(robot: &'a Robot<T>, path: &'a P, dt: T) -> Result<Self, Error> {
+        let dt = positive(dt, "dt")?;
+        let intervals = (path.duration() / dt).ceil();
+        let intervals = nalgebra::try_convert::<T, f64>(intervals).unwrap_or(f64::INFINITY);
+        if !(intervals < MAX_SETPOINTS as f64) {
+            return Err(Error::OutOfRange("dt", "too small for the duration: more than 2^30 setpoints"));
+        }
+        Ok(Setpoints {
+            robot,
+            path,
+            dt,
+            next: 0,
+            count: intervals as u32 + 1,
+        })
+    }
+
+    /// Number of setpoints the stream yields in all.
+    pub fn count_total(&self) -> u32 {
+        self.count
+    }
+
+    /// Time (s) of setpoint `i`.
+    #[inline]
+    pub fn time(&self, i: u32) -> T {
+        self.dt * c(i as f64)
+    }
+
+    /// Positions-only setpoint `i`: (time, pose, arm angles).
+    #[inline]
+    pub fn positions(&self, i: u32) -> Result<(T, Vector4<T>, Vector4<T>), Error> {
+        let t = self.time(i);
+        let (pose, q) = positions_at(self.robot, self.path, t)?;
+        Ok((t, pose, q))
+    }
+}
+
+impl<T: Real, P: Trajectory<T>> Iterator for Setpoints<'_, T, P> {
+    type Item = Result<Setpoint<T>, Error>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.next >= self.count {
+            return None;
+        }
+        let t = self.time(self.next);
+        let out = setpoint_at(self.robot, self.path, t);
+        self.next = if out.is_ok() { self.next + 1 } else { self.count };
+        Some(out)
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let n = (self.count - self.next) as usize;
+        (n, Some(n))
+    }
+}
+
+/// A pick-and-place cycle: pick to place, dwell, place to pick, dwell.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cycle<T> {
+    /// Pick to place.
+    pub forward: GatePlan<T>,
+    /// Place back to pick.
+    pub back: GatePlan<T>,
+    /// Rest at each end (s).
+    pub dwell: T,
+}
+
+impl<T: Real> Cycle<T> {
+    /// A cycle of two plans and a dwell (s, >= 0). The back plan must
+    /// start where the forward plan ends.
+    pub fn try_new(forward: GatePlan<T>, back: GatePlan<T>, dwell: T) -> Result<Self, Error> {
+        let dwell = non_negative(dwell, "dwell")?;
+        let (f, b): (&GateMove<T>, &GateMove<T>) = (&forward.legs().gate, &back.legs().gate);
+        if f.place != b.pick || f.pick != b.place {
+            return Err(Error::OutOfRange("back", "must run from the forward move's place back to its pick"));
+        }
+        Ok(Cycle { forward, back, dwell })
+    }
+
+    /// Cycles per minute, 60 / cycle time.
+    pub fn cycles_per_minute(&self) -> T {
+        c::<T>(60.0) / Trajectory::duration(self)
+    }
+}
+
+impl<T: Real> Trajectory<T> for Cycle<T> {
+    /// Cycle time: both moves and two dwells (s).
+    fn duration(&self) -> T {
+        self.forward.duration() + self.back.duration() + self.dwell + self.dwell
+    }
+
+    fn state(&self, t: T) -> CartesianState<T> {
+        let t_back = self.forward.duration() + self.dwell;
+        if t < t_back {
+            self.forward.state(t)
+        } else {
+            self.back.state(t - t_back)
+        }
+    }
+}
