@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 
 /// Most samples one call may produce (per column), so that a tiny period
 /// cannot exhaust memory (an allocation failure would abort the process).
-pub const MAX_SAMPLES: usize = 50_000_000;
+pub const MAX_SAMPLES: usize = 10_000_000;
 
 /// A float64 copy of an array-like argument, in C order, with its shape.
 pub struct Floats {
@@ -139,11 +139,12 @@ pub fn sample_count(dt: f64, t_end: f64, name: &str) -> Res<usize> {
             "{name} must be finite (got NaN or infinity)"
         )));
     }
-    if !(dt > 0.0) {
+    if dt <= 0.0 {
         return Err(Fail::arg(format!("{name} must be greater than zero")));
     }
     let steps = (t_end / dt + 1e-9).floor();
-    if !(steps < MAX_SAMPLES as f64) {
+    // NaN (never expected: t_end is a finite duration) counts as too many.
+    if steps.is_nan() || steps >= MAX_SAMPLES as f64 {
         return Err(Fail::arg(format!(
             "{name} is too small: {steps:.3e} samples over {t_end} s exceed the limit of {MAX_SAMPLES}"
         )));

@@ -6,6 +6,14 @@ use pyo3::prelude::*;
 use rrss_core::law::LAW_NAMES;
 use rrss_core::{Law, Profile};
 
+/// Four arrays (or floats) returned together.
+type Four<'py> = (
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+);
+
 /// Looks a law up by name, with the optional lambda1 of the 345-corrected law.
 pub fn law_from(name: &str, lambda1: Option<f64>) -> Res<Law<f64>> {
     let law = Law::<f64>::from_name(name).ok_or_else(|| {
@@ -175,16 +183,7 @@ impl PyProfile {
     /// number or an array of any shape; floats out for a number, arrays of
     /// the shape of ``t`` otherwise). Before 0 the move rests at 0, from
     /// ``duration`` on at ``distance``.
-    fn evaluate<'py>(
-        &self,
-        py: Python<'py>,
-        t: &Bound<'py, PyAny>,
-    ) -> Res<(
-        Bound<'py, PyAny>,
-        Bound<'py, PyAny>,
-        Bound<'py, PyAny>,
-        Bound<'py, PyAny>,
-    )> {
+    fn evaluate<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> Res<Four<'py>> {
         let t = floats(t, "t")?;
         if let Some(i) = t.data.iter().position(|x| !x.is_finite()) {
             return Err(Fail::arg(format!(

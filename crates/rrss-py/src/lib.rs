@@ -7,6 +7,7 @@
 
 mod convert;
 mod error;
+mod gate;
 mod law;
 mod robot;
 
@@ -24,5 +25,12 @@ fn _rrss(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<law::PyLaw>()?;
     m.add_class::<law::PyCoefficients>()?;
     m.add_class::<law::PyProfile>()?;
+    m.add_class::<gate::PyGatePlan>()?;
+    m.add_class::<gate::PyArmPeaks>()?;
+    m.add_class::<gate::PyFastest>()?;
+    m.add_function(wrap_pyfunction!(gate::standard_move, m)?)?;
+    m.add_function(wrap_pyfunction!(gate::plan_gate, m)?)?;
+    m.add_function(wrap_pyfunction!(gate::sweep_kmix, m)?)?;
+    m.add_function(wrap_pyfunction!(gate::fastest_feasible, m)?)?;
     Ok(())
 }

@@ -4,83 +4,9 @@ use crate::convert::{array, rows4, rows4_like, scalar_or_array, zeros};
 use crate::error::{Fail, Res};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rrss_core::{Branch, ForwardOptions, Geometry, Robot, RobotLimits};
-use serde::Deserialize;
+use rrss_config::{Config, RobotFile};
+use rrss_core::{ArmLimits, Branch, ForwardOptions, Robot};
 use std::path::PathBuf;
-
-/// The `[geometry]` table of a robot file (m, rad); missing keys keep the
-/// core's defaults, unknown keys are errors.
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GeometrySpec {
-    pub r1: Option<f64>,
-    pub r2: Option<f64>,
-    pub l1: Option<f64>,
-    pub l2: Option<f64>,
-    pub zeta1: Option<f64>,
-    pub zeta2: Option<f64>,
-    pub zeta3: Option<f64>,
-}
-
-/// The `[limits]` table of a robot file (rad, m, dimensionless).
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LimitsSpec {
-    pub alpha_min: Option<f64>,
-    pub alpha_max: Option<f64>,
-    pub min_transmission: Option<f64>,
-    pub min_parallel: Option<f64>,
-    pub work_plane_z: Option<f64>,
-    pub branch: Option<String>,
-}
-
-/// A robot file: `[geometry]` and `[limits]`, both optional.
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RobotSpec {
-    #[serde(default)]
-    pub geometry: GeometrySpec,
-    #[serde(default)]
-    pub limits: LimitsSpec,
-}
-
-impl RobotSpec {
-    /// Fills the core's defaults and lets the core validate.
-    pub fn build(&self) -> Res<Robot<f64>> {
-        let mut g = Geometry::<f64>::default();
-        let s = &self.geometry;
-        for (dst, src) in [
-            (&mut g.r1, s.r1),
-            (&mut g.r2, s.r2),
-            (&mut g.l1, s.l1),
-            (&mut g.l2, s.l2),
-            (&mut g.zeta1, s.zeta1),
-            (&mut g.zeta2, s.zeta2),
-            (&mut g.zeta3, s.zeta3),
-        ] {
-            if let Some(v) = src {
-                *dst = v;
-            }
-        }
-        let mut l = RobotLimits::<f64>::default();
-        let s = &self.limits;
-        for (dst, src) in [
-            (&mut l.alpha_min, s.alpha_min),
-            (&mut l.alpha_max, s.alpha_max),
-            (&mut l.min_transmission, s.min_transmission),
-            (&mut l.min_parallel, s.min_parallel),
-            (&mut l.work_plane_z, s.work_plane_z),
-        ] {
-            if let Some(v) = src {
-                *dst = v;
-            }
-        }
-        if let Some(b) = &s.branch {
-            l.branch = parse_branch(b)?;
-        }
-        Ok(Robot::try_new(g, l)?)
-    }
-}
 
 fn parse_branch(name: &str) -> Res<Branch> {
     match name {
@@ -99,12 +25,11 @@ fn branch_name(b: Branch) -> &'static str {
     }
 }
 
-fn parse_toml(text: &str, origin: &str) -> Res<Robot<f64>> {
-    let spec: RobotSpec = toml::from_str(text).map_err(|e| Fail::arg(format!("{origin}: {e}")))?;
-    spec.build().map_err(|e| match e {
-        Fail::Plan(m) => Fail::Plan(format!("{origin}: {m}")),
-        other => other,
-    })
+/// Sets `*dst` to `src` when given.
+fn set(dst: &mut f64, src: Option<f64>) {
+    if let Some(v) = src {
+        *dst = v;
+    }
 }
 
 /// A validated 4-RR(SS)2 robot: dimensions, joint limits, assembly branch
@@ -115,7 +40,10 @@ fn parse_toml(text: &str, origin: &str) -> Res<Robot<f64>> {
 /// zeta2 = zeta3 = 10 deg, alpha in [-60, 100] deg, elbow out, work plane
 /// at z = -0.45 m). Every keyword overrides one value: lengths in m,
 /// angles in rad, ``min_transmission`` and ``min_parallel`` in [0, 1),
-/// ``branch`` ``"elbow-out"`` or ``"elbow-in"``.
+/// ``branch`` ``"elbow-out"`` or ``"elbow-in"``; ``qd_max`` (rad/s) and
+/// ``qdd_max`` (rad/s^2) are the arm limits used by default by the
+/// constrained k_mix rule and :func:`fastest_feasible` (default 20 and
+/// 1000).
 ///
 /// Poses are ``(x, y, z, theta)`` in m and rad; arm angles
 /// ``(alpha_1, .., alpha_4)`` in rad (0 horizontal, positive down).
@@ -125,6 +53,32 @@ fn parse_toml(text: &str, origin: &str) -> Res<Robot<f64>> {
 #[derive(Clone)]
 pub struct PyRobot {
     pub inner: Robot<f64>,
+    /// Default arm limits of the constrained k_mix rule and of
+    /// `fastest_feasible`.
+    pub arm_limits: ArmLimits<f64>,
+    /// The robot file (for `to_toml`; keeps a file's drive table).
+    pub file: RobotFile,
+}
+
+impl PyRobot {
+    fn from_config(c: Config) -> Self {
+        PyRobot {
+            inner: c.robot,
+            arm_limits: c.arm_limits,
+            file: c.file,
+        }
+    }
+}
+
+impl Default for PyRobot {
+    fn default() -> Self {
+        Self::from_config(Config::default())
+    }
+}
+
+/// A robot-file error (it names the file, the `table.key` and the reason).
+fn config_fail(e: rrss_config::ConfigError) -> Fail {
+    Fail::arg(e.to_string())
 }
 
 #[pymethods]
@@ -132,7 +86,7 @@ impl PyRobot {
     #[new]
     #[pyo3(signature = (*, r1=None, r2=None, l1=None, l2=None, zeta1=None, zeta2=None, zeta3=None,
         alpha_min=None, alpha_max=None, min_transmission=None, min_parallel=None, work_plane_z=None,
-        branch=None))]
+        branch=None, qd_max=None, qdd_max=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         r1: Option<f64>,
@@ -147,54 +101,83 @@ impl PyRobot {
         min_transmission: Option<f64>,
         min_parallel: Option<f64>,
         work_plane_z: Option<f64>,
-        branch: Option<String>,
+        branch: Option<&str>,
+        qd_max: Option<f64>,
+        qdd_max: Option<f64>,
     ) -> Res<Self> {
-        let spec = RobotSpec {
-            geometry: GeometrySpec {
-                r1,
-                r2,
-                l1,
-                l2,
-                zeta1,
-                zeta2,
-                zeta3,
-            },
-            limits: LimitsSpec {
-                alpha_min,
-                alpha_max,
-                min_transmission,
-                min_parallel,
-                work_plane_z,
-                branch,
-            },
-        };
+        let mut file = RobotFile::default();
+        let g = &mut file.geometry;
+        for (dst, src) in [
+            (&mut g.r1, r1),
+            (&mut g.r2, r2),
+            (&mut g.l1, l1),
+            (&mut g.l2, l2),
+            (&mut g.zeta1, zeta1),
+            (&mut g.zeta2, zeta2),
+            (&mut g.zeta3, zeta3),
+        ] {
+            set(dst, src);
+        }
+        let l = &mut file.limits;
+        for (dst, src) in [
+            (&mut l.alpha_min, alpha_min),
+            (&mut l.alpha_max, alpha_max),
+            (&mut l.min_transmission, min_transmission),
+            (&mut l.min_parallel, min_parallel),
+            (&mut l.work_plane_z, work_plane_z),
+        ] {
+            set(dst, src);
+        }
+        if let Some(b) = branch {
+            l.branch = parse_branch(b)?.into();
+        }
+        set(&mut file.arm_limits.qd_max, qd_max);
+        set(&mut file.arm_limits.qdd_max, qdd_max);
+        // The core checks the values and names the parameter (= the keyword).
+        let inner = Robot::try_new(file.geometry.to_core(), file.limits.to_core())?;
+        let arm_limits = file.arm_limits.to_core();
+        arm_limits.validate()?;
         Ok(PyRobot {
-            inner: spec.build()?,
+            inner,
+            arm_limits,
+            file,
         })
     }
 
-    /// Reads a robot from a TOML file: a ``[geometry]`` table (r1, r2, l1,
-    /// l2 in m; zeta1, zeta2, zeta3 in rad) and a ``[limits]`` table
-    /// (alpha_min, alpha_max in rad; min_transmission, min_parallel in
-    /// [0, 1); work_plane_z in m; branch "elbow-out" or "elbow-in").
-    /// Missing keys keep the defaults; an unknown key is a PlanError that
-    /// names it.
+    /// Reads a robot file (TOML, the format shared with the ``rrss``
+    /// command): ``[geometry]`` (r1, r2, l1, l2 in m; zeta1, zeta2, zeta3
+    /// in rad), ``[limits]`` (alpha_min, alpha_max in rad;
+    /// min_transmission, min_parallel in [0, 1); work_plane_z in m; branch
+    /// "elbow-out" or "elbow-in"), ``[arm_limits]`` (qd_max in rad/s,
+    /// qdd_max in rad/s^2) and ``[drive]``. Every table and key is
+    /// optional (defaults as ``Robot()``); an unknown key or a bad value is
+    /// a PlanError naming the file and the ``table.key``.
     #[staticmethod]
     fn from_toml(path: PathBuf) -> Res<Self> {
-        let origin = path.display().to_string();
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| Fail::arg(format!("path: cannot read {origin:?}: {e}")))?;
-        Ok(PyRobot {
-            inner: parse_toml(&text, &origin)?,
-        })
+        Ok(Self::from_config(Config::load(&path).map_err(config_fail)?))
     }
 
     /// Like :meth:`from_toml`, from the text of a robot file.
     #[staticmethod]
     fn from_toml_str(text: &str) -> Res<Self> {
-        Ok(PyRobot {
-            inner: parse_toml(text, "text")?,
-        })
+        Ok(Self::from_config(
+            Config::from_toml(text, "<string>").map_err(config_fail)?,
+        ))
+    }
+
+    /// The robot file as TOML text, every key written (units in comments).
+    fn to_toml(&self) -> String {
+        self.file.to_toml()
+    }
+
+    /// Default arm limits of the constrained k_mix rule: dict of qd_max
+    /// (rad/s) and qdd_max (rad/s^2).
+    #[getter]
+    fn arm_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("qd_max", self.arm_limits.qd_max)?;
+        d.set_item("qdd_max", self.arm_limits.qdd_max)?;
+        Ok(d)
     }
 
     /// The dimensions: dict of r1, r2, l1, l2 (m) and zeta1, zeta2, zeta3 (rad).
@@ -240,7 +223,7 @@ impl PyRobot {
         let l = self.inner.limits();
         format!(
             "Robot(r1={}, r2={}, l1={}, l2={}, zeta1={}, zeta2={}, zeta3={}, alpha_min={}, alpha_max={}, \
-             min_transmission={}, min_parallel={}, work_plane_z={}, branch={:?})",
+             min_transmission={}, min_parallel={}, work_plane_z={}, branch={:?}, qd_max={}, qdd_max={})",
             g.r1,
             g.r2,
             g.l1,
@@ -253,7 +236,9 @@ impl PyRobot {
             l.min_transmission,
             l.min_parallel,
             l.work_plane_z,
-            branch_name(l.branch)
+            branch_name(l.branch),
+            self.arm_limits.qd_max,
+            self.arm_limits.qdd_max
         )
     }
 

@@ -10,20 +10,34 @@ argument.
 
 from ._rrss import (
     LAW_NAMES,
+    ArmPeaks,
     Coefficients,
+    Fastest,
+    GatePlan,
     Law,
     PlanError,
     Profile,
     Robot,
     __version__,
+    fastest_feasible,
+    plan_gate,
+    standard_move,
+    sweep_kmix,
 )
 
 __all__ = [
     "LAW_NAMES",
+    "ArmPeaks",
     "Coefficients",
+    "Fastest",
+    "GatePlan",
     "Law",
     "PlanError",
     "Profile",
     "Robot",
     "__version__",
+    "fastest_feasible",
+    "plan_gate",
+    "standard_move",
+    "sweep_kmix",
 ]
