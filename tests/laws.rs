@@ -7,7 +7,10 @@ use rrss_tests::{cases, Rng};
 use std::f64::consts::PI;
 
 fn all_laws<T: Real>() -> Vec<Law<T>> {
-    LAW_NAMES.iter().map(|n| Law::from_name(n).unwrap()).collect()
+    LAW_NAMES
+        .iter()
+        .map(|n| Law::from_name(n).unwrap())
+        .collect()
 }
 
 fn f<T: Real>(x: T) -> f64 {
@@ -37,11 +40,30 @@ fn check_law<T: Real>(law: Law<T>, distance: f64, a_max: f64, tol: f64) {
     let end = last.state(p.duration() - last.start);
     let v_scale = a_max * dur;
     assert!(f(start.s).abs() <= tol * distance, "{}: s(0)", law.name());
-    assert!((f(end.s) - distance).abs() <= tol * distance, "{}: s(T) = {}", law.name(), f(end.s));
-    assert!(f(start.v).abs() <= tol * v_scale && f(end.v).abs() <= tol * v_scale, "{}: v ends", law.name());
+    assert!(
+        (f(end.s) - distance).abs() <= tol * distance,
+        "{}: s(T) = {}",
+        law.name(),
+        f(end.s)
+    );
+    assert!(
+        f(start.v).abs() <= tol * v_scale && f(end.v).abs() <= tol * v_scale,
+        "{}: v ends",
+        law.name()
+    );
     if smooth(&law) {
-        assert!(f(start.a).abs() <= tol * a_max, "{}: a(0) = {}", law.name(), f(start.a));
-        assert!(f(end.a).abs() <= tol * a_max, "{}: a(T) = {}", law.name(), f(end.a));
+        assert!(
+            f(start.a).abs() <= tol * a_max,
+            "{}: a(0) = {}",
+            law.name(),
+            f(start.a)
+        );
+        assert!(
+            f(end.a).abs() <= tol * a_max,
+            "{}: a(T) = {}",
+            law.name(),
+            f(end.a)
+        );
     } else {
         // Bang-bang starts and ends at full acceleration by definition.
         assert!((f(start.a) - a_max).abs() <= tol * a_max);
@@ -50,22 +72,48 @@ fn check_law<T: Real>(law: Law<T>, distance: f64, a_max: f64, tol: f64) {
     for w in segs.windows(2) {
         let d = w[1].start - w[0].start;
         let (l, r) = (w[0].state(d), w[1].state(T::zero()));
-        assert!((f(l.s) - f(r.s)).abs() <= tol * distance, "{}: s jump", law.name());
-        assert!((f(l.v) - f(r.v)).abs() <= tol * v_scale, "{}: v jump", law.name());
+        assert!(
+            (f(l.s) - f(r.s)).abs() <= tol * distance,
+            "{}: s jump",
+            law.name()
+        );
+        assert!(
+            (f(l.v) - f(r.v)).abs() <= tol * v_scale,
+            "{}: v jump",
+            law.name()
+        );
         if smooth(&law) {
-            assert!((f(l.a) - f(r.a)).abs() <= tol * a_max, "{}: a jump {} {}", law.name(), f(l.a), f(r.a));
+            assert!(
+                (f(l.a) - f(r.a)).abs() <= tol * a_max,
+                "{}: a jump {} {}",
+                law.name(),
+                f(l.a),
+                f(r.a)
+            );
         }
     }
     // Peak |a| equals a_max: the profile's own peak and a dense sampling.
     let peak = f(p.peaks().a);
-    assert!((peak - a_max).abs() <= tol * a_max, "{}: peak a {peak}", law.name());
+    assert!(
+        (peak - a_max).abs() <= tol * a_max,
+        "{}: peak a {peak}",
+        law.name()
+    );
     let mut sampled: f64 = 0.0;
     for i in 0..=20_000 {
         let s = p.state(t(dur * i as f64 / 20_000.0));
         sampled = sampled.max(f(s.a).abs());
-        assert!(f(s.a).abs() <= a_max * (1.0 + tol), "{}: |a| above a_max", law.name());
+        assert!(
+            f(s.a).abs() <= a_max * (1.0 + tol),
+            "{}: |a| above a_max",
+            law.name()
+        );
     }
-    assert!(sampled >= a_max * (1.0 - 1e-3), "{}: sampled peak {sampled}", law.name());
+    assert!(
+        sampled >= a_max * (1.0 - 1e-3),
+        "{}: sampled peak {sampled}",
+        law.name()
+    );
 }
 
 #[test]
@@ -96,15 +144,31 @@ fn check_derivatives<T: Real>(law: Law<T>, h: f64, tol: f64) {
     let mut checked = 0;
     while checked < 200 {
         let x = rng.range(0.0, dur);
-        if breaks.iter().chain([dur].iter()).any(|b| (x - b).abs() < 4.0 * h) {
+        if breaks
+            .iter()
+            .chain([dur].iter())
+            .any(|b| (x - b).abs() < 4.0 * h)
+        {
             continue;
         }
         let (m, lo, hi) = (p.state(t(x)), p.state(t(x - h)), p.state(t(x + h)));
         let d = |a: T, b: T| (f(b) - f(a)) / (2.0 * h);
         let (v_s, a_s, j_s) = (25.0 * dur, 25.0, 25.0 / dur);
-        assert!((f(m.v) - d(lo.s, hi.s)).abs() <= tol * v_s, "{}: v vs ds", law.name());
-        assert!((f(m.a) - d(lo.v, hi.v)).abs() <= tol * a_s, "{}: a vs dv", law.name());
-        assert!((f(m.j) - d(lo.a, hi.a)).abs() <= tol * j_s * 10.0, "{}: j vs da", law.name());
+        assert!(
+            (f(m.v) - d(lo.s, hi.s)).abs() <= tol * v_s,
+            "{}: v vs ds",
+            law.name()
+        );
+        assert!(
+            (f(m.a) - d(lo.v, hi.v)).abs() <= tol * a_s,
+            "{}: a vs dv",
+            law.name()
+        );
+        assert!(
+            (f(m.j) - d(lo.a, hi.a)).abs() <= tol * j_s * 10.0,
+            "{}: j vs da",
+            law.name()
+        );
         checked += 1;
     }
 }
@@ -128,8 +192,18 @@ fn coefficients_match_the_textbook() {
         ("345", 15.0 / 8.0, 10.0 / sqrt3, Some(60.0)),
         ("4567", 35.0 / 16.0, 7.5132, Some(52.5)),
         ("cycloidal", 2.0, 2.0 * PI, Some(4.0 * PI * PI)),
-        ("modified-sine", 4.0 * PI / (4.0 + PI), 4.0 * PI * PI / (4.0 + PI), Some(16.0 * PI.powi(3) / (4.0 + PI))),
-        ("modified-trapezoid", 2.0, 8.0 * PI / (2.0 + PI), Some(32.0 * PI * PI / (2.0 + PI))),
+        (
+            "modified-sine",
+            4.0 * PI / (4.0 + PI),
+            4.0 * PI * PI / (4.0 + PI),
+            Some(16.0 * PI.powi(3) / (4.0 + PI)),
+        ),
+        (
+            "modified-trapezoid",
+            2.0,
+            8.0 * PI / (2.0 + PI),
+            Some(32.0 * PI * PI / (2.0 + PI)),
+        ),
         ("constant-acceleration", 2.0, 4.0, None),
         // T_M = 2 T_M345: Ca = 80 / (7 sqrt 3 + 5) (docs/paper-errata.md).
         ("345-corrected", f64::NAN, 80.0 / (7.0 * sqrt3 + 5.0), None),
@@ -138,10 +212,18 @@ fn coefficients_match_the_textbook() {
         let c64 = Law::<f64>::from_name(name).unwrap().coefficients().unwrap();
         let c32 = Law::<f32>::from_name(name).unwrap().coefficients().unwrap();
         let rel = if name == "4567" { 1e-4 } else { 1e-9 };
-        assert!((c64.ca - ca).abs() <= rel * ca, "{name}: Ca {} vs {ca}", c64.ca);
+        assert!(
+            (c64.ca - ca).abs() <= rel * ca,
+            "{name}: Ca {} vs {ca}",
+            c64.ca
+        );
         assert!(((c32.ca as f64) - ca).abs() <= 1e-5 * ca, "{name}: f32 Ca");
         if cv.is_finite() {
-            assert!((c64.cv - cv).abs() <= 1e-9 * cv, "{name}: Cv {} vs {cv}", c64.cv);
+            assert!(
+                (c64.cv - cv).abs() <= 1e-9 * cv,
+                "{name}: Cv {} vs {cv}",
+                c64.cv
+            );
         }
         match (cj, c64.cj) {
             (Some(e), Some(g)) => assert!((g - e).abs() <= 1e-6 * e, "{name}: Cj {g} vs {e}"),
@@ -171,7 +253,9 @@ fn polynomial_345_matches_its_closed_form() {
         let acc = l / (tt * tt) * (60.0 * tau - 180.0 * tau.powi(2) + 120.0 * tau.powi(3));
         let m = p.state(x);
         if i < 100 {
-            assert!((m.s - s).abs() < 1e-14 && (m.v - v).abs() < 1e-12 && (m.a - acc).abs() < 1e-10);
+            assert!(
+                (m.s - s).abs() < 1e-14 && (m.v - v).abs() < 1e-12 && (m.a - acc).abs() < 1e-10
+            );
         }
     }
 }
@@ -214,14 +298,18 @@ fn corrected_family_ends_are_bang_bang_and_345() {
         for i in 1..100 {
             let x = p.duration() * i as f64 / 100.0;
             let (m, n) = (p.state(x), q.state(x));
-            assert!((m.s - n.s).abs() < 1e-14 && (m.v - n.v).abs() < 1e-12 && (m.a - n.a).abs() < 1e-9);
+            assert!(
+                (m.s - n.s).abs() < 1e-14 && (m.v - n.v).abs() < 1e-12 && (m.a - n.a).abs() < 1e-9
+            );
         }
     }
     // Duration grows with lambda1 (Fig. 4) and lambda1 <-> f round-trips.
     let mut prev = 0.0;
     for i in 0..=20 {
         let l1 = i as f64 / 20.0;
-        let d = Profile::from_acceleration(Law::Corrected345 { lambda1: l1 }, l, a, None).unwrap().duration();
+        let d = Profile::from_acceleration(Law::Corrected345 { lambda1: l1 }, l, a, None)
+            .unwrap()
+            .duration();
         assert!(d >= prev);
         prev = d;
         assert!((lambda1_from_fraction(fraction_from_lambda1(l1)) - l1).abs() < 1e-12);
@@ -229,7 +317,9 @@ fn corrected_family_ends_are_bang_bang_and_345() {
     // Default: f = 1/2, lambda1 = 2 sqrt 3 / (7 sqrt 3 + 5) (the paper's 0.2).
     let s3 = 3f64.sqrt();
     match Law::<f64>::corrected345() {
-        Law::Corrected345 { lambda1 } => assert!((lambda1 - 2.0 * s3 / (7.0 * s3 + 5.0)).abs() < 1e-15),
+        Law::Corrected345 { lambda1 } => {
+            assert!((lambda1 - 2.0 * s3 / (7.0 * s3 + 5.0)).abs() < 1e-15)
+        }
         _ => unreachable!(),
     }
 }
@@ -246,7 +336,10 @@ fn lambda2_boundary_of_eq_15_holds() {
         let d = (1.0 - f) / 2.0;
         let lambda2 = (2.0 * 3f64.sqrt() / 12.0 * f * d + d * d) / k;
         let eq15 = 1.0 + 0.443 * l1 - 0.481 * (0.686 * l1 * l1 + 8.313 * l1).sqrt();
-        assert!((lambda2 - eq15).abs() < 2e-3, "lambda1 {l1}: {lambda2} vs {eq15}");
+        assert!(
+            (lambda2 - eq15).abs() < 2e-3,
+            "lambda1 {l1}: {lambda2} vs {eq15}"
+        );
     }
 }
 
@@ -256,7 +349,12 @@ fn velocity_limit_inserts_a_cruise() {
     // Trapezoidal velocity: T = L/v + v/a.
     let p = Profile::from_acceleration(Law::ConstantAcceleration, l, a, Some(v)).unwrap();
     assert!((p.duration() - (l / v + v / a)).abs() < 1e-14);
-    for law in [Law::corrected345(), Law::ConstantAcceleration, Law::Polynomial345, Law::ModifiedSine] {
+    for law in [
+        Law::corrected345(),
+        Law::ConstantAcceleration,
+        Law::Polynomial345,
+        Law::ModifiedSine,
+    ] {
         let p = Profile::from_acceleration(law, l, a, Some(v)).unwrap();
         let pk = p.peaks();
         assert!((pk.v - v).abs() < 1e-9, "{}: v peak {}", law.name(), pk.v);
@@ -286,7 +384,10 @@ fn zero_distance_is_a_zero_duration_move() {
         assert_eq!(p.duration(), 0.0);
         assert_eq!(p.state(0.1).s, 0.0);
         let q = Profile::from_duration(law, 0.0, 0.5, None).unwrap();
-        assert_eq!((q.duration(), q.state(0.2).s, q.state(0.2).v), (0.5, 0.0, 0.0));
+        assert_eq!(
+            (q.duration(), q.state(0.2).s, q.state(0.2).v),
+            (0.5, 0.0, 0.0)
+        );
     }
 }
 
@@ -294,14 +395,38 @@ fn zero_distance_is_a_zero_duration_move() {
 fn bad_inputs_name_the_parameter() {
     let law = Law::<f64>::corrected345();
     let cases: [(Result<Profile<f64>, Error>, Error); 9] = [
-        (Profile::from_acceleration(law, f64::NAN, 1.0, None), Error::NonFinite("distance")),
-        (Profile::from_acceleration(law, -1.0, 1.0, None), Error::Negative("distance")),
-        (Profile::from_acceleration(law, 1.0, 0.0, None), Error::NotPositive("a_max")),
-        (Profile::from_acceleration(law, 1.0, f64::INFINITY, None), Error::NonFinite("a_max")),
-        (Profile::from_acceleration(law, 1.0, 1.0, Some(-2.0)), Error::NotPositive("v_max")),
-        (Profile::from_duration(law, 1.0, 0.0, None), Error::ImpossibleDuration),
-        (Profile::from_duration(law, 1.0, 1.0, Some(0.5)), Error::ImpossibleDuration),
-        (Profile::from_duration(Law::Cycloidal, 1.0, 1.0, Some(1.5)), Error::ImpossibleDuration),
+        (
+            Profile::from_acceleration(law, f64::NAN, 1.0, None),
+            Error::NonFinite("distance"),
+        ),
+        (
+            Profile::from_acceleration(law, -1.0, 1.0, None),
+            Error::Negative("distance"),
+        ),
+        (
+            Profile::from_acceleration(law, 1.0, 0.0, None),
+            Error::NotPositive("a_max"),
+        ),
+        (
+            Profile::from_acceleration(law, 1.0, f64::INFINITY, None),
+            Error::NonFinite("a_max"),
+        ),
+        (
+            Profile::from_acceleration(law, 1.0, 1.0, Some(-2.0)),
+            Error::NotPositive("v_max"),
+        ),
+        (
+            Profile::from_duration(law, 1.0, 0.0, None),
+            Error::ImpossibleDuration,
+        ),
+        (
+            Profile::from_duration(law, 1.0, 1.0, Some(0.5)),
+            Error::ImpossibleDuration,
+        ),
+        (
+            Profile::from_duration(Law::Cycloidal, 1.0, 1.0, Some(1.5)),
+            Error::ImpossibleDuration,
+        ),
         (
             Profile::from_acceleration(Law::Corrected345 { lambda1: 1.5 }, 1.0, 1.0, None),
             Error::OutOfRange("lambda1", "must lie in [0, 1]"),
@@ -322,10 +447,16 @@ fn property_sweep<T: Real>(n: usize, tol: f64) {
         let l = rng.log_range(1e-4, 2.0);
         let a = rng.log_range(0.1, 1e3);
         let law: Law<T> = match (rng.unit() * names.len() as f64) as usize {
-            6 => Law::Corrected345 { lambda1: t(rng.unit()) },
+            6 => Law::Corrected345 {
+                lambda1: t(rng.unit()),
+            },
             k => Law::from_name(names[k.min(5)]).unwrap(),
         };
-        let v_max = if rng.unit() < 0.3 { Some(rng.log_range(0.01, 10.0)) } else { None };
+        let v_max = if rng.unit() < 0.3 {
+            Some(rng.log_range(0.01, 10.0))
+        } else {
+            None
+        };
         let p = Profile::from_acceleration(law, t(l), t(a), v_max.map(t)).unwrap();
         let dur = f(p.duration());
         assert!(dur.is_finite() && dur > 0.0, "case {case}");
@@ -335,11 +466,20 @@ fn property_sweep<T: Real>(n: usize, tol: f64) {
         for _ in 0..8 {
             let m = p.state(t(rng.range(0.0, dur)));
             let (s, v, acc) = (f(m.s), f(m.v), f(m.a));
-            assert!(s.is_finite() && v.is_finite() && acc.is_finite() && f(m.j).is_finite(), "case {case}: NaN");
+            assert!(
+                s.is_finite() && v.is_finite() && acc.is_finite() && f(m.j).is_finite(),
+                "case {case}: NaN"
+            );
             assert!(acc.abs() <= a * (1.0 + tol), "case {case}: |a| > a_max");
-            assert!(v >= -tol * a * dur && s >= -tol * l && s <= l * (1.0 + tol), "case {case}");
+            assert!(
+                v >= -tol * a * dur && s >= -tol * l && s <= l * (1.0 + tol),
+                "case {case}"
+            );
             if let Some(vm) = v_max {
-                assert!(v <= vm * (1.0 + tol) + tol * a * dur, "case {case}: v > v_max");
+                assert!(
+                    v <= vm * (1.0 + tol) + tol * a * dur,
+                    "case {case}: v > v_max"
+                );
             }
         }
     }

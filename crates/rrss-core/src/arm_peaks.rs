@@ -78,7 +78,11 @@ pub(crate) enum Scan<T> {
 }
 
 /// |qd| and |qdd| maxima over the chains at time `t`, with their chains.
-pub(crate) fn arm_maxima<T: Real>(robot: &Robot<T>, plan: &GatePlan<T>, t: T) -> Result<[(T, u8); 2], Error> {
+pub(crate) fn arm_maxima<T: Real>(
+    robot: &Robot<T>,
+    plan: &GatePlan<T>,
+    t: T,
+) -> Result<[(T, u8); 2], Error> {
     let s = plan.state(t);
     let j = robot.joint_state(&s.pose, &s.velocity, &s.acceleration)?;
     let mut out = [(T::zero(), 1u8); 2];
@@ -134,7 +138,11 @@ fn sample_times<T: Real>(plan: &GatePlan<T>) -> ([T; MAX_SAMPLES], usize) {
 
 /// Samples and refines the peaks; with `limits`, stops at the first
 /// sample or refined peak above a limit.
-pub(crate) fn scan<T: Real>(robot: &Robot<T>, plan: &GatePlan<T>, limits: Option<&ArmLimits<T>>) -> Result<Scan<T>, Error> {
+pub(crate) fn scan<T: Real>(
+    robot: &Robot<T>,
+    plan: &GatePlan<T>,
+    limits: Option<&ArmLimits<T>>,
+) -> Result<Scan<T>, Error> {
     let (times, n) = sample_times(plan);
     let times = &times[..n];
     let mut values = [[(T::zero(), 1u8); 2]; MAX_SAMPLES];
@@ -196,7 +204,11 @@ pub(crate) fn scan<T: Real>(robot: &Robot<T>, plan: &GatePlan<T>, limits: Option
 }
 
 /// The limit a sample breaks, if any.
-pub(crate) fn violation<T: Real>(limits: Option<&ArmLimits<T>>, v: &[(T, u8); 2], t: T) -> Option<(Limit, T)> {
+pub(crate) fn violation<T: Real>(
+    limits: Option<&ArmLimits<T>>,
+    v: &[(T, u8); 2],
+    t: T,
+) -> Option<(Limit, T)> {
     let l = limits?;
     if v[0].0 > l.qd_max {
         Some((Limit::ArmVelocity, t))

@@ -109,7 +109,11 @@ impl<T: Real> GateSpec<T> {
     /// All three legs with one law and one peak acceleration, no velocity
     /// limits, and a rotation limit of 100 rad/s^2.
     pub fn uniform(law: Law<T>, a_max: T) -> Self {
-        let leg = LegSpec { law, a_max, v_max: None };
+        let leg = LegSpec {
+            law,
+            a_max,
+            v_max: None,
+        };
         GateSpec {
             lift: leg,
             traverse: leg,
@@ -141,7 +145,11 @@ pub struct Leg<T> {
 }
 
 impl<T: Real> Leg<T> {
-    fn plan(law_spec: &LegSpec<T>, delta: Vector4<T>, rot: Option<(T, Option<T>)>) -> Result<Self, Error> {
+    fn plan(
+        law_spec: &LegSpec<T>,
+        delta: Vector4<T>,
+        rot: Option<(T, Option<T>)>,
+    ) -> Result<Self, Error> {
         let d = delta.xyz().norm();
         let lin = Profile::from_acceleration(law_spec.law, d, law_spec.a_max, law_spec.v_max)?;
         if let Some((ra, rv)) = rot {
@@ -154,8 +162,15 @@ impl<T: Real> Leg<T> {
                 });
             }
         }
-        let direction = if d > T::zero() { delta / d } else { Vector4::zeros() };
-        Ok(Leg { profile: lin, direction })
+        let direction = if d > T::zero() {
+            delta / d
+        } else {
+            Vector4::zeros()
+        };
+        Ok(Leg {
+            profile: lin,
+            direction,
+        })
     }
 
     /// Duration of the leg (s).
@@ -187,7 +202,11 @@ impl<T: Real> GateLegs<T> {
             gate: *gate,
             legs: [
                 Leg::plan(&spec.lift, up, None)?,
-                Leg::plan(&spec.traverse, across, Some((spec.rotation_a_max, spec.rotation_v_max)))?,
+                Leg::plan(
+                    &spec.traverse,
+                    across,
+                    Some((spec.rotation_a_max, spec.rotation_v_max)),
+                )?,
                 Leg::plan(&spec.descent, down, None)?,
             ],
         })
@@ -195,7 +214,11 @@ impl<T: Real> GateLegs<T> {
 
     /// Leg durations T1, T2, T3 (s).
     pub fn durations(&self) -> [T; 3] {
-        [self.legs[0].duration(), self.legs[1].duration(), self.legs[2].duration()]
+        [
+            self.legs[0].duration(),
+            self.legs[1].duration(),
+            self.legs[2].duration(),
+        ]
     }
 
     /// Lower bound of k_mix, `max(0, 1 - T2 / (T1 + T3))` (eq. 19, generalized).

@@ -56,17 +56,28 @@ impl<T: Real> Default for Geometry<T> {
 impl<T: Real> Geometry<T> {
     /// Checks that the dimensions describe a physical robot.
     pub fn validate(&self) -> Result<(), Error> {
-        for (v, n) in [(self.r1, "r1"), (self.r2, "r2"), (self.l1, "l1"), (self.l2, "l2")] {
+        for (v, n) in [
+            (self.r1, "r1"),
+            (self.r2, "r2"),
+            (self.l1, "l1"),
+            (self.l2, "l2"),
+        ] {
             positive(v, n)?;
         }
         let zeta1 = finite(self.zeta1, "zeta1")?;
         if !(zeta1 > T::frac_pi_2() && zeta1 < T::pi()) {
-            return Err(Error::OutOfRange("zeta1", "must be an obtuse angle in (pi/2, pi)"));
+            return Err(Error::OutOfRange(
+                "zeta1",
+                "must be an obtuse angle in (pi/2, pi)",
+            ));
         }
         for (v, n) in [(self.zeta2, "zeta2"), (self.zeta3, "zeta3")] {
             let v = finite(v, n)?;
             if !(v.abs() < T::frac_pi_2()) {
-                return Err(Error::OutOfRange(n, "must be an acute angle in (-pi/2, pi/2)"));
+                return Err(Error::OutOfRange(
+                    n,
+                    "must be an acute angle in (-pi/2, pi/2)",
+                ));
             }
         }
         if !(self.l2 > self.l1) {
@@ -114,15 +125,15 @@ pub struct RobotLimits<T> {
 }
 
 impl<T: Real> Default for RobotLimits<T> {
-    /// Elbow out, alpha in [-60, 100] deg, transmission >= 0.1,
-    /// parallel measure >= 0.01, work plane at z = -0.45 m.
+    /// Elbow out, alpha in [-60, 85] deg (so cos(alpha) > 0: elbow out), transmission >= 0.1,
+    /// parallel measure >= 0.08, work plane at z = -0.45 m.
     fn default() -> Self {
         RobotLimits {
             branch: Branch::ElbowOut,
             alpha_min: c((-60f64).to_radians()),
-            alpha_max: c(100f64.to_radians()),
+            alpha_max: c(85f64.to_radians()),
             min_transmission: c(0.1),
-            min_parallel: c(0.01),
+            min_parallel: c(0.08),
             work_plane_z: c(-0.45),
         }
     }
@@ -134,16 +145,25 @@ impl<T: Real> RobotLimits<T> {
         let lo = finite(self.alpha_min, "alpha_min")?;
         let hi = finite(self.alpha_max, "alpha_max")?;
         if !(lo < hi) {
-            return Err(Error::OutOfRange("alpha_max", "must be greater than alpha_min"));
+            return Err(Error::OutOfRange(
+                "alpha_max",
+                "must be greater than alpha_min",
+            ));
         }
-        for (v, n) in [(self.min_transmission, "min_transmission"), (self.min_parallel, "min_parallel")] {
+        for (v, n) in [
+            (self.min_transmission, "min_transmission"),
+            (self.min_parallel, "min_parallel"),
+        ] {
             let v = finite(v, n)?;
             if !(v >= T::zero() && v < T::one()) {
                 return Err(Error::OutOfRange(n, "must lie in [0, 1)"));
             }
         }
         if !(finite(self.work_plane_z, "work_plane_z")? < T::zero()) {
-            return Err(Error::OutOfRange("work_plane_z", "must be below the static platform (< 0)"));
+            return Err(Error::OutOfRange(
+                "work_plane_z",
+                "must be below the static platform (< 0)",
+            ));
         }
         Ok(())
     }

@@ -133,7 +133,7 @@ fn zx<T: Real>(a: &Vector3<T>) -> Vector3<T> {
 
 /// Direction of theta + gamma_i, gamma_i = i pi/2 (i = 0..3): exact quarter turns.
 #[inline]
-fn fork_dir<T: Real>(i: usize, s: T, c: T) -> (T, T) {
+pub(crate) fn fork_dir<T: Real>(i: usize, s: T, c: T) -> (T, T) {
     match i {
         0 => (c, s),
         1 => (-s, c),
@@ -231,8 +231,10 @@ impl<T: Real> Robot<T> {
     ///
     /// Errors name the chain: out of reach, too close to a serial
     /// singularity (transmission below `min_transmission`), or outside
-    /// the joint limits. Parallel singularities are checked by
-    /// [`Robot::joint_state`] and [`Robot::conditioning`].
+    /// the joint limits. Parallel singularities are not checked here (this
+    /// is the hot path of the setpoint stream) but by
+    /// [`Robot::inverse_checked`], [`Robot::joint_state`] and therefore by
+    /// every k_mix selection, which samples the whole path.
     ///
     /// ```
     /// use rrss_core::geometry::Robot;
@@ -253,9 +255,21 @@ impl<T: Real> Robot<T> {
         ))
     }
 
+    /// Arm angles for pose `x` with every check, the parallel-singularity
+    /// margin included: the robot's reachability test.
+    pub fn inverse_checked(&self, x: &Vector4<T>) -> Result<Vector4<T>, Error> {
+        let z = Vector4::zeros();
+        Ok(self.joint_state(x, &z, &z)?.q)
+    }
+
     /// Arm angles, angular velocities and angular accelerations for a
     /// pose `x`, velocity `xd` and acceleration `xdd` (eq. 4-6).
-    pub fn joint_state(&self, x: &Vector4<T>, xd: &Vector4<T>, xdd: &Vector4<T>) -> Result<JointState<T>, Error> {
+    pub fn joint_state(
+        &self,
+        x: &Vector4<T>,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+    ) -> Result<JointState<T>, Error> {
         check_pose(xd, "velocity")?;
         check_pose(xdd, "acceleration")?;
         let ch = self.chains(x)?;
@@ -286,7 +300,10 @@ impl<T: Real> Robot<T> {
             out.q[i] = k.alpha;
             out.qd[i] = ad;
             out.qdd[i] = add;
-            jx.set_row(i, &nalgebra::RowVector4::new(k.q.x, k.q.y, k.q.z, rot / self.geometry().r2));
+            jx.set_row(
+                i,
+                &nalgebra::RowVector4::new(k.q.x, k.q.y, k.q.z, rot / self.geometry().r2),
+            );
         }
         if parallel_measure(&jx) < self.limits().min_parallel {
             return Err(Error::ParallelSingularity);
@@ -304,7 +321,10 @@ impl<T: Real> Robot<T> {
             let u = k.u();
             let den = l1 * k.q.dot(&k.v_cross_u());
             let rot = k.q.dot(&(zx(&k.p) - zx(&u) * l1));
-            j.set_row(i, &(nalgebra::RowVector4::new(k.q.x, k.q.y, k.q.z, rot) / den));
+            j.set_row(
+                i,
+                &(nalgebra::RowVector4::new(k.q.x, k.q.y, k.q.z, rot) / den),
+            );
         }
         Ok(j)
     }
@@ -327,7 +347,10 @@ impl<T: Real> Robot<T> {
         for (i, k) in ch.iter().enumerate() {
             let u = k.u();
             let rot = k.q.dot(&(zx(&k.p) - zx(&u) * g.l1));
-            jx.set_row(i, &nalgebra::RowVector4::new(k.q.x, k.q.y, k.q.z, rot / g.r2));
+            jx.set_row(
+                i,
+                &nalgebra::RowVector4::new(k.q.x, k.q.y, k.q.z, rot / g.r2),
+            );
             transmission[i] = (k.q.dot(&k.v_cross_u()) / g.l2).abs();
         }
         Ok(Conditioning {

@@ -103,7 +103,10 @@ impl<T: Real> Grid<T> {
         let steps = ((T::one() - k_min) / dk + c(1e-9)).floor();
         let steps = nalgebra::try_convert::<T, f64>(steps).unwrap_or(f64::INFINITY);
         if !(steps < (MAX_GRID - 1) as f64) {
-            return Err(Error::OutOfRange("dk", "too small: more than 100001 grid points"));
+            return Err(Error::OutOfRange(
+                "dk",
+                "too small: more than 100001 grid points",
+            ));
         }
         let mut len = steps as usize + 1;
         if k_min + dk * c(steps) < T::one() - dk * c(1e-6) {
@@ -128,7 +131,12 @@ pub fn grid_len<T: Real>(legs: &GateLegs<T>, dk: T) -> Result<usize, Error> {
 
 /// Sweeps k_mix over the grid, filling `rows[..n]` with time, arm peaks
 /// and the entropy-weight score; returns `n`.
-pub fn sweep<T: Real>(robot: &Robot<T>, legs: &GateLegs<T>, dk: T, rows: &mut [SweepRow<T>]) -> Result<usize, Error> {
+pub fn sweep<T: Real>(
+    robot: &Robot<T>,
+    legs: &GateLegs<T>,
+    dk: T,
+    rows: &mut [SweepRow<T>],
+) -> Result<usize, Error> {
     let grid = Grid::new(legs, dk)?;
     let rows = rows
         .get_mut(..grid.len)
@@ -171,11 +179,19 @@ pub fn entropy_scores<T: Real>(rows: &mut [SweepRow<T>]) {
     let mut sums = [T::zero(); 2];
     let mut ranges = [(T::zero(), T::zero()); 2];
     for (j, crit) in criteria.iter().enumerate() {
-        let (lo, hi) = rows.iter().fold((crit(&rows[0]), crit(&rows[0])), |(lo, hi), r| {
-            (lo.min(crit(r)), hi.max(crit(r)))
-        });
+        let (lo, hi) = rows
+            .iter()
+            .fold((crit(&rows[0]), crit(&rows[0])), |(lo, hi), r| {
+                (lo.min(crit(r)), hi.max(crit(r)))
+            });
         ranges[j] = (lo, hi);
-        let norm = |r: &SweepRow<T>| if hi > lo { (hi - crit(r)) / (hi - lo) } else { T::one() };
+        let norm = |r: &SweepRow<T>| {
+            if hi > lo {
+                (hi - crit(r)) / (hi - lo)
+            } else {
+                T::one()
+            }
+        };
         sums[j] = rows.iter().fold(T::zero(), |s, r| s + norm(r));
         let mut h = T::zero();
         for r in rows.iter() {
@@ -196,7 +212,11 @@ pub fn entropy_scores<T: Real>(rows: &mut [SweepRow<T>]) {
         let mut m = T::zero();
         for (j, crit) in criteria.iter().enumerate() {
             let (lo, hi) = ranges[j];
-            let p = if hi > lo { (hi - crit(r)) / (hi - lo) } else { T::one() };
+            let p = if hi > lo {
+                (hi - crit(r)) / (hi - lo)
+            } else {
+                T::one()
+            };
             m += w[j] * p / sums[j];
         }
         r.score = m;
@@ -274,7 +294,9 @@ pub fn constrained<T: Real>(
     constraints.validate()?;
     let grid = Grid::new(legs, dk)?;
     let limits = &constraints.arms;
-    let window = constraints.clearance.map(|cl| (cl, guarded_window(legs, &cl)));
+    let window = constraints
+        .clearance
+        .map(|cl| (cl, guarded_window(legs, &cl)));
     let mut last = Error::Infeasible(Limit::Clearance);
     let mut witness: Option<(usize, T)> = None;
     for i in 0..grid.len {
@@ -308,7 +330,11 @@ pub fn constrained<T: Real>(
             Ok(Scan::Violated(limit, t)) => {
                 last = Error::Infeasible(limit);
                 let [_, t21, t32] = plan.starts();
-                let corner = if (t - t21).abs() <= (t - t32).abs() { 1 } else { 2 };
+                let corner = if (t - t21).abs() <= (t - t32).abs() {
+                    1
+                } else {
+                    2
+                };
                 witness = Some((corner, t - plan.starts()[corner]));
             }
             Err(e) => last = e,

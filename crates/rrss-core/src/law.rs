@@ -214,7 +214,14 @@ fn cubic345<T: Real>(a: T, t345: T, s0: T) -> [T; 6] {
     let h2 = k * (c::<T>(-180.0) + c::<T>(360.0) * s0);
     let h3 = k * c::<T>(120.0);
     let z = T::zero();
-    [h0, h1 / t345, h2 / (t345 * t345), h3 / (t345 * t345 * t345), z, z]
+    [
+        h0,
+        h1 / t345,
+        h2 / (t345 * t345),
+        h3 / (t345 * t345 * t345),
+        z,
+        z,
+    ]
 }
 
 /// The 345-corrected trapezoid (eq. 12 with the cruise of eq. 11-13):

@@ -21,6 +21,9 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
+// `!(x > 0)` is used on purpose throughout: unlike `x <= 0` it is also
+// true for NaN, so one comparison rejects both.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("rrss-core needs the `std` feature or, on a microcontroller, the `libm` feature");

@@ -260,7 +260,12 @@ impl<T: Real> Profile<T> {
     /// `v_max` (t3..t4 of eq. 11-13); the other laws are stretched in time
     /// to `T = Cv L / v_max`, which lowers their peak acceleration.
     /// A zero distance is a valid move of zero duration.
-    pub fn from_acceleration(law: Law<T>, distance: T, a_max: T, v_max: Option<T>) -> Result<Self, Error> {
+    pub fn from_acceleration(
+        law: Law<T>,
+        distance: T,
+        a_max: T,
+        v_max: Option<T>,
+    ) -> Result<Self, Error> {
         law.validate()?;
         let distance = non_negative(distance, "distance")?;
         let a_max = positive(a_max, "a_max")?;
@@ -295,7 +300,12 @@ impl<T: Real> Profile<T> {
     /// `T = v/(a G) + (L - K v^2/(a G^2)) / v`, i.e.
     /// `a = v (G - K) / (G^2 (T - L/v))`; this needs `v_max T > L`.
     /// The other laws cannot cruise and report an impossible duration.
-    pub fn from_duration(law: Law<T>, distance: T, duration: T, v_max: Option<T>) -> Result<Self, Error> {
+    pub fn from_duration(
+        law: Law<T>,
+        distance: T,
+        duration: T,
+        v_max: Option<T>,
+    ) -> Result<Self, Error> {
         law.validate()?;
         let distance = non_negative(distance, "distance")?;
         let duration = non_negative(duration, "duration")?;

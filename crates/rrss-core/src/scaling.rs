@@ -13,8 +13,8 @@ use crate::arm_peaks::{arm_peaks, ArmLimits, ArmPeaks};
 use crate::error::Limit;
 use crate::gate::{GateLegs, GateMove, GatePlan, GateSpec};
 use crate::geometry::Robot;
-use crate::Error;
 use crate::real::Real;
+use crate::Error;
 
 /// The result of [`fastest`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,7 +43,11 @@ pub fn fastest<T: Real>(
     limits: &ArmLimits<T>,
 ) -> Result<Fastest<T>, Error> {
     limits.validate()?;
-    if spec.lift.v_max.is_some() || spec.traverse.v_max.is_some() || spec.descent.v_max.is_some() || spec.rotation_v_max.is_some() {
+    if spec.lift.v_max.is_some()
+        || spec.traverse.v_max.is_some()
+        || spec.descent.v_max.is_some()
+        || spec.rotation_v_max.is_some()
+    {
         return Err(Error::OutOfRange(
             "v_max",
             "the fastest-feasible scaling needs legs without velocity limits",
@@ -51,8 +55,16 @@ pub fn fastest<T: Real>(
     }
     let reference = GatePlan::new(GateLegs::plan(gate, spec)?, k_mix)?;
     let p = arm_peaks(robot, &reference)?;
-    let by_acc = if p.qdd > T::zero() { limits.qdd_max / p.qdd } else { T::max_value().unwrap_or(T::one()) };
-    let ratio = if p.qd > T::zero() { limits.qd_max / p.qd } else { T::max_value().unwrap_or(T::one()) };
+    let by_acc = if p.qdd > T::zero() {
+        limits.qdd_max / p.qdd
+    } else {
+        T::max_value().unwrap_or(T::one())
+    };
+    let ratio = if p.qd > T::zero() {
+        limits.qd_max / p.qd
+    } else {
+        T::max_value().unwrap_or(T::one())
+    };
     let by_vel = ratio * ratio;
     let (scale, binding) = if by_acc <= by_vel {
         (by_acc, Limit::ArmAcceleration)
@@ -60,7 +72,10 @@ pub fn fastest<T: Real>(
         (by_vel, Limit::ArmVelocity)
     };
     if !scale.is_finite() || !(scale > T::zero()) {
-        return Err(Error::OutOfRange("a_max", "the move does not load the arms: no finite scale"));
+        return Err(Error::OutOfRange(
+            "a_max",
+            "the move does not load the arms: no finite scale",
+        ));
     }
     let spec = spec.scaled(scale);
     let plan = GatePlan::new(GateLegs::plan(gate, &spec)?, k_mix)?;

@@ -37,15 +37,31 @@ pub struct Setpoint<T> {
 
 /// Full-state setpoint of `path` at time `t` (s).
 #[inline]
-pub fn setpoint_at<T: Real, P: Trajectory<T>>(robot: &Robot<T>, path: &P, t: T) -> Result<Setpoint<T>, Error> {
+pub fn setpoint_at<T: Real, P: Trajectory<T>>(
+    robot: &Robot<T>,
+    path: &P,
+    t: T,
+) -> Result<Setpoint<T>, Error> {
     let cartesian = path.state(t);
-    let joints = robot.joint_state(&cartesian.pose, &cartesian.velocity, &cartesian.acceleration)?;
-    Ok(Setpoint { t, cartesian, joints })
+    let joints = robot.joint_state(
+        &cartesian.pose,
+        &cartesian.velocity,
+        &cartesian.acceleration,
+    )?;
+    Ok(Setpoint {
+        t,
+        cartesian,
+        joints,
+    })
 }
 
 /// Pose and arm angles of `path` at time `t` (s): the positions-only setpoint.
 #[inline]
-pub fn positions_at<T: Real, P: Trajectory<T>>(robot: &Robot<T>, path: &P, t: T) -> Result<(Vector4<T>, Vector4<T>), Error> {
+pub fn positions_at<T: Real, P: Trajectory<T>>(
+    robot: &Robot<T>,
+    path: &P,
+    t: T,
+) -> Result<(Vector4<T>, Vector4<T>), Error> {
     let pose = path.state(t).pose;
     Ok((pose, robot.inverse(&pose)?))
 }
@@ -74,7 +90,10 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
         let intervals = (path.duration() / dt).ceil();
         let intervals = nalgebra::try_convert::<T, f64>(intervals).unwrap_or(f64::INFINITY);
         if !(intervals < MAX_SETPOINTS as f64) {
-            return Err(Error::OutOfRange("dt", "too small for the duration: more than 2^30 setpoints"));
+            return Err(Error::OutOfRange(
+                "dt",
+                "too small for the duration: more than 2^30 setpoints",
+            ));
         }
         Ok(Setpoints {
             robot,
@@ -114,7 +133,11 @@ impl<T: Real, P: Trajectory<T>> Iterator for Setpoints<'_, T, P> {
         }
         let t = self.time(self.next);
         let out = setpoint_at(self.robot, self.path, t);
-        self.next = if out.is_ok() { self.next + 1 } else { self.count };
+        self.next = if out.is_ok() {
+            self.next + 1
+        } else {
+            self.count
+        };
         Some(out)
     }
 
@@ -142,9 +165,16 @@ impl<T: Real> Cycle<T> {
         let dwell = non_negative(dwell, "dwell")?;
         let (f, b): (&GateMove<T>, &GateMove<T>) = (&forward.legs().gate, &back.legs().gate);
         if f.place != b.pick || f.pick != b.place {
-            return Err(Error::OutOfRange("back", "must run from the forward move's place back to its pick"));
+            return Err(Error::OutOfRange(
+                "back",
+                "must run from the forward move's place back to its pick",
+            ));
         }
-        Ok(Cycle { forward, back, dwell })
+        Ok(Cycle {
+            forward,
+            back,
+            dwell,
+        })
     }
 
     /// Cycles per minute, 60 / cycle time.
