@@ -1,1 +1,80 @@
-fn main() {}
+//! `rrss`: plans gate moves of 4-RR(SS)2 parallel pick-and-place robots
+//! and writes drive setpoint files. A thin layer over rrss-core: it
+//! translates arguments and files into the core's inputs and the core's
+//! answers into CSV, JSON, tables and SVG.
+//!
+//! Errors print as `rrss: <what is wrong>` on stderr with exit code 2;
+//! a closed stdout (broken pipe) ends the program quietly with success.
+#![forbid(unsafe_code)]
+
+mod args;
+mod kmix;
+mod laws;
+mod moves;
+mod output;
+mod plan;
+mod plot;
+mod setup;
+mod summary;
+mod table;
+
+use args::{Cli, Command};
+use clap::Parser;
+use std::io::{self, Write};
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_exit(e),
+    };
+    match run(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(io::stderr(), "rrss: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: &Cli) -> anyhow::Result<()> {
+    let ctx = setup::Ctx::load(cli.robot.as_deref())?;
+    match &cli.command {
+        Command::Robot(a) => output::write_text(a.out.as_deref(), "--out", &ctx.cfg.file.to_toml()),
+        Command::Plan(a) => plan::run(&ctx, a),
+        Command::Moves(a) => moves::run(&ctx, a),
+        Command::Kmix(a) => kmix::run(&ctx, a),
+        Command::Laws(a) => laws::run(&ctx, a),
+        Command::Plot(a) => plot::run(&ctx, a),
+    }
+}
+
+/// Help and version go to stdout with success; usage errors print as
+/// `rrss: ...` with exit code 2.
+fn clap_exit(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            let _ = e.print();
+            ExitCode::SUCCESS
+        }
+        _ => {
+            let text = e.render().to_string();
+            let text = text.trim_end();
+            let text = text.strip_prefix("error: ").unwrap_or(text);
+            let _ = writeln!(io::stderr(), "rrss: {text}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// True when the error (or a cause) is a broken pipe.
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<io::Error>()
+            .is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe)
+            || c.downcast_ref::<csv::Error>()
+                .is_some_and(|ce| matches!(ce.kind(), csv::ErrorKind::Io(io) if io.kind() == io::ErrorKind::BrokenPipe))
+    })
+}

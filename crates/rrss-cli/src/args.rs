@@ -1,0 +1,351 @@
+//! Command-line arguments (clap derive). Units are SI unless a flag
+//! says otherwise: m, rad, s, m/s, m/s^2, rad/s, rad/s^2.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use rrss_core::law::LAW_NAMES;
+use std::path::PathBuf;
+
+/// Plans gate moves of 4-RR(SS)2 parallel pick-and-place robots and
+/// writes drive setpoint files.
+///
+/// Inputs are SI (m, rad, s, m/s^2). Every command plans on the built-in
+/// default robot unless --robot names a robot file (`rrss robot` prints
+/// one to start from).
+#[derive(Debug, Parser)]
+#[command(name = "rrss", version, propagate_version = true, allow_negative_numbers = true)]
+pub struct Cli {
+    /// Robot file (TOML: [geometry], [limits], [arm_limits], [drive]); default: the built-in robot.
+    #[arg(long, global = true, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Print the robot file (the built-in robot, or --robot's with every key filled) as TOML.
+    Robot(RobotArgs),
+    /// Plan one gate move (or a whole pick-and-place cycle) and write its setpoints as CSV.
+    Plan(PlanArgs),
+    /// Plan a list of chained moves from FILE (CSV or TOML) into one continuous setpoint file.
+    Moves(MovesArgs),
+    /// Sweep k_mix over its grid for one move and show the choice of a rule.
+    Kmix(KmixArgs),
+    /// Compare all motion laws for one move of length --distance at --amax.
+    Laws(LawsArgs),
+    /// Draw a move as SVG: end-effector path (side and top view) and the arms' angle, velocity, acceleration.
+    Plot(PlotArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct RobotArgs {
+    /// Write the TOML to FILE instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+/// Where a move goes.
+#[derive(Debug, Args, Clone)]
+pub struct MoveArgs {
+    /// Pick pose x,y,z[,theta] (m, rad); default: (-0.15, 0, work plane, 0).
+    #[arg(long, value_name = "X,Y,Z[,THETA]", value_parser = parse_pose, allow_hyphen_values = true)]
+    pub from: Option<[f64; 4]>,
+    /// Place pose x,y,z[,theta] (m, rad); default: (0.15, 0, work plane, 0).
+    #[arg(long, value_name = "X,Y,Z[,THETA]", value_parser = parse_pose, allow_hyphen_values = true)]
+    pub to: Option<[f64; 4]>,
+    /// Lift above the pick pose (m); default 0.025, or derived from --descent.
+    #[arg(long, value_name = "H")]
+    pub lift: Option<f64>,
+    /// Descent onto the place pose (m); must agree with from.z + lift - to.z when --lift is given.
+    #[arg(long, value_name = "H")]
+    pub descent: Option<f64>,
+}
+
+/// Motion law and Cartesian limits.
+#[derive(Debug, Args, Clone)]
+pub struct LawArgs {
+    /// Motion law of every leg.
+    #[arg(long, value_name = "NAME", default_value = "345-corrected",
+          value_parser = clap::builder::PossibleValuesParser::new(LAW_NAMES))]
+    pub law: String,
+    /// Share of the distance in 3-4-5 pieces of the 345-corrected law, in [0, 1] (default 0.2023, the paper's).
+    #[arg(long, value_name = "X")]
+    pub lambda1: Option<f64>,
+    /// Peak Cartesian acceleration of every leg (m/s^2).
+    #[arg(long, value_name = "A", default_value_t = 25.0)]
+    pub amax: f64,
+    /// Peak acceleration of the lift (m/s^2), overrides --amax.
+    #[arg(long, value_name = "A")]
+    pub amax_lift: Option<f64>,
+    /// Peak acceleration of the traverse (m/s^2), overrides --amax.
+    #[arg(long, value_name = "A")]
+    pub amax_traverse: Option<f64>,
+    /// Peak acceleration of the descent (m/s^2), overrides --amax.
+    #[arg(long, value_name = "A")]
+    pub amax_descent: Option<f64>,
+    /// Peak Cartesian velocity of every leg (m/s); default: none.
+    #[arg(long, value_name = "V")]
+    pub vmax: Option<f64>,
+    /// Peak angular acceleration of the rotation about z (rad/s^2).
+    #[arg(long, value_name = "A", default_value_t = 100.0)]
+    pub rotation_amax: f64,
+    /// Peak angular velocity of the rotation about z (rad/s); default: none.
+    #[arg(long, value_name = "V")]
+    pub rotation_vmax: Option<f64>,
+}
+
+/// Limits of the constrained k_mix rule and the grid step.
+#[derive(Debug, Args, Clone)]
+pub struct LimitArgs {
+    /// Arm angular velocity limit (rad/s); default: [arm_limits] qd_max of the robot file.
+    #[arg(long, value_name = "RAD_S")]
+    pub qd_max: Option<f64>,
+    /// Arm angular acceleration limit (rad/s^2); default: [arm_limits] qdd_max of the robot file.
+    #[arg(long, value_name = "RAD_S2")]
+    pub qdd_max: Option<f64>,
+    /// Obstacle: lowest height (m, absolute z) allowed farther than --clearance-radius from pick and place.
+    #[arg(long, value_name = "Z", requires = "clearance_radius")]
+    pub clearance_z: Option<f64>,
+    /// Horizontal radius around pick and place inside which --clearance-z does not apply (m).
+    #[arg(long, value_name = "R", requires = "clearance_z")]
+    pub clearance_radius: Option<f64>,
+    /// Step of the k_mix grid.
+    #[arg(long, value_name = "DK", default_value_t = rrss_core::kmix::DEFAULT_DK)]
+    pub dk: f64,
+}
+
+/// How k_mix is chosen in `plan`, `moves` and `plot`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum KmixChoice {
+    Constrained,
+    Entropy,
+    EntropyLiteral,
+    Fixed(f64),
+}
+
+impl KmixChoice {
+    pub fn name(&self) -> String {
+        match self {
+            KmixChoice::Constrained => "constrained".into(),
+            KmixChoice::Entropy => "entropy".into(),
+            KmixChoice::EntropyLiteral => "entropy-literal".into(),
+            KmixChoice::Fixed(k) => format!("fixed {k}"),
+        }
+    }
+}
+
+fn parse_kmix(s: &str) -> Result<KmixChoice, String> {
+    match s {
+        "constrained" => Ok(KmixChoice::Constrained),
+        "entropy" => Ok(KmixChoice::Entropy),
+        "entropy-literal" => Ok(KmixChoice::EntropyLiteral),
+        _ => s
+            .parse::<f64>()
+            .map(KmixChoice::Fixed)
+            .map_err(|_| "expected constrained, entropy, entropy-literal or a number in [k_min, 1]".to_string()),
+    }
+}
+
+/// The rule of the `kmix` command.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Rule {
+    /// Shortest move within the arm limits (and clearance).
+    Constrained,
+    /// Entropy-weight method, best compromise (largest composite index).
+    Entropy,
+    /// Entropy-weight method as printed in the paper (smallest index).
+    EntropyLiteral,
+}
+
+#[derive(Debug, Args, Clone)]
+pub struct KmixRuleArgs {
+    /// How to choose k_mix: constrained, entropy, entropy-literal, or a value in [k_min, 1].
+    #[arg(long, value_name = "RULE", default_value = "constrained", value_parser = parse_kmix)]
+    pub kmix: KmixChoice,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+/// Units of the arm columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Units {
+    /// q1_rad.. (rad, rad/s, rad/s^2).
+    Rad,
+    /// q1_deg.. (deg, deg/s, deg/s^2).
+    Deg,
+    /// q1_counts.. drive counts after sign, zero offset and gear (positions rounded to whole counts).
+    Counts,
+}
+
+/// Which columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum StateCols {
+    /// Time, pose and arm angles.
+    Positions,
+    /// Also Cartesian velocity and acceleration and arm velocities and accelerations.
+    Full,
+}
+
+/// Setpoint output.
+#[derive(Debug, Args, Clone)]
+pub struct OutputArgs {
+    /// Setpoint file (CSV); `-` or absent: stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Setpoint period (s).
+    #[arg(long, value_name = "S", default_value_t = 0.0005)]
+    pub dt: f64,
+    /// Units of the arm columns.
+    #[arg(long, value_enum, default_value_t = Units::Rad)]
+    pub units: Units,
+    /// Columns to write.
+    #[arg(long, value_enum, default_value_t = StateCols::Positions)]
+    pub state: StateCols,
+    /// Print the summary as JSON on stdout (the setpoints then need --out FILE).
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    #[command(flatten)]
+    pub mv: MoveArgs,
+    #[command(flatten)]
+    pub law: LawArgs,
+    #[command(flatten)]
+    pub kmix: KmixRuleArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+    /// Write a whole cycle: the move, --dwell, the way back, --dwell.
+    #[arg(long)]
+    pub cycle: bool,
+    /// Rest at each end of the cycle (s).
+    #[arg(long, value_name = "S", requires = "cycle")]
+    pub dwell: Option<f64>,
+}
+
+#[derive(Debug, Args)]
+pub struct MovesArgs {
+    /// Moves: CSV with header x0,y0,z0,theta0,x1,y1,z1,theta1,lift[,dwell], or TOML with [[move]] from = [..], to = [..], lift = ...
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    #[command(flatten)]
+    pub law: LawArgs,
+    #[command(flatten)]
+    pub kmix: KmixRuleArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+    /// Rest after every move whose row has no dwell of its own (s).
+    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    pub dwell: f64,
+}
+
+#[derive(Debug, Args)]
+pub struct KmixArgs {
+    #[command(flatten)]
+    pub mv: MoveArgs,
+    #[command(flatten)]
+    pub law: LawArgs,
+    /// Rule whose choice is shown.
+    #[arg(long, value_enum, default_value_t = Rule::Constrained)]
+    pub rule: Rule,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+    /// Print the sweep and the choice as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct LawsArgs {
+    /// Length of the move (m).
+    #[arg(long, value_name = "L")]
+    pub distance: f64,
+    /// Peak acceleration (m/s^2).
+    #[arg(long, value_name = "A")]
+    pub amax: f64,
+    /// Peak velocity (m/s); default: none.
+    #[arg(long, value_name = "V")]
+    pub vmax: Option<f64>,
+    /// lambda1 of the 345-corrected law (default 0.2023).
+    #[arg(long, value_name = "X")]
+    pub lambda1: Option<f64>,
+    /// Start of the vertical move x,y,z (m); default: (0, 0, work plane).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_pose, allow_hyphen_values = true)]
+    pub at: Option<[f64; 4]>,
+    /// Print the table as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    #[command(flatten)]
+    pub mv: MoveArgs,
+    #[command(flatten)]
+    pub law: LawArgs,
+    #[command(flatten)]
+    pub kmix: KmixRuleArgs,
+    /// The SVG file to write.
+    #[arg(long, value_name = "FILE.svg")]
+    pub out: PathBuf,
+    /// Sampling period of the curves (s).
+    #[arg(long, value_name = "S", default_value_t = 0.0005)]
+    pub dt: f64,
+    /// Angle units of the arm plots.
+    #[arg(long, value_enum, default_value_t = PlotUnits::Deg)]
+    pub units: PlotUnits,
+    /// Draw the whole cycle: the move, --dwell, the way back, --dwell.
+    #[arg(long)]
+    pub cycle: bool,
+    /// Rest at each end of the cycle (s).
+    #[arg(long, value_name = "S", requires = "cycle")]
+    pub dwell: Option<f64>,
+}
+
+/// Units of the arm plots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PlotUnits {
+    Rad,
+    Deg,
+}
+
+/// `x,y,z` or `x,y,z,theta` (theta defaults to 0). Values are parsed,
+/// not judged: NaN and unreachable poses are the core's to refuse.
+pub fn parse_pose(s: &str) -> Result<[f64; 4], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if !(parts.len() == 3 || parts.len() == 4) {
+        return Err(format!(
+            "expected x,y,z or x,y,z,theta (m, rad), got {} value(s)",
+            parts.len()
+        ));
+    }
+    let mut out = [0.0; 4];
+    for (i, p) in parts.iter().enumerate() {
+        out[i] = p
+            .parse::<f64>()
+            .map_err(|_| format!("`{p}` is not a number (expected x,y,z[,theta] in m, rad)"))?;
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn clap_definition_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn poses_parse() {
+        assert_eq!(parse_pose("-0.15,0,-0.45").unwrap(), [-0.15, 0.0, -0.45, 0.0]);
+        assert_eq!(parse_pose("1, 2, 3, 0.5").unwrap(), [1.0, 2.0, 3.0, 0.5]);
+        assert!(parse_pose("1,2").is_err());
+        assert!(parse_pose("1,2,x").is_err());
+        assert!(parse_pose("NaN,0,0").unwrap()[0].is_nan());
+    }
+}

@@ -1,0 +1,3 @@
+use crate::args::LawsArgs;
+use crate::setup::Ctx;
+pub fn run(_ctx: &Ctx, _a: &LawsArgs) -> anyhow::Result<()> { todo!() }

@@ -1,0 +1,336 @@
+//! From arguments to the core's inputs, and from the core's errors back
+//! to the flag, key or chain they are about. The core decides what is
+//! valid; this module only translates.
+
+use crate::args::{KmixChoice, LawArgs, LimitArgs, MoveArgs};
+use anyhow::{anyhow, Result};
+use nalgebra::Vector4;
+use rrss_config::Config;
+use rrss_core::error::Limit;
+use rrss_core::kmix::{self, Clearance, Constraints, KMix, Selection, SweepRow};
+use rrss_core::{ArmLimits, Error, GateLegs, GateMove, GateSpec, Law, LegSpec};
+use std::path::Path;
+
+/// The robot and where it came from.
+pub struct Ctx {
+    pub cfg: Config,
+    /// `robot.toml` or `the built-in robot`.
+    pub origin: String,
+}
+
+impl Ctx {
+    pub fn load(path: Option<&Path>) -> Result<Ctx> {
+        match path {
+            None => Ok(Ctx {
+                cfg: Config::default(),
+                origin: "the built-in robot".into(),
+            }),
+            Some(p) => {
+                let cfg = Config::load(p).map_err(|e| anyhow!("--robot: {e}"))?;
+                Ok(Ctx {
+                    cfg,
+                    origin: p.display().to_string(),
+                })
+            }
+        }
+    }
+
+    pub fn robot(&self) -> &rrss_core::Robot<f64> {
+        &self.cfg.robot
+    }
+}
+
+/// Formats a pose for messages.
+pub fn pose_str(p: &Vector4<f64>) -> String {
+    format!("({}, {}, {}, {})", p.x, p.y, p.z, p.w)
+}
+
+/// What to call each input of a move in messages (flags for `plan`,
+/// `move N: from` for `moves`).
+#[derive(Clone, Debug)]
+pub struct MoveNames {
+    pub pick: String,
+    pub place: String,
+    pub lift: String,
+}
+
+impl MoveNames {
+    pub fn flags(lift_from_descent: bool) -> Self {
+        MoveNames {
+            pick: "--from".into(),
+            place: "--to".into(),
+            lift: if lift_from_descent { "--descent".into() } else { "--lift".into() },
+        }
+    }
+}
+
+/// The lift of a move from the lift and descent the user gave: the core
+/// derives the descent as `pick.z + lift - place.z`; a given descent must
+/// agree with it, and a descent alone implies the lift. Returns the lift
+/// and whether it was derived from the descent; the error text names
+/// `descent` and `lift` as `names` says.
+pub fn resolve_lift(
+    pick: &Vector4<f64>,
+    place: &Vector4<f64>,
+    lift: Option<f64>,
+    descent: Option<f64>,
+    default_lift: f64,
+    names: (&str, &str),
+) -> Result<(f64, bool)> {
+    let (lift_name, descent_name) = names;
+    match (lift, descent) {
+        (Some(lift), None) => Ok((lift, false)),
+        (None, None) => Ok((default_lift, false)),
+        (None, Some(d)) => Ok((place.z + d - pick.z, true)),
+        (Some(lift), Some(d)) => {
+            let implied = GateMove {
+                pick: *pick,
+                place: *place,
+                lift,
+            }
+            .descent();
+            if (implied - d).abs() <= 1e-9 {
+                Ok((lift, false))
+            } else {
+                Err(anyhow!(
+                    "{descent_name} {d} m disagrees with {lift_name} {lift} m: the descent is from.z + lift - to.z = {implied} m \
+                     (give the lift or the descent, or both consistently)"
+                ))
+            }
+        }
+    }
+}
+
+/// The gate move of `--from/--to/--lift/--descent`; the defaults are the
+/// standard 25 x 300 x 25 mm gate at the robot's work plane.
+pub fn build_move(ctx: &Ctx, args: &MoveArgs) -> Result<(GateMove<f64>, MoveNames)> {
+    let std_move = GateMove::standard(ctx.robot().limits().work_plane_z);
+    let pick = args.from.map_or(std_move.pick, Vector4::from);
+    let place = args.to.map_or(std_move.place, Vector4::from);
+    let (lift, derived) = resolve_lift(
+        &pick,
+        &place,
+        args.lift,
+        args.descent,
+        std_move.lift,
+        ("--lift", "--descent"),
+    )?;
+    Ok((GateMove { pick, place, lift }, MoveNames::flags(derived)))
+}
+
+/// The motion law of `--law` and `--lambda1`.
+pub fn build_law(name: &str, lambda1: Option<f64>) -> Result<Law<f64>> {
+    let law = Law::from_name(name).ok_or_else(|| {
+        anyhow!(
+            "--law: unknown law `{name}` (known: {})",
+            rrss_core::law::LAW_NAMES.join(", ")
+        )
+    })?;
+    match (law, lambda1) {
+        (_, None) => Ok(law),
+        (Law::Corrected345 { .. }, Some(lambda1)) => Ok(Law::Corrected345 { lambda1 }),
+        (_, Some(_)) => Err(anyhow!("--lambda1 applies only to --law 345-corrected (got --law {name})")),
+    }
+}
+
+/// The gate spec of the law flags.
+pub fn build_spec(args: &LawArgs) -> Result<GateSpec<f64>> {
+    let law = build_law(&args.law, args.lambda1)?;
+    let leg = |a: Option<f64>| LegSpec {
+        law,
+        a_max: a.unwrap_or(args.amax),
+        v_max: args.vmax,
+    };
+    Ok(GateSpec {
+        lift: leg(args.amax_lift),
+        traverse: leg(args.amax_traverse),
+        descent: leg(args.amax_descent),
+        rotation_a_max: args.rotation_amax,
+        rotation_v_max: args.rotation_vmax,
+    })
+}
+
+/// Where each arm limit came from, for messages.
+#[derive(Clone, Debug)]
+pub struct LimitNames {
+    pub qd: String,
+    pub qdd: String,
+}
+
+/// The k_mix rule with its constraints, and the arm limits in force
+/// (reported in the summary even for the entropy rules).
+pub struct RuleSetup {
+    pub rule: KMix<f64>,
+    pub arms: ArmLimits<f64>,
+    pub names: LimitNames,
+    pub dk: f64,
+}
+
+pub fn build_rule(ctx: &Ctx, choice: KmixChoice, args: &LimitArgs) -> RuleSetup {
+    let file = ctx.cfg.arm_limits;
+    let arms = ArmLimits {
+        qd_max: args.qd_max.unwrap_or(file.qd_max),
+        qdd_max: args.qdd_max.unwrap_or(file.qdd_max),
+    };
+    let from_file = |key: &str, v: f64, unit: &str| format!("[arm_limits] {key} = {v} {unit} of {}", ctx.origin);
+    let names = LimitNames {
+        qd: match args.qd_max {
+            Some(v) => format!("--qd-max {v} rad/s"),
+            None => from_file("qd_max", arms.qd_max, "rad/s"),
+        },
+        qdd: match args.qdd_max {
+            Some(v) => format!("--qdd-max {v} rad/s^2"),
+            None => from_file("qdd_max", arms.qdd_max, "rad/s^2"),
+        },
+    };
+    let clearance = match (args.clearance_z, args.clearance_radius) {
+        (Some(z_min), Some(radius)) => Some(Clearance { z_min, radius }),
+        _ => None,
+    };
+    let rule = match choice {
+        KmixChoice::Constrained => KMix::Constrained(Constraints { arms, clearance }),
+        KmixChoice::Entropy => KMix::Entropy,
+        KmixChoice::EntropyLiteral => KMix::EntropyLiteral,
+        KmixChoice::Fixed(k) => KMix::Fixed(k),
+    };
+    RuleSetup {
+        rule,
+        arms,
+        names,
+        dk: args.dk,
+    }
+}
+
+/// Translates core errors into messages that name the flag, key or chain.
+#[derive(Clone, Debug)]
+pub struct Explain {
+    pub mv: MoveNames,
+    pub law: Option<LawArgs>,
+    pub limits: Option<LimitNames>,
+    pub clearance_z: Option<f64>,
+}
+
+fn bad(v: f64) -> bool {
+    !(v.is_finite() && v > 0.0)
+}
+
+impl Explain {
+    /// The flag (or other name) a core error is about, if known.
+    fn name_of(&self, e: &Error) -> Option<String> {
+        let param = match e {
+            Error::NonFinite(p) | Error::NotPositive(p) | Error::Negative(p) | Error::OutOfRange(p, _) => *p,
+            Error::Infeasible(Limit::ArmVelocity) => return self.limits.as_ref().map(|l| l.qd.clone()),
+            Error::Infeasible(Limit::ArmAcceleration) => return self.limits.as_ref().map(|l| l.qdd.clone()),
+            Error::Infeasible(Limit::Clearance) => {
+                return self.clearance_z.map(|z| format!("--clearance-z {z} m"));
+            }
+            _ => return None,
+        };
+        let law = self.law.as_ref();
+        Some(
+            match param {
+                "pick" => self.mv.pick.as_str(),
+                "place" => self.mv.place.as_str(),
+                "lift" => self.mv.lift.as_str(),
+                "a_max" => match law {
+                    Some(l) => {
+                        let legs = [
+                            (l.amax_lift, "--amax-lift"),
+                            (l.amax_traverse, "--amax-traverse"),
+                            (l.amax_descent, "--amax-descent"),
+                        ];
+                        legs.iter()
+                            .find(|(v, _)| v.is_some_and(bad))
+                            .map_or("--amax", |(_, f)| *f)
+                    }
+                    None => "--amax",
+                },
+                "v_max" => match law {
+                    Some(l) if l.vmax.is_none_or(|v| !bad(v)) && l.rotation_vmax.is_some_and(bad) => "--rotation-vmax",
+                    _ => "--vmax",
+                },
+                "rotation_a_max" => "--rotation-amax",
+                "lambda1" => "--lambda1",
+                "distance" => "--distance",
+                "dt" => "--dt",
+                "dwell" => "--dwell",
+                "k_mix" => "--kmix",
+                "dk" => "--dk",
+                "qd_max" => "--qd-max",
+                "qdd_max" => "--qdd-max",
+                "z_min" => "--clearance-z",
+                "radius" => "--clearance-radius",
+                other => other,
+            }
+            .to_string(),
+        )
+    }
+
+    /// `name: message`, or `context: message` when no name is known.
+    pub fn err(&self, e: Error, context: &str) -> anyhow::Error {
+        match self.name_of(&e) {
+            Some(name) => anyhow!("{name}: {e}"),
+            None => anyhow!("{context}: {e}"),
+        }
+    }
+}
+
+/// One planned move: legs and the chosen k_mix with its plan and peaks.
+pub struct Planned {
+    pub legs: GateLegs<f64>,
+    pub sel: Selection<f64>,
+}
+
+/// Plans the legs of `mv` and chooses k_mix, checking first that the
+/// pick and place poses are reachable so that such errors name them.
+pub fn plan_move(
+    ctx: &Ctx,
+    mv: &GateMove<f64>,
+    spec: &GateSpec<f64>,
+    rule: &RuleSetup,
+    explain: &Explain,
+) -> Result<Planned> {
+    let robot = ctx.robot();
+    let zero = Vector4::zeros();
+    for (pose, name) in [(&mv.pick, &explain.mv.pick), (&mv.place, &explain.mv.place)] {
+        if pose.iter().all(|v| v.is_finite()) {
+            robot
+                .joint_state(pose, &zero, &zero)
+                .map_err(|e| anyhow!("{name} {}: {e} (robot: {})", pose_str(pose), ctx.origin))?;
+        }
+    }
+    let legs = GateLegs::plan(mv, spec).map_err(|e| explain.err(e, "planning the move"))?;
+    let mut rows = Vec::new();
+    if matches!(rule.rule, KMix::Entropy | KMix::EntropyLiteral) {
+        let n = kmix::grid_len(&legs, rule.dk).map_err(|e| explain.err(e, "k_mix grid"))?;
+        rows = vec![empty_row(); n];
+    }
+    let sel = kmix::select(robot, &legs, &rule.rule, rule.dk, &mut rows)
+        .map_err(|e| explain.err(e, "choosing k_mix (the path between pick and place)"))?;
+    Ok(Planned { legs, sel })
+}
+
+pub fn empty_row() -> SweepRow<f64> {
+    SweepRow {
+        k_mix: 0.0,
+        duration: 0.0,
+        peak_qd: 0.0,
+        peak_qdd: 0.0,
+        score: 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lambda1_only_for_the_corrected_law() {
+        assert!(matches!(
+            build_law("345-corrected", Some(0.3)).unwrap(),
+            Law::Corrected345 { lambda1 } if lambda1 == 0.3
+        ));
+        assert!(build_law("345", Some(0.3)).is_err());
+        assert!(build_law("nope", None).is_err());
+    }
+}
