@@ -8,6 +8,8 @@
 #   PYTHON      interpreter to create the venv with (default: python3)
 #   RRSS_VENV   venv folder (default: target/venv-ci, reused between runs)
 #   PYTEST_ARGS extra pytest arguments
+#   CARGO_TARGET_DIR  cargo target folder of the build (default:
+#               target/py, kept between runs so that a rerun only relinks)
 # Exits non-zero when the build or any test fails.
 set -euo pipefail
 
@@ -27,14 +29,19 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 py="$venv/bin/python"
 export PIP_DISABLE_PIP_VERSION_CHECK=1
+# A target folder of its own: the extension-module build does not fight
+# over target/ with the workspace's cargo runs, and survives between runs.
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target/py}"
 
-echo "python-tests: installing maturin numpy pytest mypy"
-"$py" -m pip install --quiet maturin numpy pytest mypy
+echo "python-tests: installing maturin numpy pytest mypy matplotlib"
+"$py" -m pip install --quiet maturin numpy pytest mypy matplotlib
 echo "python-tests: pip install ./crates/rrss-py"
 "$py" -m pip install --quiet ./crates/rrss-py
 
 cd crates/rrss-py
 # The stub check must run here, not be skipped for lack of mypy.
 export RRSS_REQUIRE_STUBTEST=1
+# The example script must run here too (matplotlib is installed above).
+export RRSS_REQUIRE_MATPLOTLIB=1
 # shellcheck disable=SC2086
 exec "$py" -m pytest tests -p no:cacheprovider ${PYTEST_ARGS:-}

@@ -1,0 +1,165 @@
+"""Kinematics against an independent numpy implementation of the closure equation."""
+
+import numpy as np
+import pytest
+from reference import closure_residual, numpy_ik, random_poses
+
+import rrss
+
+
+def reachable(robot, rng, n):
+    poses = random_poses(rng, n)
+    _, ok, _ = numpy_ik(poses, robot.geometry, robot.limits)
+    return poses[ok.all(axis=1)]
+
+
+def regular(robot, poses):
+    """The poses that keep the robot's parallel-singularity margin (near a
+    parallel singularity distinct poses share the same arm angles)."""
+    _, _, par = robot.conditioning(poses)
+    return poses[par >= robot.limits["min_parallel"]]
+
+
+def test_ik_matches_numpy_closure_on_random_poses(robot, rng):
+    poses = random_poses(rng, 20000)
+    alpha, ok, _ = numpy_ik(poses, robot.geometry, robot.limits)
+    good = ok.all(axis=1)
+    assert good.sum() > 2000, "the sample should hit the workspace often"
+    q = robot.ik(poses[good])
+    assert q.shape == (good.sum(), 4) and q.dtype == np.float64
+    np.testing.assert_allclose(q, alpha[good], rtol=0, atol=1e-12)
+    assert closure_residual(poses[good], q, robot.geometry).max() < 1e-12
+
+
+def test_ik_rejects_what_numpy_rejects(robot, rng):
+    poses = random_poses(rng, 3000)
+    _, ok, _ = numpy_ik(poses, robot.geometry, robot.limits)
+    for pose, row in zip(poses, ok):
+        if row.all():
+            continue
+        with pytest.raises(rrss.PlanError, match="chain [1-4]") as err:
+            robot.ik(pose)
+        chain = int(str(err.value).split("chain ")[1][0])
+        assert not row[chain - 1], f"rrss blamed chain {chain}, numpy accepts it: {err.value}"
+
+
+def test_ik_elbow_in_matches_numpy(rng):
+    robot = rrss.Robot(branch="elbow-in", alpha_min=-np.pi, alpha_max=np.pi)
+    poses = random_poses(rng, 5000)
+    alpha, ok, _ = numpy_ik(poses, robot.geometry, robot.limits)
+    good = ok.all(axis=1)
+    assert good.sum() > 100
+    np.testing.assert_allclose(robot.ik(poses[good]), alpha[good], atol=1e-12)
+
+
+def test_ik_single_and_batch_agree(robot, rng):
+    poses = reachable(robot, rng, 2000)[:50]
+    batch = robot.ik(poses)
+    single = np.array([robot.ik(p) for p in poses])
+    np.testing.assert_array_equal(batch, single)
+    assert robot.ik(poses[0]).shape == (4,)
+    assert robot.ik(poses[0].tolist()).shape == (4,)
+    assert robot.ik(np.empty((0, 4))).shape == (0, 4)
+
+
+def test_round_trip_fk_ik(robot, rng):
+    poses = regular(robot, reachable(robot, rng, 20000))
+    q = robot.ik(poses)
+    # Seeded near the pose, Newton finds that pose.
+    seed = poses + rng.normal(0.0, 1e-3, poses.shape)
+    back = robot.fk(q, seed=seed)
+    np.testing.assert_allclose(back, poses, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(robot.ik(back), q, rtol=0, atol=1e-12)
+
+
+def test_fk_default_seed_returns_a_valid_solution(robot, rng):
+    poses = regular(robot, reachable(robot, rng, 3000))
+    central = poses[(np.abs(poses[:, 3]) < 0.3) & (np.hypot(poses[:, 0], poses[:, 1]) < 0.2)]
+    q = robot.ik(central)
+    x = robot.fk(q)
+    # A 4-RR(SS)2 robot has several assembly modes: whatever pose fk returns
+    # must close every chain with the given arm angles.
+    assert closure_residual(x, q, robot.geometry).max() < 1e-9
+    np.testing.assert_allclose(robot.ik(x), q, atol=1e-9)
+    assert np.mean(np.abs(x - central).max(axis=1) < 1e-9) > 0.9
+
+
+def test_ik_of_fk_round_trip_from_angles(robot):
+    q = robot.ik([0.02, -0.03, -0.47, 0.1])
+    x = robot.fk(q, seed=[0.0, 0.0, -0.45, 0.0])
+    np.testing.assert_allclose(x, [0.02, -0.03, -0.47, 0.1], atol=1e-10)
+
+
+def test_jacobian_matches_finite_differences(robot, rng):
+    poses = reachable(robot, rng, 2000)[:40]
+    jac = robot.jacobian(poses)
+    assert jac.shape == (len(poses), 4, 4)
+    h = 1e-6
+    for k in range(4):
+        step = np.zeros(4)
+        step[k] = h
+        fd = (robot.ik(poses + step) - robot.ik(poses - step)) / (2 * h)
+        np.testing.assert_allclose(jac[:, :, k], fd, rtol=1e-6, atol=1e-6)
+    np.testing.assert_array_equal(robot.jacobian(poses[0]), jac[0])
+
+
+def test_joint_state_velocity_and_acceleration_by_differences(robot):
+    # A smooth path x(t); qd and qdd must be the time derivatives of ik(x(t)).
+    def path(t):
+        return np.stack(
+            [0.1 * np.sin(3 * t), 0.05 * np.cos(2 * t), -0.45 + 0.03 * np.sin(t), 0.2 * np.sin(1.5 * t)], axis=-1
+        )
+
+    def vel(t):
+        return np.stack(
+            [0.3 * np.cos(3 * t), -0.1 * np.sin(2 * t), 0.03 * np.cos(t), 0.3 * np.cos(1.5 * t)], axis=-1
+        )
+
+    def acc(t):
+        return np.stack(
+            [-0.9 * np.sin(3 * t), -0.2 * np.cos(2 * t), -0.03 * np.sin(t), -0.45 * np.sin(1.5 * t)], axis=-1
+        )
+
+    t = np.linspace(0.1, 2.0, 25)
+    q, qd, qdd = robot.joint_state(path(t), vel(t), acc(t))
+    np.testing.assert_allclose(q, robot.ik(path(t)), atol=1e-14)
+    h = 1e-4
+    fd_v = (robot.ik(path(t + h)) - robot.ik(path(t - h))) / (2 * h)
+    fd_a = (robot.ik(path(t + h)) - 2 * robot.ik(path(t)) + robot.ik(path(t - h))) / h**2
+    np.testing.assert_allclose(qd, fd_v, rtol=1e-6, atol=1e-7)
+    np.testing.assert_allclose(qdd, fd_a, rtol=1e-4, atol=1e-4)
+    # qd = J xd
+    jac = robot.jacobian(path(t))
+    np.testing.assert_allclose(qd, np.einsum("nij,nj->ni", jac, vel(t)), atol=1e-12)
+
+
+def test_joint_state_defaults_and_broadcast(robot):
+    pose = np.array([[0.0, 0.0, -0.45, 0.0], [0.05, 0.0, -0.45, 0.0]])
+    q, qd, qdd = robot.joint_state(pose)
+    assert q.shape == qd.shape == qdd.shape == (2, 4)
+    assert not qd.any() and not qdd.any()
+    _, qd, _ = robot.joint_state(pose, [0.1, 0.0, 0.0, 0.0])
+    np.testing.assert_allclose(qd, robot.jacobian(pose)[:, :, 0] * 0.1)
+
+
+def test_conditioning(robot, rng):
+    poses = reachable(robot, rng, 2000)[:20]
+    cond, trans, par = robot.conditioning(poses)
+    assert cond.shape == (20,) and trans.shape == (20, 4) and par.shape == (20,)
+    _, _, ref = numpy_ik(poses, robot.geometry, robot.limits)
+    np.testing.assert_allclose(trans, ref, atol=1e-12)
+    assert np.all(cond >= 1.0) and np.all((par > 0) & (par <= 1))
+    c1, t1, p1 = robot.conditioning(poses[0])
+    assert isinstance(c1, float) and isinstance(p1, float) and t1.shape == (4,)
+
+
+def test_robot_geometry_and_limits(robot):
+    g = robot.geometry
+    assert g == pytest.approx(
+        dict(r1=0.15, r2=0.06, l1=0.2, l2=0.45, zeta1=np.radians(120), zeta2=np.radians(10), zeta3=np.radians(10))
+    )
+    assert robot.limits["branch"] == "elbow-out"
+    assert robot.arm_limits == {"qd_max": 20.0, "qdd_max": 1000.0}
+    custom = rrss.Robot(l2=0.5, qd_max=15.0)
+    assert custom.geometry["l2"] == 0.5 and custom.arm_limits["qd_max"] == 15.0
+    assert "l2=0.5" in repr(custom)

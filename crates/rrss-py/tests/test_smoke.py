@@ -1,4 +1,0 @@
-import rrss
-
-def test_version():
-    assert rrss.__version__
