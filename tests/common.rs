@@ -34,3 +34,30 @@ pub fn cases(default: usize) -> usize {
         .and_then(|s| s.parse().ok())
         .unwrap_or(default)
 }
+
+use rrss_core::{GateLegs, GateMove, GatePlan, GateSpec, Law, Robot};
+
+/// The paper's standard case: the default robot and the legs of the
+/// 25 x 300 x 25 mm gate at 25 m/s^2 with the 345-corrected trapezoid.
+pub fn standard_legs() -> (Robot<f64>, GateLegs<f64>) {
+    let robot = Robot::default();
+    let gate = GateMove::standard(robot.limits().work_plane_z);
+    let legs = GateLegs::plan(&gate, &GateSpec::uniform(Law::corrected345(), 25.0)).unwrap();
+    (robot, legs)
+}
+
+/// Largest |arm velocity| and |arm acceleration| over samples of `plan`
+/// every `dt` (s), from the analytic joint state at each sample.
+pub fn sampled_peaks(robot: &Robot<f64>, plan: &GatePlan<f64>, dt: f64) -> (f64, f64) {
+    let n = (plan.duration() / dt).ceil() as usize;
+    let (mut qd, mut qdd) = (0.0f64, 0.0f64);
+    for i in 0..=n {
+        let s = plan.state((i as f64 * dt).min(plan.duration()));
+        let j = robot
+            .joint_state(&s.pose, &s.velocity, &s.acceleration)
+            .unwrap();
+        qd = qd.max(j.qd.amax());
+        qdd = qdd.max(j.qdd.amax());
+    }
+    (qd, qdd)
+}

@@ -147,6 +147,8 @@ impl<T: Real, P: Trajectory<T>> Iterator for Setpoints<'_, T, P> {
     }
 }
 
+impl<T: Real, P: Trajectory<T>> ExactSizeIterator for Setpoints<'_, T, P> {}
+
 /// A pick-and-place cycle: pick to place, dwell, place to pick, dwell.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cycle<T> {

@@ -1,0 +1,334 @@
+//! k_mix selection: the entropy-weight method against an implementation
+//! of eq. 21-25 written here, the constrained rule against dense
+//! resampling, the clearance, the fastest feasible acceleration, and the
+//! errors.
+
+use rrss_core::kmix::{self, clearance_z, grid_len, sweep, DEFAULT_DK};
+use rrss_core::{
+    arm_peaks, fastest, ArmLimits, Clearance, Constraints, Error, GatePlan, GateSpec, KMix, Law,
+    Limit, SweepRow,
+};
+use rrss_tests::{sampled_peaks, standard_legs};
+
+/// 10x finer than the 0.1 ms at which moves are checked.
+const FINE: f64 = 1e-5;
+
+fn standard_sweep() -> Vec<SweepRow<f64>> {
+    let (robot, legs) = standard_legs();
+    let mut rows = vec![
+        SweepRow {
+            k_mix: 0.0,
+            duration: 0.0,
+            peak_qd: 0.0,
+            peak_qdd: 0.0,
+            score: 0.0
+        };
+        grid_len(&legs, DEFAULT_DK).unwrap()
+    ];
+    let n = sweep(&robot, &legs, DEFAULT_DK, &mut rows).unwrap();
+    rows.truncate(n);
+    rows
+}
+
+/// Eq. 21-25 straight from the paper: normalize each criterion to
+/// (max - x) / (max - min), shares f_ij, entropies H_j, weights
+/// w_j = (1 - H_j) / (2 - H_1 - H_2), index M_i = sum_j w_j f_ij.
+fn paper_index(rows: &[SweepRow<f64>]) -> Vec<f64> {
+    let n = rows.len() as f64;
+    let criteria: Vec<Vec<f64>> = vec![
+        rows.iter().map(|r| r.peak_qdd).collect(),
+        rows.iter().map(|r| r.duration).collect(),
+    ];
+    let shares: Vec<Vec<f64>> = criteria
+        .iter()
+        .map(|x| {
+            let (lo, hi) = x
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+            let p: Vec<f64> = x.iter().map(|v| (hi - v) / (hi - lo)).collect();
+            let sum: f64 = p.iter().sum();
+            p.iter().map(|v| v / sum).collect()
+        })
+        .collect();
+    let h: Vec<f64> = shares
+        .iter()
+        .map(|f| {
+            -f.iter()
+                .map(|&v| if v > 0.0 { v * v.ln() } else { 0.0 })
+                .sum::<f64>()
+                / n.ln()
+        })
+        .collect();
+    let w: Vec<f64> = h
+        .iter()
+        .map(|hj| (1.0 - hj) / (2.0 - h[0] - h[1]))
+        .collect();
+    (0..rows.len())
+        .map(|i| w[0] * shares[0][i] + w[1] * shares[1][i])
+        .collect()
+}
+
+#[test]
+fn the_sweep_follows_eq_20_and_the_entropy_index_eq_21_to_25() {
+    let rows = standard_sweep();
+    let (_, legs) = standard_legs();
+    let [t1, t2, _] = legs.durations();
+    // The grid: k_min (eq. 19: max(0, 1 - T2 / 2T1) = 0 here) to 1 by 0.01.
+    assert_eq!(rows.len(), 101);
+    assert_eq!(rows[0].k_mix, (1.0f64 - t2 / (2.0 * t1)).max(0.0));
+    assert_eq!(rows[100].k_mix, 1.0);
+    for (i, r) in rows.iter().enumerate() {
+        assert!((r.k_mix - i as f64 * 0.01).abs() < 1e-12);
+        assert!((r.duration - (t2 + 2.0 * t1 * r.k_mix)).abs() < 1e-12);
+    }
+    for (r, m) in rows.iter().zip(paper_index(&rows)) {
+        assert!(
+            (r.score - m).abs() < 1e-12,
+            "score {} vs eq. 25 {m}",
+            r.score
+        );
+    }
+}
+
+#[test]
+fn entropy_and_the_literal_rule_choose_differently() {
+    let (robot, legs) = standard_legs();
+    let rows = standard_sweep();
+    let index = paper_index(&rows);
+    let argmax = (0..rows.len())
+        .max_by(|&a, &b| index[a].total_cmp(&index[b]))
+        .unwrap();
+    let argmin = (0..rows.len())
+        .min_by(|&a, &b| index[a].total_cmp(&index[b]))
+        .unwrap();
+    let mut buf = vec![rows[0]; rows.len()];
+    let best = kmix::select(&robot, &legs, &KMix::Entropy, DEFAULT_DK, &mut buf).unwrap();
+    let literal = kmix::select(&robot, &legs, &KMix::EntropyLiteral, DEFAULT_DK, &mut buf).unwrap();
+    assert_eq!(best.plan.k_mix(), rows[argmax].k_mix);
+    assert_eq!(literal.plan.k_mix(), rows[argmin].k_mix);
+    // On the default robot and the standard move the best compromise is
+    // interior and differs from the literal reading.
+    let k = best.plan.k_mix();
+    assert!(
+        k > rows[0].k_mix + 0.005 && k < 0.995,
+        "entropy chose an end of the grid: {k}"
+    );
+    assert!(
+        (k - literal.plan.k_mix()).abs() > 0.05,
+        "entropy {k} vs literal {}",
+        literal.plan.k_mix()
+    );
+    println!(
+        "entropy (best compromise) k_mix = {k:.2}, literal (paper's minimum) k_mix = {:.2}",
+        literal.plan.k_mix()
+    );
+}
+
+#[test]
+fn arm_peaks_are_within_half_a_percent_of_a_10x_finer_sampling() {
+    let (robot, legs) = standard_legs();
+    for k in [0.0, 0.3, 0.59, 0.73, 0.9, 1.0] {
+        let plan = GatePlan::new(legs, k).unwrap();
+        let p = arm_peaks(&robot, &plan).unwrap();
+        let (qd, qdd) = sampled_peaks(&robot, &plan, FINE);
+        assert!(
+            (p.qd - qd).abs() <= 0.005 * qd,
+            "k {k}: qd {} vs {qd}",
+            p.qd
+        );
+        assert!(
+            (p.qdd - qdd).abs() <= 0.005 * qdd,
+            "k {k}: qdd {} vs {qdd}",
+            p.qdd
+        );
+        // The reported time and chain are where the peak is.
+        let s = plan.state(p.qdd_time);
+        let j = robot
+            .joint_state(&s.pose, &s.velocity, &s.acceleration)
+            .unwrap();
+        assert!((j.qdd[p.qdd_chain as usize - 1].abs() - p.qdd).abs() < 1e-9 * p.qdd);
+    }
+}
+
+#[test]
+fn constrained_is_the_smallest_feasible_grid_point() {
+    let (robot, legs) = standard_legs();
+    for qdd_max in [140.0, 160.0, 180.0] {
+        let cons = Constraints {
+            arms: ArmLimits {
+                qd_max: 20.0,
+                qdd_max,
+            },
+            clearance: None,
+        };
+        let sel = kmix::constrained(&robot, &legs, &cons, DEFAULT_DK).unwrap();
+        let k = sel.plan.k_mix();
+        assert!(k > 0.0 && k < 1.0, "{qdd_max}: {k}");
+        let (qd, qdd) = sampled_peaks(&robot, &sel.plan, FINE);
+        assert!(
+            qdd <= qdd_max * (1.0 + 1e-6) && qd <= 20.0,
+            "k {k}: {qdd} > {qdd_max}"
+        );
+        let below = GatePlan::new(legs, k - DEFAULT_DK).unwrap();
+        let (_, qdd_below) = sampled_peaks(&robot, &below, FINE);
+        assert!(
+            qdd_below > qdd_max,
+            "k {} also keeps {qdd_max}: {qdd_below}",
+            k - DEFAULT_DK
+        );
+    }
+}
+
+#[test]
+fn clearance_is_exact_and_kept_in_the_guarded_region() {
+    let (robot, legs) = standard_legs();
+    let gate = legs.gate;
+    let clearance = Clearance {
+        z_min: gate.pick.z + 0.024,
+        radius: 0.01,
+    };
+    // clearance_z against the lowest sampled height in the region.
+    let guarded_min = |plan: &GatePlan<f64>| {
+        let n = (plan.duration() / FINE).ceil() as usize;
+        (0..=n)
+            .map(|i| plan.pose((i as f64 * FINE).min(plan.duration())))
+            .filter(|p| {
+                (p.xy() - gate.pick.xy()).norm() >= clearance.radius
+                    && (p.xy() - gate.place.xy()).norm() >= clearance.radius
+            })
+            .map(|p| p.z)
+            .fold(f64::MAX, f64::min)
+    };
+    for k in [0.2, 0.5, 0.8, 1.0] {
+        let plan = GatePlan::new(legs, k).unwrap();
+        let exact = clearance_z(&plan, &clearance).unwrap();
+        let sampled = guarded_min(&plan);
+        assert!(
+            sampled >= exact - 1e-12 && sampled - exact < 1e-6,
+            "k {k}: {sampled} vs {exact}"
+        );
+    }
+    let cons = Constraints {
+        arms: ArmLimits {
+            qd_max: 100.0,
+            qdd_max: 1e4,
+        },
+        clearance: Some(clearance),
+    };
+    let sel = kmix::constrained(&robot, &legs, &cons, DEFAULT_DK).unwrap();
+    let k = sel.plan.k_mix();
+    assert!(k > 0.0 && k < 1.0, "{k}");
+    assert!(guarded_min(&sel.plan) >= clearance.z_min - 1e-12);
+    let below = GatePlan::new(legs, k - DEFAULT_DK).unwrap();
+    assert!(guarded_min(&below) < clearance.z_min);
+    // An obstacle above the traverse height: infeasible, naming it.
+    let high = Constraints {
+        clearance: Some(Clearance {
+            z_min: gate.pick.z + 0.03,
+            radius: 0.04,
+        }),
+        ..cons
+    };
+    let e = kmix::constrained(&robot, &legs, &high, DEFAULT_DK).unwrap_err();
+    assert_eq!(e, Error::Infeasible(Limit::Clearance));
+    assert!(e.to_string().contains("clearance"), "{e}");
+}
+
+#[test]
+fn limits_no_k_mix_keeps_are_errors_naming_the_limit() {
+    let (robot, legs) = standard_legs();
+    let tight = Constraints {
+        arms: ArmLimits {
+            qd_max: 20.0,
+            qdd_max: 50.0,
+        },
+        clearance: None,
+    };
+    let e = kmix::constrained(&robot, &legs, &tight, DEFAULT_DK).unwrap_err();
+    assert_eq!(e, Error::Infeasible(Limit::ArmAcceleration));
+    assert!(e.to_string().contains("acceleration"), "{e}");
+    let slow = Constraints {
+        arms: ArmLimits {
+            qd_max: 1.0,
+            qdd_max: 1000.0,
+        },
+        clearance: None,
+    };
+    assert_eq!(
+        kmix::constrained(&robot, &legs, &slow, DEFAULT_DK),
+        Err(Error::Infeasible(Limit::ArmVelocity))
+    );
+    let bad = Constraints {
+        arms: ArmLimits {
+            qd_max: -1.0,
+            qdd_max: 1000.0,
+        },
+        clearance: None,
+    };
+    assert!(kmix::constrained(&robot, &legs, &bad, DEFAULT_DK)
+        .unwrap_err()
+        .to_string()
+        .contains("qd_max"));
+    let mut rows = vec![standard_sweep()[0]; 10];
+    assert_eq!(
+        sweep(&robot, &legs, DEFAULT_DK, &mut rows),
+        Err(Error::BufferTooSmall { needed: 101 })
+    );
+    for dk in [0.0, -0.1, 2.0, f64::NAN, 1e-9] {
+        let e = grid_len(&legs, dk).unwrap_err();
+        assert!(e.to_string().contains("dk"), "{dk}: {e}");
+    }
+    let e = kmix::select(&robot, &legs, &KMix::Fixed(1.5), DEFAULT_DK, &mut []).unwrap_err();
+    assert!(e.to_string().contains("k_mix"), "{e}");
+    let fixed = kmix::select(&robot, &legs, &KMix::Fixed(0.73), DEFAULT_DK, &mut []).unwrap();
+    assert_eq!(fixed.plan.k_mix(), 0.73);
+}
+
+#[test]
+fn the_fastest_feasible_acceleration_touches_its_binding_limit() {
+    let (robot, legs) = standard_legs();
+    let spec = GateSpec::uniform(Law::corrected345(), 25.0);
+    let reference = GatePlan::new(legs, 0.73).unwrap();
+    for limits in [
+        ArmLimits {
+            qd_max: 20.0,
+            qdd_max: 1000.0,
+        },
+        ArmLimits {
+            qd_max: 12.0,
+            qdd_max: 1000.0,
+        },
+        ArmLimits {
+            qd_max: 30.0,
+            qdd_max: 400.0,
+        },
+    ] {
+        let f = fastest(&robot, &legs.gate, &spec, 0.73, &limits).unwrap();
+        // Scaling every acceleration by s shortens time by sqrt(s).
+        assert!((f.plan.duration() - reference.duration() / f.scale.sqrt()).abs() < 1e-12);
+        assert!((f.spec.traverse.a_max - 25.0 * f.scale).abs() < 1e-9);
+        let (qd, qdd) = sampled_peaks(&robot, &f.plan, FINE / f.scale.sqrt());
+        let (used_v, used_a) = (qd / limits.qd_max, qdd / limits.qdd_max);
+        match f.binding {
+            Limit::ArmVelocity => assert!(
+                (used_v - 1.0).abs() < 0.005 && used_a <= 1.0 + 1e-6,
+                "{used_v} {used_a}"
+            ),
+            Limit::ArmAcceleration => assert!(
+                (used_a - 1.0).abs() < 0.005 && used_v <= 1.0 + 1e-6,
+                "{used_v} {used_a}"
+            ),
+            Limit::Clearance => panic!("clearance cannot bind here"),
+        }
+    }
+    let limited = GateSpec {
+        rotation_v_max: Some(1.0),
+        ..spec
+    };
+    assert!(
+        fastest(&robot, &legs.gate, &limited, 0.73, &ArmLimits::default())
+            .unwrap_err()
+            .to_string()
+            .contains("v_max")
+    );
+}
