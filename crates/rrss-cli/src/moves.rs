@@ -1,3 +1,284 @@
+//! `rrss moves FILE`: a list of chained gate moves, planned one by one
+//! by the core and written as one continuous setpoint file.
+//!
+//! The file is CSV (header `x0,y0,z0,theta0,x1,y1,z1,theta1,lift,descent,dwell`;
+//! `x0..z0`, `x1..z1` required, the others optional, an empty cell takes
+//! the default) or TOML (`[[move]]` tables with `from`, `to`, `lift`,
+//! `descent`, `dwell`; `from` may be left out after the first move).
+//! Every move must start where the previous one ended.
+
 use crate::args::MovesArgs;
-use crate::setup::Ctx;
-pub fn run(_ctx: &Ctx, _a: &MovesArgs) -> anyhow::Result<()> { todo!() }
+use crate::plan::{check_json, report, write_setpoints};
+use crate::setup::{build_rule, build_spec, plan_move, resolve_lift, Ctx, Explain, MoveNames};
+use crate::summary::{MoveSummary, Summary};
+use anyhow::{anyhow, Context, Result};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use nalgebra::Vector4;
+use rrss_core::gate::CartesianState;
+use rrss_core::setpoint::Trajectory;
+use rrss_core::{GateMove, GatePlan};
+use serde::Deserialize;
+use std::io::IsTerminal;
+use std::path::Path;
+
+/// How far (m, rad) a move may start from the previous move's end.
+const JOIN_TOLERANCE: f64 = 1e-9;
+
+/// One move as written in the file; `line` is for messages.
+#[derive(Clone, Debug)]
+pub struct MoveSpec {
+    pub from: Option<[f64; 4]>,
+    pub to: [f64; 4],
+    pub lift: Option<f64>,
+    pub descent: Option<f64>,
+    pub dwell: Option<f64>,
+    /// `move N (line L)`.
+    pub label: String,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TomlFile {
+    #[serde(rename = "move", default)]
+    moves: Vec<TomlMove>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TomlMove {
+    from: Option<Vec<f64>>,
+    to: Vec<f64>,
+    lift: Option<f64>,
+    descent: Option<f64>,
+    dwell: Option<f64>,
+}
+
+const CSV_COLUMNS: [&str; 11] = [
+    "x0", "y0", "z0", "theta0", "x1", "y1", "z1", "theta1", "lift", "descent", "dwell",
+];
+const CSV_REQUIRED: [&str; 6] = ["x0", "y0", "z0", "x1", "y1", "z1"];
+
+fn pose(v: &[f64], what: &str) -> Result<[f64; 4]> {
+    match v.len() {
+        3 => Ok([v[0], v[1], v[2], 0.0]),
+        4 => Ok([v[0], v[1], v[2], v[3]]),
+        n => Err(anyhow!("{what}: expected [x, y, z] or [x, y, z, theta] (m, rad), got {n} value(s)")),
+    }
+}
+
+/// Parses a TOML list of moves.
+pub fn parse_toml(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
+    let file: TomlFile = toml::from_str(text).map_err(|e| {
+        let at = e.span().map_or(String::new(), |s| {
+            let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
+            format!(":{line}")
+        });
+        anyhow!("{origin}{at}: {}", e.message().trim())
+    })?;
+    let mut out = Vec::with_capacity(file.moves.len());
+    for (i, m) in file.moves.into_iter().enumerate() {
+        let label = format!("{origin}: move {}", i + 1);
+        out.push(MoveSpec {
+            from: m.from.as_deref().map(|v| pose(v, &format!("{label}: from"))).transpose()?,
+            to: pose(&m.to, &format!("{label}: to"))?,
+            lift: m.lift,
+            descent: m.descent,
+            dwell: m.dwell,
+            label,
+        });
+    }
+    Ok(out)
+}
+
+/// Parses a CSV list of moves (columns by header name).
+pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
+    let mut r = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
+    let header = r.headers().with_context(|| format!("{origin}: header"))?.clone();
+    let mut index = [None; 11];
+    for (j, name) in header.iter().enumerate() {
+        let k = CSV_COLUMNS
+            .iter()
+            .position(|c| *c == name)
+            .ok_or_else(|| anyhow!("{origin}: unknown column `{name}` (known: {})", CSV_COLUMNS.join(",")))?;
+        if index[k].replace(j).is_some() {
+            return Err(anyhow!("{origin}: column `{name}` appears twice"));
+        }
+    }
+    for req in CSV_REQUIRED {
+        let k = CSV_COLUMNS.iter().position(|c| *c == req).unwrap_or(0);
+        if index[k].is_none() {
+            return Err(anyhow!("{origin}: missing column `{req}` (required: {})", CSV_REQUIRED.join(",")));
+        }
+    }
+    let mut out = Vec::new();
+    for (i, rec) in r.records().enumerate() {
+        let rec = rec.with_context(|| format!("{origin}: row {}", i + 1))?;
+        let line = rec.position().map_or(i as u64 + 2, |p| p.line());
+        let label = format!("{origin}: move {} (line {line})", i + 1);
+        let mut v = [None; 11];
+        for (k, slot) in v.iter_mut().enumerate() {
+            let Some(cell) = index[k].and_then(|j| rec.get(j)).filter(|c| !c.is_empty()) else {
+                continue;
+            };
+            *slot = Some(
+                cell.parse::<f64>()
+                    .map_err(|_| anyhow!("{label}: column `{}`: `{cell}` is not a number", CSV_COLUMNS[k]))?,
+            );
+        }
+        for req in CSV_REQUIRED {
+            let k = CSV_COLUMNS.iter().position(|c| *c == req).unwrap_or(0);
+            if v[k].is_none() {
+                return Err(anyhow!("{label}: column `{req}` is empty"));
+            }
+        }
+        let g = |k: usize| v[k].unwrap_or(0.0);
+        out.push(MoveSpec {
+            from: Some([g(0), g(1), g(2), g(3)]),
+            to: [g(4), g(5), g(6), g(7)],
+            lift: v[8],
+            descent: v[9],
+            dwell: v[10],
+            label,
+        });
+    }
+    Ok(out)
+}
+
+/// Reads a moves file: TOML for `.toml`, CSV otherwise.
+pub fn read(path: &Path) -> Result<Vec<MoveSpec>> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| anyhow!("FILE {origin}: cannot read the moves file: {e}"))?;
+    let moves = match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("toml") => parse_toml(&text, &origin)?,
+        _ => parse_csv(&text, &origin)?,
+    };
+    if moves.is_empty() {
+        return Err(anyhow!("FILE {origin}: no moves in the file"));
+    }
+    Ok(moves)
+}
+
+/// Moves one after another, each followed by its dwell.
+pub struct Chain {
+    /// (start time, plan, dwell after it).
+    pub parts: Vec<(f64, GatePlan<f64>, f64)>,
+    pub duration: f64,
+}
+
+impl Chain {
+    pub fn new(parts: Vec<(GatePlan<f64>, f64)>) -> Self {
+        let mut t = 0.0;
+        let mut out = Vec::with_capacity(parts.len());
+        for (plan, dwell) in parts {
+            out.push((t, plan, dwell));
+            t += plan.duration() + dwell;
+        }
+        Chain { parts: out, duration: t }
+    }
+}
+
+impl Trajectory<f64> for Chain {
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+    fn state(&self, t: f64) -> CartesianState<f64> {
+        // The last part starting at or before t (the first for t < 0).
+        let i = self.parts.partition_point(|p| p.0 <= t).saturating_sub(1);
+        let (start, plan, _) = &self.parts[i];
+        plan.state(t - start)
+    }
+}
+
+pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
+    check_json(&args.output)?;
+    let specs = read(&args.file)?;
+    let spec = build_spec(&args.law)?;
+    let rule = build_rule(ctx, args.kmix.kmix, &args.kmix.limits);
+    if !(args.dwell.is_finite() && args.dwell >= 0.0) {
+        return Err(anyhow!("--dwell: must be a finite time >= 0 s (got {})", args.dwell));
+    }
+    let default_lift = GateMove::standard(ctx.robot().limits().work_plane_z).lift;
+    let mut prev: Option<Vector4<f64>> = None;
+    let mut parts = Vec::with_capacity(specs.len());
+    let mut summaries = Vec::with_capacity(specs.len());
+    let mut t = 0.0;
+    for m in &specs {
+        let place = Vector4::from(m.to);
+        let pick = match (m.from, prev) {
+            (Some(f), Some(p)) => {
+                let f = Vector4::from(f);
+                if (f - p).abs().max() > JOIN_TOLERANCE {
+                    return Err(anyhow!(
+                        "{}: from {} is not where the previous move ends, {}: the setpoints would jump",
+                        m.label,
+                        crate::setup::pose_str(&f),
+                        crate::setup::pose_str(&p)
+                    ));
+                }
+                p
+            }
+            (Some(f), None) => Vector4::from(f),
+            (None, Some(p)) => p,
+            (None, None) => return Err(anyhow!("{}: the first move needs `from`", m.label)),
+        };
+        let names = (format!("{}: lift", m.label), format!("{}: descent", m.label));
+        let (lift, derived) =
+            resolve_lift(&pick, &place, m.lift, m.descent, default_lift, (&names.0, &names.1))?;
+        let dwell = m.dwell.unwrap_or(args.dwell);
+        if !(dwell.is_finite() && dwell >= 0.0) {
+            return Err(anyhow!("{}: dwell must be a finite time >= 0 s (got {dwell})", m.label));
+        }
+        let explain = Explain {
+            mv: MoveNames {
+                pick: format!("{}: from", m.label),
+                place: format!("{}: to", m.label),
+                lift: if derived { names.1.clone() } else { names.0.clone() },
+            },
+            law: Some(args.law.clone()),
+            limits: Some(rule.names.clone()),
+            clearance_z: args.kmix.limits.clearance_z,
+        };
+        let planned = plan_move(ctx, &GateMove { pick, place, lift }, &spec, &rule, &explain)
+            .map_err(|e| {
+                if e.to_string().starts_with(&m.label) {
+                    e
+                } else {
+                    anyhow!("{}: {e:#}", m.label)
+                }
+            })?;
+        summaries.push(MoveSummary::new(&planned, t, dwell));
+        t += planned.sel.plan.duration() + dwell;
+        parts.push((planned.sel.plan, dwell));
+        prev = Some(place);
+    }
+    let chain = Chain::new(parts);
+    let progress = if std::io::stderr().is_terminal() {
+        let pb = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
+        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} setpoints {eta}") {
+            pb.set_style(style);
+        }
+        pb
+    } else {
+        ProgressBar::hidden()
+    };
+    let explain = Explain {
+        mv: MoveNames::flags(false),
+        law: Some(args.law.clone()),
+        limits: Some(rule.names.clone()),
+        clearance_z: args.kmix.limits.clearance_z,
+    };
+    let output = write_setpoints(ctx, &chain, &args.output, &explain, &progress)?;
+    progress.finish_and_clear();
+    let summary = Summary::new(
+        "moves",
+        &ctx.origin,
+        &spec,
+        &rule,
+        args.kmix.kmix.name(),
+        summaries,
+        chain.duration,
+        None,
+        output,
+    );
+    report(&summary, args.output.json)
+}

@@ -55,7 +55,7 @@ pub fn write_setpoints<P: Trajectory<f64>>(
 pub fn report(summary: &Summary, json: bool) -> Result<()> {
     if json {
         let mut out = std::io::stdout().lock();
-        serde_json::to_writer_pretty(&mut out, summary)?;
+        out.write_all(serde_json::to_string_pretty(summary)?.as_bytes())?;
         out.write_all(b"\n")?;
         out.flush()?;
     } else {

@@ -179,7 +179,7 @@ impl Summary {
         if let Some(m) = self.moves.first() {
             if self.command == "plan" {
                 s += &format!(
-                    "  move             ({}, {}, {}, {}) -> ({}, {}, {}, {}), lift {} m, descent {} m\n",
+                    "  move             ({}, {}, {}, {}) -> ({}, {}, {}, {}), lift {:.6} m, descent {:.6} m\n",
                     m.from[0], m.from[1], m.from[2], m.from[3], m.to[0], m.to[1], m.to[2], m.to[3], m.lift_m, m.descent_m
                 );
                 s += &format!(

@@ -67,7 +67,8 @@ impl Table {
         if !x.is_finite() {
             return Err(anyhow!("non-finite value {x} in the setpoints"));
         }
-        w.write_field(self.float.format_finite(x))?;
+        // `+ 0.0` writes -0.0 as 0.0.
+        w.write_field(self.float.format_finite(x + 0.0))?;
         Ok(())
     }
 
