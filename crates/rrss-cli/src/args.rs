@@ -25,16 +25,22 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Print the robot file (the built-in robot, or --robot's with every key filled) as TOML.
+    #[command(allow_negative_numbers = true)]
     Robot(RobotArgs),
     /// Plan one gate move (or a whole pick-and-place cycle) and write its setpoints as CSV.
+    #[command(allow_negative_numbers = true)]
     Plan(PlanArgs),
     /// Plan a list of chained moves from FILE (CSV or TOML) into one continuous setpoint file.
+    #[command(allow_negative_numbers = true)]
     Moves(MovesArgs),
     /// Sweep k_mix over its grid for one move and show the choice of a rule.
+    #[command(allow_negative_numbers = true)]
     Kmix(KmixArgs),
     /// Compare all motion laws for one move of length --distance at --amax.
+    #[command(allow_negative_numbers = true)]
     Laws(LawsArgs),
     /// Draw a move as SVG: end-effector path (side and top view) and the arms' angle, velocity, acceleration.
+    #[command(allow_negative_numbers = true)]
     Plot(PlotArgs),
 }
 
