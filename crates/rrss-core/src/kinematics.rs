@@ -38,6 +38,7 @@
 //! `f_i = (|q'|^2 - theta'^2 q.p - l1 theta' q.(z x u') - l1 alpha' q.(v' x u + v x u')) / (l1 q.(v x u))`,
 //! `v' = theta' z x v`, `q' = m' - l1 u'`.
 
+use crate::atan::atan2;
 use crate::geometry::{Branch, Robot};
 use crate::real::{c, Real};
 use crate::Error;
@@ -103,25 +104,6 @@ impl<T: Real> Chain<T> {
     }
     fn v(&self) -> Vector3<T> {
         Vector3::new(-self.dir.1, self.dir.0, T::zero())
-    }
-}
-
-/// atan2 through atan, which is several times cheaper than the libm or
-/// glibc atan2 and exact to a few ulp: for x > 0 it is atan(y/x), the
-/// other half-plane adds +-pi.
-#[inline]
-fn atan2<T: Real>(y: T, x: T) -> T {
-    if x > T::zero() {
-        (y / x).atan()
-    } else if x < T::zero() {
-        let a = (y / x).atan();
-        if y >= T::zero() {
-            a + T::pi()
-        } else {
-            a - T::pi()
-        }
-    } else {
-        y.atan2(x)
     }
 }
 
