@@ -4,7 +4,7 @@ use crate::error::{Fail, Res};
 use nalgebra::Vector4;
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::prelude::*;
-use numpy::{AllowTypeChange, PyArrayLike};
+use numpy::{AllowTypeChange, PyArrayDescr, PyArrayDescrMethods, PyArrayLike};
 use pyo3::prelude::*;
 
 /// Most samples one call may produce (per column), so that a tiny period
@@ -20,6 +20,13 @@ pub struct Floats {
 /// Converts any array-like (number, sequence, ndarray of any real dtype)
 /// to float64, naming the Python argument `name` on failure.
 pub fn floats(obj: &Bound<'_, PyAny>, name: &str) -> Res<Floats> {
+    // numpy would drop the imaginary part of a complex array (with a
+    // ComplexWarning); refuse it instead.
+    if is_complex(obj) {
+        return Err(Fail::arg(format!(
+            "{name} must be real numbers (got a complex array)"
+        )));
+    }
     let arr: PyArrayLike<'_, f64, IxDyn, AllowTypeChange> = obj.extract().map_err(|e: PyErr| {
         Fail::arg(format!(
             "{name} must be a number or an array of real numbers ({e})"
@@ -30,6 +37,14 @@ pub fn floats(obj: &Bound<'_, PyAny>, name: &str) -> Res<Floats> {
         shape: view.shape().to_vec(),
         data: view.iter().copied().collect(),
     })
+}
+
+/// True for a numpy array or scalar of a complex dtype.
+fn is_complex(obj: &Bound<'_, PyAny>) -> bool {
+    obj.getattr(pyo3::intern!(obj.py(), "dtype"))
+        .ok()
+        .and_then(|d| d.cast_into::<PyArrayDescr>().ok())
+        .is_some_and(|d| d.kind() == b'c')
 }
 
 /// Rows of 4 values: a `(4,)` vector or an `(N, 4)` array.

@@ -12,8 +12,8 @@ use rrss_core::kmix::{self, DEFAULT_DK};
 use rrss_core::scaling::fastest;
 use rrss_core::setpoint::Setpoints;
 use rrss_core::{
-    ArmLimits, ArmPeaks, Clearance, Constraints, GateLegs, GateMove, GatePlan, GateSpec, KMix, Law,
-    Limit, Robot, SweepRow,
+    ArmLimits, ArmPeaks, Clearance, Constraints, Error, GateLegs, GateMove, GatePlan, GateSpec,
+    KMix, Law, Limit, Profile, Robot, SweepRow,
 };
 
 /// Reads a pose argument of shape (4,).
@@ -146,6 +146,59 @@ fn move_args(
         gate,
         spec,
     })
+}
+
+/// Plans the legs; an error about a limit says which leg (or the
+/// rotation) it belongs to.
+fn plan_legs(gate: &GateMove<f64>, spec: &GateSpec<f64>) -> Res<GateLegs<f64>> {
+    GateLegs::plan(gate, spec).map_err(|e| leg_context(e, spec))
+}
+
+/// Attributes a core error on `a_max` or `v_max` to the leg whose limit
+/// the core rejects (asking the core with each leg's limits alone, in
+/// the order the core plans them), e.g. `rotation_v_max` for the turn.
+fn leg_context(e: Error, spec: &GateSpec<f64>) -> Fail {
+    let param = match e {
+        Error::NonFinite(p @ ("a_max" | "v_max")) | Error::NotPositive(p @ ("a_max" | "v_max")) => {
+            p
+        }
+        _ => return e.into(),
+    };
+    // (leg index or None for the rotation, law, a_max, v_max), in the
+    // order GateLegs::plan checks them.
+    let checks = [
+        (Some(0), spec.lift.law, spec.lift.a_max, spec.lift.v_max),
+        (
+            Some(1),
+            spec.traverse.law,
+            spec.traverse.a_max,
+            spec.traverse.v_max,
+        ),
+        (
+            None,
+            spec.traverse.law,
+            spec.rotation_a_max,
+            spec.rotation_v_max,
+        ),
+        (
+            Some(2),
+            spec.descent.law,
+            spec.descent.a_max,
+            spec.descent.v_max,
+        ),
+    ];
+    for (leg, law, a_max, v_max) in checks {
+        if Profile::from_acceleration(law, 0.0, a_max, v_max).err() == Some(e) {
+            return Fail::arg(match leg {
+                Some(i) => {
+                    let name = ["lift", "traverse", "descent"][i];
+                    format!("{e} ({name} leg, {param}[{i}])")
+                }
+                None => format!("rotation_{e}"),
+            });
+        }
+    }
+    e.into()
 }
 
 /// Arm limits: the robot's with the given overrides.
@@ -352,7 +405,7 @@ pub fn plan_gate(
     };
     let dk = dk.unwrap_or(DEFAULT_DK);
     py.detach(|| -> Res<PyGatePlan> {
-        let legs = GateLegs::plan(&m.gate, &m.spec)?;
+        let legs = plan_legs(&m.gate, &m.spec)?;
         let mut rows = match rule {
             KMix::Entropy | KMix::EntropyLiteral => sweep_rows(kmix::grid_len(&legs, dk)?)?,
             _ => Vec::new(),
@@ -404,7 +457,7 @@ pub fn sweep_kmix<'py>(
     )?;
     let dk = dk.unwrap_or(DEFAULT_DK);
     let rows = py.detach(|| -> Res<Vec<SweepRow<f64>>> {
-        let legs = GateLegs::plan(&m.gate, &m.spec)?;
+        let legs = plan_legs(&m.gate, &m.spec)?;
         let mut rows = sweep_rows(kmix::grid_len(&legs, dk)?)?;
         let n = kmix::sweep(&m.robot.inner, &legs, dk, &mut rows)?;
         rows.truncate(n);
@@ -450,7 +503,8 @@ pub fn fastest_feasible(
     )?;
     let limits = arm_limits(&m.robot, qd_max, qdd_max);
     py.detach(|| -> Res<PyFastest> {
-        let f = fastest(&m.robot.inner, &m.gate, &m.spec, k_mix, &limits)?;
+        let f = fastest(&m.robot.inner, &m.gate, &m.spec, k_mix, &limits)
+            .map_err(|e| leg_context(e, &m.spec))?;
         Ok(PyFastest {
             scale: f.scale,
             binding: limit_arg(f.binding),

@@ -13,6 +13,23 @@ _PerLeg = float | Sequence[float]
 _PerLegOpt = float | Sequence[float | None] | None
 _KMix = float | Literal["constrained", "entropy", "entropy-literal"]
 
+__all__ = [
+    "LAW_NAMES",
+    "ArmPeaks",
+    "Coefficients",
+    "Fastest",
+    "GatePlan",
+    "Law",
+    "PlanError",
+    "Profile",
+    "Robot",
+    "__version__",
+    "fastest_feasible",
+    "plan_gate",
+    "standard_move",
+    "sweep_kmix",
+]
+
 __version__: str
 LAW_NAMES: tuple[str, ...]
 
@@ -37,11 +54,16 @@ class Robot:
         min_parallel: float | None = None,
         work_plane_z: float | None = None,
         branch: Literal["elbow-out", "elbow-in"] | None = None,
+        qd_max: float | None = None,
+        qdd_max: float | None = None,
     ) -> Robot: ...
     @staticmethod
     def from_toml(path: str | PathLike[str]) -> Robot: ...
     @staticmethod
     def from_toml_str(text: str) -> Robot: ...
+    def to_toml(self) -> str: ...
+    @property
+    def arm_limits(self) -> dict[str, float]: ...
     @property
     def geometry(self) -> dict[str, float]: ...
     @property

@@ -1,0 +1,237 @@
+"""Error cases: every rejected value is an rrss.PlanError (a ValueError)
+whose message names the bad argument; wrong Python types are TypeErrors
+noting the argument; nothing crashes the interpreter."""
+
+from __future__ import annotations
+
+import math
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import rrss
+
+NAN = math.nan
+INF = math.inf
+ST = rrss.standard_move()
+PICK, PLACE, LIFT = ST
+ROBOT = rrss.Robot()
+PLAN = rrss.plan_gate(*ST, a_max=25.0, k_mix=0.8)
+PROFILE = rrss.Law("345").plan(0.1, a_max=10.0)
+
+
+def gate(**kw):
+    kw.setdefault("a_max", 25.0)
+    return lambda: rrss.plan_gate(*ST, **kw)
+
+
+# (id, call, the argument the message must name, regex of the message)
+CASES = [
+    # Robot keywords: the core names the parameter, which is the keyword.
+    ("r1<0", lambda: rrss.Robot(r1=-0.1), "r1", "greater than zero"),
+    ("r2 nan", lambda: rrss.Robot(r2=NAN), "r2", "finite"),
+    ("l1 0", lambda: rrss.Robot(l1=0.0), "l1", "greater than zero"),
+    ("l2 inf", lambda: rrss.Robot(l2=INF), "l2", "finite"),
+    ("l2<l1", lambda: rrss.Robot(l2=0.1), "l2", "longer than l1"),
+    ("r2 too big", lambda: rrss.Robot(r2=1.0), "r2", "smaller than r1 \\+ l1"),
+    ("zeta1 acute", lambda: rrss.Robot(zeta1=0.5), "zeta1", "obtuse"),
+    ("zeta2", lambda: rrss.Robot(zeta2=2.0), "zeta2", "acute"),
+    ("zeta3 nan", lambda: rrss.Robot(zeta3=NAN), "zeta3", "finite"),
+    ("alpha_max<min", lambda: rrss.Robot(alpha_min=1.0, alpha_max=0.5), "alpha_max", "greater than alpha_min"),
+    ("alpha_min nan", lambda: rrss.Robot(alpha_min=NAN), "alpha_min", "finite"),
+    ("min_transmission", lambda: rrss.Robot(min_transmission=1.5), "min_transmission", r"\[0, 1\)"),
+    ("min_parallel", lambda: rrss.Robot(min_parallel=-0.1), "min_parallel", r"\[0, 1\)"),
+    ("work_plane_z", lambda: rrss.Robot(work_plane_z=0.1), "work_plane_z", "below"),
+    ("branch", lambda: rrss.Robot(branch="up"), "branch", "elbow-out"),
+    ("qd_max", lambda: rrss.Robot(qd_max=0.0), "qd_max", "greater than zero"),
+    ("qdd_max", lambda: rrss.Robot(qdd_max=-1.0), "qdd_max", "greater than zero"),
+    # Robot files: the message names the file and the table.key.
+    ("toml missing", lambda: rrss.Robot.from_toml("/nonexistent/robot.toml"), "/nonexistent/robot.toml", "cannot read"),
+    ("toml key", lambda: rrss.Robot.from_toml_str("[geometry]\nfoo = 1\n"), "geometry.foo", "unknown"),
+    ("toml value", lambda: rrss.Robot.from_toml_str("[geometry]\nl1 = -1.0\n"), "geometry.l1", "greater than zero"),
+    ("toml syntax", lambda: rrss.Robot.from_toml_str("[geometry\n"), "geometry", ""),
+    # Kinematics.
+    ("ik shape", lambda: ROBOT.ik([0.0, 0.0, -0.45]), "pose", r"shape \(4,\) or \(N, 4\), got shape \(3,\)"),
+    ("ik 3d", lambda: ROBOT.ik(np.zeros((2, 2, 4))), "pose", r"got shape \(2, 2, 4\)"),
+    ("ik text", lambda: ROBOT.ik("abc"), "pose", "real numbers"),
+    ("ik complex", lambda: ROBOT.ik(np.array([0, 0, -0.45, 0], dtype=complex)), "pose", "complex"),
+    ("ik nan", lambda: ROBOT.ik([NAN, 0.0, -0.45, 0.0]), "pose", "finite"),
+    ("ik unreachable", lambda: ROBOT.ik([0.0, 0.0, -2.0, 0.0]), "chain 1", "unreachable"),
+    ("ik batch row", lambda: ROBOT.ik([[0.0, 0.0, -0.45, 0.0], [0.0, 0.0, -2.0, 0.0]]), r"pose\[1\]", "chain"),
+    ("ik joint limit", lambda: rrss.Robot(alpha_max=0.1).ik([0.0, 0.0, -0.6, 0.0]), "chain", "joint limits"),
+    ("fk shape", lambda: ROBOT.fk([0.1, 0.2]), "alpha", r"shape \(4,\)"),
+    ("fk nan", lambda: ROBOT.fk([NAN, 0.0, 0.0, 0.0]), "alpha", "finite"),
+    ("fk seed rows", lambda: ROBOT.fk(np.zeros((2, 4)), seed=np.zeros((3, 4))), "seed", "2 rows"),
+    ("fk seed nan", lambda: ROBOT.fk(ROBOT.ik(PICK), seed=[NAN, 0, -0.45, 0]), "seed", "finite"),
+    ("fk tolerance", lambda: ROBOT.fk(ROBOT.ik(PICK), tolerance=-1.0), "tolerance", "greater than zero"),
+    ("fk max_iterations", lambda: ROBOT.fk(ROBOT.ik(PICK), max_iterations=-1), "max_iterations", r"\[0, "),
+    ("fk no solution", lambda: ROBOT.fk([3.0, 3.0, 3.0, 3.0]), "forward kinematics", "converge"),
+    ("jacobian inf", lambda: ROBOT.jacobian([0.0, 0.0, INF, 0.0]), "pose", "finite"),
+    ("joint_state velocity", lambda: ROBOT.joint_state(PICK, [NAN, 0, 0, 0]), "velocity", "finite"),
+    ("joint_state acceleration", lambda: ROBOT.joint_state(PICK, None, [0, INF, 0, 0]), "acceleration", "finite"),
+    ("joint_state rows", lambda: ROBOT.joint_state(np.tile(PICK, (2, 1)), np.zeros((3, 4))), "velocity", "rows"),
+    ("conditioning", lambda: ROBOT.conditioning([0.0, 0.0, -2.0, 0.0]), "chain 1", "unreachable"),
+    # Laws and profiles.
+    ("law name", lambda: rrss.Law("fast"), "name", '"345-corrected"'),
+    ("lambda1 range", lambda: rrss.Law("345-corrected", lambda1=1.5), "lambda1", r"\[0, 1\]"),
+    ("lambda1 nan", lambda: rrss.Law("345-corrected", lambda1=NAN), "lambda1", "finite"),
+    ("lambda1 other law", lambda: rrss.Law("cycloidal", lambda1=0.5), "lambda1", "only"),
+    ("distance<0", lambda: rrss.Law("345").plan(-1.0, a_max=1.0), "distance", "negative"),
+    ("distance nan", lambda: rrss.Law("345").plan(NAN, a_max=1.0), "distance", "finite"),
+    ("a_max 0", lambda: rrss.Law("345").plan(1.0, a_max=0.0), "a_max", "greater than zero"),
+    ("duration<0", lambda: rrss.Law("345").plan(1.0, duration=-1.0), "duration", "negative"),
+    ("duration 0", lambda: rrss.Law("345").plan(1.0, duration=0.0), "duration", "cannot be covered"),
+    ("v_max 0", lambda: rrss.Law("345").plan(1.0, a_max=1.0, v_max=0.0), "v_max", "greater than zero"),
+    ("a_max and duration", lambda: rrss.Law("345").plan(1.0, a_max=1.0, duration=1.0), "a_max or duration", ""),
+    ("neither", lambda: rrss.Law("345").plan(1.0), "a_max or duration", "neither"),
+    ("duration too short", lambda: rrss.Law("345-corrected").plan(1.0, duration=1.0, v_max=0.5), "duration", ""),
+    ("evaluate nan", lambda: PROFILE.evaluate([0.0, NAN]), "t", "finite.*index 1"),
+    ("evaluate text", lambda: PROFILE.evaluate("soon"), "t", "real numbers"),
+    # Gate moves.
+    ("pick shape", lambda: rrss.plan_gate([0.0, 0.0, -0.45], PLACE, LIFT, a_max=25.0), "pick", r"shape \(4,\)"),
+    ("place nan", lambda: rrss.plan_gate(PICK, [NAN, 0, -0.45, 0], LIFT, a_max=25.0), "place", "finite"),
+    ("lift<0", lambda: rrss.plan_gate(PICK, PLACE, -0.01, a_max=25.0), "lift", "negative"),
+    ("lift too low", lambda: rrss.plan_gate(PICK, PLACE + [0, 0, 0.1, 0], LIFT, a_max=25.0), "lift", "below"),
+    ("gate a_max", gate(a_max=0.0), "a_max", "greater than zero"),
+    ("gate a_max leg", gate(a_max=(25.0, 25.0, -1.0)), r"a_max\[2\]", "descent leg"),
+    ("gate a_max length", gate(a_max=(25.0, 25.0)), "a_max", "three numbers"),
+    ("gate v_max leg", gate(v_max=(None, -2.0, None)), r"v_max\[1\]", "traverse leg"),
+    ("gate v_max length", gate(v_max=(1.0,)), "v_max", "three"),
+    ("gate law", gate(law="fast"), "law", "name must be one of"),
+    ("gate law length", gate(law=("345", "345")), "law", "sequence of three"),
+    ("gate law type", gate(law=3), "law", "law name"),
+    ("rotation_a_max", gate(rotation_a_max=0.0), "rotation_a_max", "greater than zero"),
+    ("rotation_v_max", gate(rotation_v_max=-1.0), "rotation_v_max", "greater than zero"),
+    ("k_mix > 1", gate(k_mix=1.5), "k_mix", "exceed 1"),
+    ("k_mix < min", gate(a_max=(1.0, 1000.0, 1.0), k_mix=0.0), "k_mix", "lower bound"),
+    ("k_mix nan", gate(k_mix=NAN), "k_mix", "finite"),
+    ("k_mix mode", gate(k_mix="fast"), "k_mix", '"entropy"'),
+    ("k_mix type", gate(k_mix=[1.0]), "k_mix", "constrained"),
+    ("qdd_max with fixed", gate(k_mix=0.5, qdd_max=100.0), "qdd_max", "only"),
+    ("z_min with entropy", gate(k_mix="entropy", z_min=-0.4), "z_min", "only"),
+    ("gate qd_max", gate(qd_max=0.0), "qd_max", "greater than zero"),
+    ("gate qdd_max", gate(qdd_max=-1.0), "qdd_max", "greater than zero"),
+    ("z_min nan", gate(z_min=NAN), "z_min", "finite"),
+    ("radius<0", gate(z_min=-0.43, radius=-1.0), "radius", "negative"),
+    ("radius alone", gate(radius=0.01), "radius", "z_min"),
+    ("dk 0", gate(k_mix="entropy", dk=0.0), "dk", "greater than zero"),
+    ("dk > 1", gate(k_mix="entropy", dk=2.0), "dk", "exceed 1"),
+    ("dk tiny", gate(k_mix="constrained", dk=1e-9), "dk", "too small"),
+    ("infeasible qdd", gate(qdd_max=1.0), "acceleration limit", "violated"),
+    ("infeasible qd", gate(qd_max=0.01), "velocity limit", "violated"),
+    ("infeasible clearance", gate(z_min=-0.3), "clearance", "violated"),
+    (
+        "path unreachable",
+        lambda: rrss.plan_gate([-0.5, 0, -0.45, 0], [0.5, 0, -0.45, 0], LIFT, a_max=25.0, k_mix=1.0),
+        "chain",
+        "",
+    ),
+    ("sweep dk", lambda: rrss.sweep_kmix(*ST, a_max=25.0, dk=-0.1), "dk", "greater than zero"),
+    ("sweep a_max", lambda: rrss.sweep_kmix(*ST, a_max=NAN), "a_max", "finite"),
+    ("fastest qdd_max", lambda: rrss.fastest_feasible(*ST, a_max=25.0, qdd_max=0.0), "qdd_max", "greater than zero"),
+    ("fastest k_mix", lambda: rrss.fastest_feasible(*ST, a_max=25.0, k_mix=2.0), "k_mix", "exceed 1"),
+    ("fastest a_max", lambda: rrss.fastest_feasible(*ST, a_max=NAN), r"a_max\[0\]", "finite"),
+    ("sample dt 0", lambda: PLAN.sample(0.0), "dt", "greater than zero"),
+    ("sample dt<0", lambda: PLAN.sample(-1e-3), "dt", "greater than zero"),
+    ("sample dt nan", lambda: PLAN.sample(NAN), "dt", "finite"),
+    ("sample dt tiny", lambda: PLAN.sample(1e-12), "dt", "too small"),
+    ("gate evaluate", lambda: PLAN.evaluate([INF]), "t", "finite"),
+    ("standard_move", lambda: rrss.standard_move(NAN), "work_plane_z", "finite"),
+]
+
+
+@pytest.mark.parametrize("call,name,pattern", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
+def test_plan_error_names_the_argument(call, name, pattern):
+    with pytest.raises(rrss.PlanError) as err:
+        call()
+    assert isinstance(err.value, ValueError)
+    message = str(err.value)
+    assert re.search(name, message), f"{name!r} not named in {message!r}"
+    if pattern:
+        assert re.search(pattern, message), f"{pattern!r} not in {message!r}"
+
+
+def test_plan_error_is_a_value_error():
+    assert issubclass(rrss.PlanError, ValueError)
+    assert rrss.PlanError.__module__ == "rrss"
+    with pytest.raises(ValueError):
+        rrss.Robot(l1=-1.0)
+
+
+@pytest.mark.parametrize(
+    "call,name",
+    [
+        (lambda: rrss.Robot(l1="long"), "l1"),
+        (lambda: rrss.Law(3), "name"),
+        (lambda: rrss.Law("345").plan("far", a_max=1.0), "distance"),
+        (lambda: rrss.plan_gate(PICK, PLACE, "high", a_max=25.0), "lift"),
+        (lambda: rrss.plan_gate(*ST, a_max=25.0, robot="robot"), "robot"),
+        (lambda: PLAN.sample("fast"), "dt"),
+    ],
+    ids=["Robot", "Law", "plan", "lift", "robot", "sample"],
+)
+def test_wrong_types_are_type_errors_noting_the_argument(call, name):
+    with pytest.raises(TypeError) as err:
+        call()
+    notes = " ".join(getattr(err.value, "__notes__", []))
+    assert name in str(err.value) + notes
+
+
+BAD = [NAN, INF, -INF, -1.0, 0.0, 1e308, -1e308, 1e-300, "x", None, [], [1.0], [[NAN] * 4], np.zeros((0, 4)), np.zeros(4), object()]
+
+
+def calls(value):
+    v = value
+    yield lambda: rrss.Robot(l1=v)
+    yield lambda: rrss.Robot(work_plane_z=v)
+    yield lambda: ROBOT.ik(v)
+    yield lambda: ROBOT.fk(v)
+    yield lambda: ROBOT.fk(ROBOT.ik(PICK), seed=v)
+    yield lambda: ROBOT.fk(ROBOT.ik(PICK), tolerance=v)
+    yield lambda: ROBOT.jacobian(v)
+    yield lambda: ROBOT.joint_state(PICK, v, v)
+    yield lambda: ROBOT.conditioning(v)
+    yield lambda: rrss.Law("345-corrected", lambda1=v)
+    yield lambda: rrss.Law("345").plan(v, a_max=1.0)
+    yield lambda: rrss.Law("345").plan(0.1, a_max=v)
+    yield lambda: rrss.Law("345-corrected").plan(0.1, duration=v, v_max=v)
+    yield lambda: PROFILE.evaluate(v)
+    yield lambda: rrss.plan_gate(v, PLACE, LIFT, a_max=25.0)
+    yield lambda: rrss.plan_gate(*ST, a_max=v, k_mix=1.0)
+    yield lambda: rrss.plan_gate(*ST, a_max=25.0, k_mix=v)
+    yield lambda: rrss.plan_gate(*ST, a_max=25.0, v_max=v, k_mix=1.0)
+    yield lambda: rrss.plan_gate(*ST, a_max=25.0, law=v, k_mix=1.0)
+    yield lambda: rrss.plan_gate(*ST, a_max=25.0, qdd_max=v)
+    yield lambda: rrss.plan_gate(*ST, a_max=25.0, z_min=v, radius=v)
+    yield lambda: rrss.sweep_kmix(*ST, a_max=25.0, dk=v)
+    yield lambda: rrss.fastest_feasible(*ST, a_max=v)
+    yield lambda: rrss.fastest_feasible(*ST, a_max=25.0, k_mix=v, qd_max=v)
+    yield lambda: PLAN.sample(v)
+    yield lambda: PLAN.evaluate(v)
+    yield lambda: rrss.standard_move(v)
+
+
+def test_no_input_escapes_as_anything_but_value_or_type_error():
+    # A Rust panic would surface as pyo3's PanicException (a BaseException,
+    # not an Exception); an abort would kill the test process.
+    for value in BAD:
+        for call in calls(value):
+            try:
+                call()
+            except (ValueError, TypeError, OverflowError):
+                pass
+
+
+def test_bad_input_does_not_kill_the_interpreter():
+    # The same sweep in a child process: it must exit normally.
+    code = (
+        "import sys; sys.path.insert(0, %r)\n"
+        "import test_errors as t\n"
+        "t.test_no_input_escapes_as_anything_but_value_or_type_error()\n"
+        "print('alive')\n"
+    ) % str(__import__("pathlib").Path(__file__).parent)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0 and out.stdout.strip().endswith("alive"), out.stderr[-2000:]
