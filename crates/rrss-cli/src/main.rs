@@ -59,6 +59,13 @@ fn clap_exit(e: clap::Error) -> ExitCode {
             let _ = e.print();
             ExitCode::SUCCESS
         }
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand => {
+            let _ = writeln!(
+                io::stderr(),
+                "rrss: a subcommand is required: robot, plan, moves, kmix, laws or plot (see rrss --help)"
+            );
+            ExitCode::from(2)
+        }
         _ => {
             let text = e.render().to_string();
             let text = text.trim_end();
