@@ -12,7 +12,12 @@ use std::path::PathBuf;
 /// default robot unless --robot names a robot file (`rrss robot` prints
 /// one to start from).
 #[derive(Debug, Parser)]
-#[command(name = "rrss", version, propagate_version = true, allow_negative_numbers = true)]
+#[command(
+    name = "rrss",
+    version,
+    propagate_version = true,
+    allow_negative_numbers = true
+)]
 pub struct Cli {
     /// Robot file (TOML: [geometry], [limits], [arm_limits], [drive]); default: the built-in robot.
     #[arg(long, global = true, value_name = "FILE")]
@@ -146,10 +151,9 @@ fn parse_kmix(s: &str) -> Result<KmixChoice, String> {
         "constrained" => Ok(KmixChoice::Constrained),
         "entropy" => Ok(KmixChoice::Entropy),
         "entropy-literal" => Ok(KmixChoice::EntropyLiteral),
-        _ => s
-            .parse::<f64>()
-            .map(KmixChoice::Fixed)
-            .map_err(|_| "expected constrained, entropy, entropy-literal or a number in [k_min, 1]".to_string()),
+        _ => s.parse::<f64>().map(KmixChoice::Fixed).map_err(|_| {
+            "expected constrained, entropy, entropy-literal or a number in [k_min, 1]".to_string()
+        }),
     }
 }
 
@@ -348,7 +352,10 @@ mod tests {
 
     #[test]
     fn poses_parse() {
-        assert_eq!(parse_pose("-0.15,0,-0.45").unwrap(), [-0.15, 0.0, -0.45, 0.0]);
+        assert_eq!(
+            parse_pose("-0.15,0,-0.45").unwrap(),
+            [-0.15, 0.0, -0.45, 0.0]
+        );
         assert_eq!(parse_pose("1, 2, 3, 0.5").unwrap(), [1.0, 2.0, 3.0, 0.5]);
         assert!(parse_pose("1,2").is_err());
         assert!(parse_pose("1,2,x").is_err());

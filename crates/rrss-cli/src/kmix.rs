@@ -63,8 +63,12 @@ pub fn run(ctx: &Ctx, args: &KmixArgs) -> Result<()> {
     let legs: &GateLegs<f64> = &chosen.legs;
     let n = kmix::grid_len(legs, rule.dk).map_err(|e| explain.err(e, "k_mix grid"))?;
     let mut rows: Vec<SweepRow<f64>> = vec![empty_row(); n];
-    let n = kmix::sweep(ctx.robot(), legs, rule.dk, &mut rows)
-        .map_err(|e| explain.err(e, "sweeping k_mix (some grid point's path leaves the workspace)"))?;
+    let n = kmix::sweep(ctx.robot(), legs, rule.dk, &mut rows).map_err(|e| {
+        explain.err(
+            e,
+            "sweeping k_mix (some grid point's path leaves the workspace)",
+        )
+    })?;
     let arms = rule.arms;
     let report = Report {
         rule: rule_name,
@@ -112,7 +116,11 @@ fn text(r: &Report) -> String {
         "k_mix", "duration_s", "peak_qdd_rad_s2", "peak_qd_rad_s", "score", "within"
     );
     for row in &r.sweep {
-        let mark = if (row.k_mix - r.chosen.k_mix).abs() < 1e-12 { "  <- chosen" } else { "" };
+        let mark = if (row.k_mix - r.chosen.k_mix).abs() < 1e-12 {
+            "  <- chosen"
+        } else {
+            ""
+        };
         s += &format!(
             "{:>8.4}  {:>12.6}  {:>16.3}  {:>14.4}  {:>10.6}  {:>6}{mark}\n",
             row.k_mix,

@@ -55,7 +55,8 @@ fn row(ctx: &Ctx, law: Law<f64>, args: &LawsArgs, at: &Vector4<f64>) -> Result<R
         };
         anyhow!("{name}: {e} (law {})", law.name())
     };
-    let profile = Profile::from_acceleration(law, args.distance, args.amax, args.vmax).map_err(flag)?;
+    let profile =
+        Profile::from_acceleration(law, args.distance, args.amax, args.vmax).map_err(flag)?;
     let coef = law.coefficients().map_err(flag)?;
     let peaks = profile.peaks();
     let leg = LegSpec {
@@ -86,8 +87,12 @@ fn row(ctx: &Ctx, law: Law<f64>, args: &LawsArgs, at: &Vector4<f64>) -> Result<R
     }
     let legs = GateLegs::plan(&up, &spec).map_err(flag)?;
     let plan = GatePlan::new(legs, 1.0).map_err(flag)?;
-    let arms = arm_peaks(robot, &plan)
-        .map_err(|e| anyhow!("--at/--distance: the vertical move leaves the workspace: {e} (robot: {})", ctx.origin))?;
+    let arms = arm_peaks(robot, &plan).map_err(|e| {
+        anyhow!(
+            "--at/--distance: the vertical move leaves the workspace: {e} (robot: {})",
+            ctx.origin
+        )
+    })?;
     Ok(Row {
         law: law.name(),
         duration_s: profile.duration(),
@@ -104,7 +109,10 @@ fn row(ctx: &Ctx, law: Law<f64>, args: &LawsArgs, at: &Vector4<f64>) -> Result<R
 
 pub fn run(ctx: &Ctx, args: &LawsArgs) -> Result<()> {
     if !(args.distance.is_finite() && args.distance > 0.0) {
-        return Err(anyhow!("--distance: must be a finite length > 0 m (got {})", args.distance));
+        return Err(anyhow!(
+            "--distance: must be a finite length > 0 m (got {})",
+            args.distance
+        ));
     }
     let at = match args.at {
         Some(p) => Vector4::from(p),
@@ -115,7 +123,11 @@ pub fn run(ctx: &Ctx, args: &LawsArgs) -> Result<()> {
     }
     let mut laws = Vec::with_capacity(LAW_NAMES.len());
     for name in LAW_NAMES {
-        let lambda1 = if name == "345-corrected" { args.lambda1 } else { None };
+        let lambda1 = if name == "345-corrected" {
+            args.lambda1
+        } else {
+            None
+        };
         laws.push(row(ctx, build_law(name, lambda1)?, args, &at)?);
     }
     let report = Report {

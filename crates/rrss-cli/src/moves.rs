@@ -62,7 +62,9 @@ fn pose(v: &[f64], what: &str) -> Result<[f64; 4]> {
     match v.len() {
         3 => Ok([v[0], v[1], v[2], 0.0]),
         4 => Ok([v[0], v[1], v[2], v[3]]),
-        n => Err(anyhow!("{what}: expected [x, y, z] or [x, y, z, theta] (m, rad), got {n} value(s)")),
+        n => Err(anyhow!(
+            "{what}: expected [x, y, z] or [x, y, z, theta] (m, rad), got {n} value(s)"
+        )),
     }
 }
 
@@ -79,7 +81,11 @@ pub fn parse_toml(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
     for (i, m) in file.moves.into_iter().enumerate() {
         let label = format!("{origin}: move {}", i + 1);
         out.push(MoveSpec {
-            from: m.from.as_deref().map(|v| pose(v, &format!("{label}: from"))).transpose()?,
+            from: m
+                .from
+                .as_deref()
+                .map(|v| pose(v, &format!("{label}: from")))
+                .transpose()?,
             to: pose(&m.to, &format!("{label}: to"))?,
             lift: m.lift,
             descent: m.descent,
@@ -92,14 +98,21 @@ pub fn parse_toml(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
 
 /// Parses a CSV list of moves (columns by header name).
 pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
-    let mut r = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
-    let header = r.headers().with_context(|| format!("{origin}: header"))?.clone();
+    let mut r = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let header = r
+        .headers()
+        .with_context(|| format!("{origin}: header"))?
+        .clone();
     let mut index = [None; 11];
     for (j, name) in header.iter().enumerate() {
-        let k = CSV_COLUMNS
-            .iter()
-            .position(|c| *c == name)
-            .ok_or_else(|| anyhow!("{origin}: unknown column `{name}` (known: {})", CSV_COLUMNS.join(",")))?;
+        let k = CSV_COLUMNS.iter().position(|c| *c == name).ok_or_else(|| {
+            anyhow!(
+                "{origin}: unknown column `{name}` (known: {})",
+                CSV_COLUMNS.join(",")
+            )
+        })?;
         if index[k].replace(j).is_some() {
             return Err(anyhow!("{origin}: column `{name}` appears twice"));
         }
@@ -107,7 +120,10 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
     for req in CSV_REQUIRED {
         let k = CSV_COLUMNS.iter().position(|c| *c == req).unwrap_or(0);
         if index[k].is_none() {
-            return Err(anyhow!("{origin}: missing column `{req}` (required: {})", CSV_REQUIRED.join(",")));
+            return Err(anyhow!(
+                "{origin}: missing column `{req}` (required: {})",
+                CSV_REQUIRED.join(",")
+            ));
         }
     }
     let mut out = Vec::new();
@@ -120,10 +136,12 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
             let Some(cell) = index[k].and_then(|j| rec.get(j)).filter(|c| !c.is_empty()) else {
                 continue;
             };
-            *slot = Some(
-                cell.parse::<f64>()
-                    .map_err(|_| anyhow!("{label}: column `{}`: `{cell}` is not a number", CSV_COLUMNS[k]))?,
-            );
+            *slot = Some(cell.parse::<f64>().map_err(|_| {
+                anyhow!(
+                    "{label}: column `{}`: `{cell}` is not a number",
+                    CSV_COLUMNS[k]
+                )
+            })?);
         }
         for req in CSV_REQUIRED {
             let k = CSV_COLUMNS.iter().position(|c| *c == req).unwrap_or(0);
@@ -147,7 +165,8 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
 /// Reads a moves file: TOML for `.toml`, CSV otherwise.
 pub fn read(path: &Path) -> Result<Vec<MoveSpec>> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| anyhow!("FILE {origin}: cannot read the moves file: {e}"))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow!("FILE {origin}: cannot read the moves file: {e}"))?;
     let moves = match path.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case("toml") => parse_toml(&text, &origin)?,
         _ => parse_csv(&text, &origin)?,
@@ -173,7 +192,10 @@ impl Chain {
             out.push((t, plan, dwell));
             t += plan.duration() + dwell;
         }
-        Chain { parts: out, duration: t }
+        Chain {
+            parts: out,
+            duration: t,
+        }
     }
 }
 
@@ -195,7 +217,10 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
     let spec = build_spec(&args.law)?;
     let rule = build_rule(ctx, args.kmix.kmix, &args.kmix.limits);
     if !(args.dwell.is_finite() && args.dwell >= 0.0) {
-        return Err(anyhow!("--dwell: must be a finite time >= 0 s (got {})", args.dwell));
+        return Err(anyhow!(
+            "--dwell: must be a finite time >= 0 s (got {})",
+            args.dwell
+        ));
     }
     let default_lift = GateMove::standard(ctx.robot().limits().work_plane_z).lift;
     let mut prev: Option<Vector4<f64>> = None;
@@ -221,18 +246,34 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
             (None, Some(p)) => p,
             (None, None) => return Err(anyhow!("{}: the first move needs `from`", m.label)),
         };
-        let names = (format!("{}: lift", m.label), format!("{}: descent", m.label));
-        let (lift, derived) =
-            resolve_lift(&pick, &place, m.lift, m.descent, default_lift, (&names.0, &names.1))?;
+        let names = (
+            format!("{}: lift", m.label),
+            format!("{}: descent", m.label),
+        );
+        let (lift, derived) = resolve_lift(
+            &pick,
+            &place,
+            m.lift,
+            m.descent,
+            default_lift,
+            (&names.0, &names.1),
+        )?;
         let dwell = m.dwell.unwrap_or(args.dwell);
         if !(dwell.is_finite() && dwell >= 0.0) {
-            return Err(anyhow!("{}: dwell must be a finite time >= 0 s (got {dwell})", m.label));
+            return Err(anyhow!(
+                "{}: dwell must be a finite time >= 0 s (got {dwell})",
+                m.label
+            ));
         }
         let explain = Explain {
             mv: MoveNames {
                 pick: format!("{}: from", m.label),
                 place: format!("{}: to", m.label),
-                lift: if derived { names.1.clone() } else { names.0.clone() },
+                lift: if derived {
+                    names.1.clone()
+                } else {
+                    names.0.clone()
+                },
             },
             law: Some(args.law.clone()),
             limits: Some(rule.names.clone()),

@@ -42,9 +42,13 @@ impl AtomicFile {
             let mode = fs::metadata(target).map_or(0o644, |m| m.permissions().mode() & 0o7777);
             builder.permissions(fs::Permissions::from_mode(mode));
         }
-        let tmp = builder
-            .tempfile_in(dir)
-            .map_err(|e| anyhow!("{flag} {}: cannot create a file in {}: {e}", target.display(), dir.display()))?;
+        let tmp = builder.tempfile_in(dir).map_err(|e| {
+            anyhow!(
+                "{flag} {}: cannot create a file in {}: {e}",
+                target.display(),
+                dir.display()
+            )
+        })?;
         Ok(AtomicFile {
             tmp: BufWriter::with_capacity(BUFFER, tmp),
             target: target.to_path_buf(),
@@ -62,8 +66,13 @@ impl AtomicFile {
         tmp.as_file()
             .sync_data()
             .with_context(|| format!("{flag} {}", target.display()))?;
-        tmp.persist(&target)
-            .map_err(|e| anyhow!("{flag} {}: cannot rename the finished file onto it: {}", target.display(), e.error))?;
+        tmp.persist(&target).map_err(|e| {
+            anyhow!(
+                "{flag} {}: cannot rename the finished file onto it: {}",
+                target.display(),
+                e.error
+            )
+        })?;
         Ok(())
     }
 }

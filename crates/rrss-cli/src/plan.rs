@@ -34,7 +34,9 @@ pub fn write_setpoints<P: Trajectory<f64>>(
     progress.set_length(u64::from(stream.count_total()));
     let mut table = Table::new(out.units, out.state, ctx.cfg.drive);
     let sink = Sink::open(out.out.as_deref(), "--out")?;
-    let mut w = csv::WriterBuilder::new().buffer_capacity(BUFFER).from_writer(sink);
+    let mut w = csv::WriterBuilder::new()
+        .buffer_capacity(BUFFER)
+        .from_writer(sink);
     table.write_header(&mut w)?;
     let rows = table.write_path(&mut w, robot, path, &stream, progress)?;
     w.flush()?;
@@ -80,14 +82,21 @@ pub fn run(ctx: &Ctx, args: &PlanArgs) -> Result<()> {
     let (moves, duration, cycle, output) = if args.cycle {
         let back_mv = mv.reversed();
         let mut back_explain = explain.clone();
-        back_explain.mv.pick = format!("{} (the way back starts at the place pose)", explain.mv.place);
+        back_explain.mv.pick = format!(
+            "{} (the way back starts at the place pose)",
+            explain.mv.place
+        );
         back_explain.mv.place = format!("{} (the way back ends at the pick pose)", explain.mv.pick);
         let back: Planned = plan_move(ctx, &back_mv, &spec, &rule, &back_explain)?;
         let dwell = args.dwell.unwrap_or(0.0);
-        let cyc = Cycle::try_new(fwd.sel.plan, back.sel.plan, dwell).map_err(|e| explain.err(e, "cycle"))?;
+        let cyc = Cycle::try_new(fwd.sel.plan, back.sel.plan, dwell)
+            .map_err(|e| explain.err(e, "cycle"))?;
         let output = write_setpoints(ctx, &cyc, &args.output, &explain, &hidden)?;
         let t_back = fwd.sel.plan.duration() + dwell;
-        let moves = vec![MoveSummary::new(&fwd, 0.0, dwell), MoveSummary::new(&back, t_back, dwell)];
+        let moves = vec![
+            MoveSummary::new(&fwd, 0.0, dwell),
+            MoveSummary::new(&back, t_back, dwell),
+        ];
         let total = Trajectory::duration(&cyc);
         let c = CycleSummary {
             dwell_s: dwell,

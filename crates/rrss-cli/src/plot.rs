@@ -29,13 +29,23 @@ struct Samples {
     arms: [Vec<[f64; 4]>; 3],
 }
 
-fn sample<P: Trajectory<f64>>(ctx: &Ctx, path: &P, dt: f64, scale: f64, explain: &Explain) -> Result<Samples> {
+fn sample<P: Trajectory<f64>>(
+    ctx: &Ctx,
+    path: &P,
+    dt: f64,
+    scale: f64,
+    explain: &Explain,
+) -> Result<Samples> {
     let stream = Setpoints::new(ctx.robot(), path, dt).map_err(|e| explain.err(e, "setpoints"))?;
     let n = stream.count_total() as usize;
     let mut s = Samples {
         t: Vec::with_capacity(n),
         xyz: Vec::with_capacity(n),
-        arms: [Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n)],
+        arms: [
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+        ],
     };
     for sp in stream {
         let sp = sp.map_err(|e| anyhow!("setpoint: {e} (the path leaves the workspace)"))?;
@@ -52,7 +62,9 @@ fn sample<P: Trajectory<f64>>(ctx: &Ctx, path: &P, dt: f64, scale: f64, explain:
 
 /// `[lo, hi]` of `v`, widened so the range is never empty.
 fn range(v: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
-    let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x), h.max(x)));
+    let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+        (l.min(x), h.max(x))
+    });
     let pad = ((hi - lo) * 0.05).max(1e-3 * (hi.abs().max(lo.abs()).max(1.0)));
     (lo - pad)..(hi + pad)
 }
@@ -158,7 +170,8 @@ pub fn run(ctx: &Ctx, args: &PlotArgs) -> Result<()> {
     let (samples, title) = if args.cycle {
         let back: Planned = plan_move(ctx, &mv.reversed(), &spec, &rule, &explain)?;
         let dwell = args.dwell.unwrap_or(0.0);
-        let cyc = Cycle::try_new(fwd.sel.plan, back.sel.plan, dwell).map_err(|e| explain.err(e, "cycle"))?;
+        let cyc = Cycle::try_new(fwd.sel.plan, back.sel.plan, dwell)
+            .map_err(|e| explain.err(e, "cycle"))?;
         let title = format!(
             "rrss: {} cycle, k_mix {k:.2}/{:.2}, {:.4} s",
             spec.lift.law.name(),

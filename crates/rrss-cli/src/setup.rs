@@ -59,7 +59,11 @@ impl MoveNames {
         MoveNames {
             pick: "--from".into(),
             place: "--to".into(),
-            lift: if lift_from_descent { "--descent".into() } else { "--lift".into() },
+            lift: if lift_from_descent {
+                "--descent".into()
+            } else {
+                "--lift".into()
+            },
         }
     }
 }
@@ -129,7 +133,9 @@ pub fn build_law(name: &str, lambda1: Option<f64>) -> Result<Law<f64>> {
     match (law, lambda1) {
         (_, None) => Ok(law),
         (Law::Corrected345 { .. }, Some(lambda1)) => Ok(Law::Corrected345 { lambda1 }),
-        (_, Some(_)) => Err(anyhow!("--lambda1 applies only to --law 345-corrected (got --law {name})")),
+        (_, Some(_)) => Err(anyhow!(
+            "--lambda1 applies only to --law 345-corrected (got --law {name})"
+        )),
     }
 }
 
@@ -172,7 +178,9 @@ pub fn build_rule(ctx: &Ctx, choice: KmixChoice, args: &LimitArgs) -> RuleSetup 
         qd_max: args.qd_max.unwrap_or(file.qd_max),
         qdd_max: args.qdd_max.unwrap_or(file.qdd_max),
     };
-    let from_file = |key: &str, v: f64, unit: &str| format!("[arm_limits] {key} = {v} {unit} of {}", ctx.origin);
+    let from_file = |key: &str, v: f64, unit: &str| {
+        format!("[arm_limits] {key} = {v} {unit} of {}", ctx.origin)
+    };
     let names = LimitNames {
         qd: match args.qd_max {
             Some(v) => format!("--qd-max {v} rad/s"),
@@ -218,9 +226,16 @@ impl Explain {
     /// The flag (or other name) a core error is about, if known.
     fn name_of(&self, e: &Error) -> Option<String> {
         let param = match e {
-            Error::NonFinite(p) | Error::NotPositive(p) | Error::Negative(p) | Error::OutOfRange(p, _) => *p,
-            Error::Infeasible(Limit::ArmVelocity) => return self.limits.as_ref().map(|l| l.qd.clone()),
-            Error::Infeasible(Limit::ArmAcceleration) => return self.limits.as_ref().map(|l| l.qdd.clone()),
+            Error::NonFinite(p)
+            | Error::NotPositive(p)
+            | Error::Negative(p)
+            | Error::OutOfRange(p, _) => *p,
+            Error::Infeasible(Limit::ArmVelocity) => {
+                return self.limits.as_ref().map(|l| l.qd.clone())
+            }
+            Error::Infeasible(Limit::ArmAcceleration) => {
+                return self.limits.as_ref().map(|l| l.qdd.clone())
+            }
             Error::Infeasible(Limit::Clearance) => {
                 return self.clearance_z.map(|z| format!("--clearance-z {z} m"));
             }
@@ -246,7 +261,11 @@ impl Explain {
                     None => "--amax",
                 },
                 "v_max" => match law {
-                    Some(l) if l.vmax.is_none_or(|v| !bad(v)) && l.rotation_vmax.is_some_and(bad) => "--rotation-vmax",
+                    Some(l)
+                        if l.vmax.is_none_or(|v| !bad(v)) && l.rotation_vmax.is_some_and(bad) =>
+                    {
+                        "--rotation-vmax"
+                    }
                     _ => "--vmax",
                 },
                 "rotation_a_max" => "--rotation-amax",

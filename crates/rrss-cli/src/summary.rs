@@ -175,7 +175,10 @@ impl Summary {
         } else {
             format!("{}/{}/{} m/s^2 (lift/traverse/descent)", a[0], a[1], a[2])
         };
-        s += &format!("rrss {}: {} law, a_max {amax}, robot: {}\n", self.command, self.law, self.robot);
+        s += &format!(
+            "rrss {}: {} law, a_max {amax}, robot: {}\n",
+            self.command, self.law, self.robot
+        );
         if let Some(m) = self.moves.first() {
             if self.command == "plan" {
                 s += &format!(
@@ -187,7 +190,11 @@ impl Summary {
                     m.k_mix, self.k_mix_rule, m.k_mix_min
                 );
             } else {
-                s += &format!("  moves            {} (k_mix rule {})\n", self.moves.len(), self.k_mix_rule);
+                s += &format!(
+                    "  moves            {} (k_mix rule {})\n",
+                    self.moves.len(),
+                    self.k_mix_rule
+                );
             }
         }
         s += &format!("  total time       {:.6} s\n", self.duration_s);
@@ -203,7 +210,11 @@ impl Summary {
             p.qdd_chain,
             p.qdd_time_s,
             l.qdd_max_rad_s2,
-            if l.within { "" } else { "  ** LIMIT EXCEEDED **" }
+            if l.within {
+                ""
+            } else {
+                "  ** LIMIT EXCEEDED **"
+            }
         );
         if let Some(c) = &self.cycle {
             s += &format!(
@@ -212,7 +223,10 @@ impl Summary {
             );
         }
         let o = &self.output;
-        s += &format!("  setpoints        {} rows at dt = {} s -> {}\n", o.rows, o.dt_s, o.out);
+        s += &format!(
+            "  setpoints        {} rows at dt = {} s -> {}\n",
+            o.rows, o.dt_s, o.out
+        );
         s
     }
 }

@@ -140,7 +140,8 @@ impl Table {
                 }
                 StateCols::Full => {
                     let t = stream.time(i);
-                    let sp = rrss_core::setpoint::setpoint_at(robot, path, t).map_err(|e| at(i, e))?;
+                    let sp =
+                        rrss_core::setpoint::setpoint_at(robot, path, t).map_err(|e| at(i, e))?;
                     self.float(w, t)?;
                     for k in 0..4 {
                         self.float(w, sp.cartesian.pose[k])?;

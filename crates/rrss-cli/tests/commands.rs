@@ -21,16 +21,39 @@ fn robot_prints_the_default_robot_file() {
     let a = rrss(dir.path()).arg("robot").assert().success();
     let text = String::from_utf8(a.get_output().stdout.clone()).unwrap();
     for key in [
-        "[geometry]", "r1 =", "r2 =", "l1 =", "l2 =", "zeta1 =", "zeta2 =", "zeta3 =", "[limits]", "[arm_limits]",
-        "qd_max =", "[drive]", "counts_per_rev =", "gear_ratio =", "sign =", "zero_offset =",
+        "[geometry]",
+        "r1 =",
+        "r2 =",
+        "l1 =",
+        "l2 =",
+        "zeta1 =",
+        "zeta2 =",
+        "zeta3 =",
+        "[limits]",
+        "[arm_limits]",
+        "qd_max =",
+        "[drive]",
+        "counts_per_rev =",
+        "gear_ratio =",
+        "sign =",
+        "zero_offset =",
     ] {
         assert!(text.contains(key), "no {key} in\n{text}");
     }
-    assert_eq!(Config::from_toml(&text, "stdout").unwrap(), Config::default());
+    assert_eq!(
+        Config::from_toml(&text, "stdout").unwrap(),
+        Config::default()
+    );
     // Written to a file and read back, it plans exactly the default move.
-    rrss(dir.path()).args(["robot", "--out", "r.toml"]).assert().success();
+    rrss(dir.path())
+        .args(["robot", "--out", "r.toml"])
+        .assert()
+        .success();
     assert_eq!(fs::read_to_string(dir.path().join("r.toml")).unwrap(), text);
-    let a = rrss(dir.path()).args(["--robot", "r.toml", "plan"]).assert().success();
+    let a = rrss(dir.path())
+        .args(["--robot", "r.toml", "plan"])
+        .assert()
+        .success();
     let b = rrss(dir.path()).arg("plan").assert().success();
     assert_eq!(a.get_output().stdout, b.get_output().stdout);
 }
@@ -39,7 +62,10 @@ fn robot_prints_the_default_robot_file() {
 fn robot_fills_a_partial_file() {
     let dir = tempfile::tempdir().unwrap();
     fs::write(dir.path().join("d.toml"), DRIVE_ROBOT).unwrap();
-    let a = rrss(dir.path()).args(["--robot", "d.toml", "robot"]).assert().success();
+    let a = rrss(dir.path())
+        .args(["--robot", "d.toml", "robot"])
+        .assert()
+        .success();
     let text = String::from_utf8(a.get_output().stdout.clone()).unwrap();
     let c = Config::from_toml(&text, "stdout").unwrap();
     assert_eq!(c.drive.gear_ratio, 7.5);
@@ -69,17 +95,34 @@ fn moves_chain_continuously_and_csv_equals_toml() {
     fs::write(dir.path().join("m.csv"), MOVES_CSV).unwrap();
     fs::write(dir.path().join("m.toml"), MOVES_TOML).unwrap();
     let j = json(&["moves", "m.csv", "--out", "a.csv", "--json"], dir.path());
-    rrss(dir.path()).args(["moves", "m.toml", "--out", "b.csv"]).assert().success();
+    rrss(dir.path())
+        .args(["moves", "m.toml", "--out", "b.csv"])
+        .assert()
+        .success();
     let a = fs::read(dir.path().join("a.csv")).unwrap();
-    assert!(a == fs::read(dir.path().join("b.csv")).unwrap(), "CSV and TOML moves differ");
+    assert!(
+        a == fs::read(dir.path().join("b.csv")).unwrap(),
+        "CSV and TOML moves differ"
+    );
     let csv = Csv::read(&dir.path().join("a.csv"));
     let moves = j["moves"].as_array().unwrap();
     assert_eq!(moves.len(), 2);
     let d0 = moves[0]["duration_s"].as_f64().unwrap();
     let d1 = moves[1]["duration_s"].as_f64().unwrap();
-    assert!(close(moves[1]["start_s"].as_f64().unwrap(), d0 + 0.05, 1e-12));
-    assert!(close(j["duration_s"].as_f64().unwrap(), d0 + 0.05 + d1, 1e-12));
-    assert_eq!(j["output"]["rows"].as_u64().unwrap() as usize, csv.rows.len());
+    assert!(close(
+        moves[1]["start_s"].as_f64().unwrap(),
+        d0 + 0.05,
+        1e-12
+    ));
+    assert!(close(
+        j["duration_s"].as_f64().unwrap(),
+        d0 + 0.05 + d1,
+        1e-12
+    ));
+    assert_eq!(
+        j["output"]["rows"].as_u64().unwrap() as usize,
+        csv.rows.len()
+    );
     let robot = Robot::<f64>::default();
     let (dt, via, end) = (0.0005, [0.15, 0.0, -0.45, 0.1], [0.0, 0.1, -0.42, 0.0]);
     for (i, r) in csv.rows.iter().enumerate() {
@@ -90,7 +133,10 @@ fn moves_chain_continuously_and_csv_equals_toml() {
         if i > 0 {
             // No jumps: at most 3 m/s (rad/s) between setpoints.
             let prev = &csv.rows[i - 1];
-            assert!((1..5).all(|k| (r[k] - prev[k]).abs() < 3.0 * dt), "jump at row {i}");
+            assert!(
+                (1..5).all(|k| (r[k] - prev[k]).abs() < 3.0 * dt),
+                "jump at row {i}"
+            );
         }
         if r[0] > d0 + 1e-9 && r[0] < d0 + 0.05 - 1e-9 {
             assert_eq!(r[1..5], via, "dwell at t = {}", r[0]);
@@ -115,16 +161,32 @@ fn kmix_constrained_choice_keeps_the_limits_and_the_step_below_does_not() {
     let robot = Robot::<f64>::default();
     let legs = standard_legs(Law::corrected345());
     let at = |k: f64| arm_peaks(&robot, &GatePlan::new(legs, k).unwrap()).unwrap();
-    assert!(at(k).qdd <= 150.0 && at(k).qd <= 20.0, "k = {k}: {:?}", at(k));
+    assert!(
+        at(k).qdd <= 150.0 && at(k).qd <= 20.0,
+        "k = {k}: {:?}",
+        at(k)
+    );
     assert!(k - dk >= legs.k_mix_min() - 1e-12);
-    assert!(at(k - dk).qdd > 150.0, "k - dk = {}: {:?}", k - dk, at(k - dk));
+    assert!(
+        at(k - dk).qdd > 150.0,
+        "k - dk = {}: {:?}",
+        k - dk,
+        at(k - dk)
+    );
     let rows = j["sweep"].as_array().unwrap();
-    assert_eq!(rows.first().unwrap()["k_mix"].as_f64().unwrap(), legs.k_mix_min());
+    assert_eq!(
+        rows.first().unwrap()["k_mix"].as_f64().unwrap(),
+        legs.k_mix_min()
+    );
     assert_eq!(rows.last().unwrap()["k_mix"].as_f64().unwrap(), 1.0);
     let [t1, t2, t3] = legs.durations();
     for r in rows {
         let kr = r["k_mix"].as_f64().unwrap();
-        assert!(close(r["duration_s"].as_f64().unwrap(), kr * (t1 + t3) + t2, 1e-12));
+        assert!(close(
+            r["duration_s"].as_f64().unwrap(),
+            kr * (t1 + t3) + t2,
+            1e-12
+        ));
         let within = r["peak_qdd_rad_s2"].as_f64().unwrap() <= 150.0;
         assert_eq!(r["within_limits"].as_bool().unwrap(), within);
         if kr < k - 1e-12 {
@@ -140,10 +202,18 @@ fn kmix_entropy_choice_is_the_best_score_and_the_table_marks_it() {
     let rows = j["sweep"].as_array().unwrap();
     let best = rows
         .iter()
-        .max_by(|a, b| a["score"].as_f64().unwrap().total_cmp(&b["score"].as_f64().unwrap()))
+        .max_by(|a, b| {
+            a["score"]
+                .as_f64()
+                .unwrap()
+                .total_cmp(&b["score"].as_f64().unwrap())
+        })
         .unwrap();
     assert_eq!(best["k_mix"], j["chosen"]["k_mix"]);
-    let a = rrss(dir.path()).args(["kmix", "--rule", "entropy"]).assert().success();
+    let a = rrss(dir.path())
+        .args(["kmix", "--rule", "entropy"])
+        .assert()
+        .success();
     let text = String::from_utf8(a.get_output().stdout.clone()).unwrap();
     assert_eq!(text.matches("<- chosen").count(), 1, "{text}");
     assert_eq!(text.lines().count(), rows.len() + 3);
@@ -153,7 +223,10 @@ fn kmix_entropy_choice_is_the_best_score_and_the_table_marks_it() {
 #[test]
 fn laws_coefficients_are_the_textbook_values() {
     let dir = tempfile::tempdir().unwrap();
-    let j = json(&["laws", "--distance", "0.025", "--amax", "25", "--json"], dir.path());
+    let j = json(
+        &["laws", "--distance", "0.025", "--amax", "25", "--json"],
+        dir.path(),
+    );
     let laws = j["laws"].as_array().unwrap();
     assert_eq!(laws.len(), 7);
     let pi = std::f64::consts::PI;
@@ -163,13 +236,26 @@ fn laws_coefficients_are_the_textbook_values() {
         ("345", 10.0 / s3, 1.875, Some(60.0)),
         ("4567", 7.5132, 35.0 / 16.0, Some(52.5)),
         ("cycloidal", 2.0 * pi, 2.0, Some(4.0 * pi * pi)),
-        ("modified-sine", 4.0 * pi * pi / (4.0 + pi), 4.0 * pi / (4.0 + pi), Some(69.47)),
-        ("modified-trapezoid", 8.0 * pi / (2.0 + pi), 2.0, Some(61.43)),
+        (
+            "modified-sine",
+            4.0 * pi * pi / (4.0 + pi),
+            4.0 * pi / (4.0 + pi),
+            Some(69.47),
+        ),
+        (
+            "modified-trapezoid",
+            8.0 * pi / (2.0 + pi),
+            2.0,
+            Some(61.43),
+        ),
         ("constant-acceleration", 4.0, 2.0, None),
         ("345-corrected", 80.0 / (7.0 * s3 + 5.0), 1.9266, Some(97.1)),
     ];
     for (name, ca, cv, cj) in table {
-        let l = laws.iter().find(|l| l["law"] == name).unwrap_or_else(|| panic!("{name}"));
+        let l = laws
+            .iter()
+            .find(|l| l["law"] == name)
+            .unwrap_or_else(|| panic!("{name}"));
         let f = |k: &str| l[k].as_f64().unwrap();
         assert!((f("ca") - ca).abs() < 1e-4, "{name} Ca {}", f("ca"));
         assert!((f("cv") - cv).abs() < 1e-4, "{name} Cv {}", f("cv"));
@@ -179,13 +265,25 @@ fn laws_coefficients_are_the_textbook_values() {
         }
         // T = sqrt(Ca L / a), and the peaks follow from the coefficients.
         let t = (ca * 0.025 / 25.0).sqrt();
-        assert!(close(f("duration_s"), t, 1e-4), "{name} T {}", f("duration_s"));
+        assert!(
+            close(f("duration_s"), t, 1e-4),
+            "{name} T {}",
+            f("duration_s")
+        );
         assert!(close(f("a_peak_m_s2"), 25.0, 1e-6));
         assert!(close(f("v_peak_m_s"), cv * 0.025 / f("duration_s"), 1e-4));
-        assert!(close(f("peak_qdd_deg_s2"), f("peak_qdd_rad_s2").to_degrees(), 1e-12));
+        assert!(close(
+            f("peak_qdd_deg_s2"),
+            f("peak_qdd_rad_s2").to_degrees(),
+            1e-12
+        ));
     }
     // The paper's Table 1 times (3 decimals) for the 3-4-5 and modified trapezoid.
-    let t = |n: &str| laws.iter().find(|l| l["law"] == n).unwrap()["duration_s"].as_f64().unwrap();
+    let t = |n: &str| {
+        laws.iter().find(|l| l["law"] == n).unwrap()["duration_s"]
+            .as_f64()
+            .unwrap()
+    };
     assert_eq!((t("345") * 1000.0).round(), 76.0);
     assert_eq!((t("modified-trapezoid") * 1000.0).round(), 70.0);
 }
@@ -193,17 +291,27 @@ fn laws_coefficients_are_the_textbook_values() {
 #[test]
 fn laws_joint_peak_is_the_cores_vertical_move() {
     let dir = tempfile::tempdir().unwrap();
-    let j = json(&["laws", "--distance", "0.03", "--amax", "20", "--json"], dir.path());
+    let j = json(
+        &["laws", "--distance", "0.03", "--amax", "20", "--json"],
+        dir.path(),
+    );
     let robot = Robot::<f64>::default();
     let pick = Vector4::new(0.0, 0.0, -0.45, 0.0);
-    let up = GateMove { pick, place: pick + Vector4::new(0.0, 0.0, 0.03, 0.0), lift: 0.03 };
+    let up = GateMove {
+        pick,
+        place: pick + Vector4::new(0.0, 0.0, 0.03, 0.0),
+        lift: 0.03,
+    };
     let legs = GateLegs::plan(&up, &GateSpec::uniform(Law::Polynomial345, 20.0)).unwrap();
     let p = arm_peaks(&robot, &GatePlan::new(legs, 1.0).unwrap()).unwrap();
     let l = &j["laws"][0];
     assert_eq!(l["law"], "345");
     assert!(close(l["peak_qdd_rad_s2"].as_f64().unwrap(), p.qdd, 1e-12));
     assert!(close(l["peak_qd_rad_s"].as_f64().unwrap(), p.qd, 1e-12));
-    let a = rrss(dir.path()).args(["laws", "--distance", "0.03", "--amax", "20"]).assert().success();
+    let a = rrss(dir.path())
+        .args(["laws", "--distance", "0.03", "--amax", "20"])
+        .assert()
+        .success();
     let text = String::from_utf8(a.get_output().stdout.clone()).unwrap();
     assert_eq!(text.lines().count(), 9);
     assert!(text.contains("unbounded") && text.contains("345-corrected"));
@@ -214,7 +322,12 @@ fn data_curves(svg: &str) -> Vec<usize> {
     assert_eq!(doc.root_element().tag_name().name(), "svg");
     doc.descendants()
         .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke-width") == Some("2"))
-        .map(|n| n.attribute("points").unwrap_or("").split_whitespace().count())
+        .map(|n| {
+            n.attribute("points")
+                .unwrap_or("")
+                .split_whitespace()
+                .count()
+        })
         .collect()
 }
 
@@ -222,19 +335,40 @@ fn data_curves(svg: &str) -> Vec<usize> {
 fn plot_is_well_formed_svg_with_two_views_and_twelve_arm_curves() {
     let dir = tempfile::tempdir().unwrap();
     fs::write(dir.path().join("p.svg"), "old").unwrap();
-    rrss(dir.path()).args(["plot", "--out", "p.svg"]).assert().success().stdout("");
-    rrss(dir.path()).args(["plan", "--out", "p.csv"]).assert().success();
+    rrss(dir.path())
+        .args(["plot", "--out", "p.svg"])
+        .assert()
+        .success()
+        .stdout("");
+    rrss(dir.path())
+        .args(["plan", "--out", "p.csv"])
+        .assert()
+        .success();
     let rows = Csv::read(&dir.path().join("p.csv")).rows.len();
     let svg = fs::read_to_string(dir.path().join("p.svg")).unwrap();
     let curves = data_curves(&svg);
     assert_eq!(curves.len(), 14, "2 path views + 4 arms x 3 quantities");
     // Each curve has one point per setpoint (plotters may merge none).
-    assert!(curves.iter().all(|&n| n == rows), "{curves:?} vs {rows} setpoints");
-    for want in ["side view (x-z)", "top view (x-y)", "arm angle", "arm angular velocity", "deg/s^2"] {
+    assert!(
+        curves.iter().all(|&n| n == rows),
+        "{curves:?} vs {rows} setpoints"
+    );
+    for want in [
+        "side view (x-z)",
+        "top view (x-y)",
+        "arm angle",
+        "arm angular velocity",
+        "deg/s^2",
+    ] {
         assert!(svg.contains(want), "no {want}");
     }
     assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 2);
-    rrss(dir.path()).args(["plot", "--out", "c.svg", "--cycle", "--dwell", "0.1", "--units", "rad"]).assert().success();
+    rrss(dir.path())
+        .args([
+            "plot", "--out", "c.svg", "--cycle", "--dwell", "0.1", "--units", "rad",
+        ])
+        .assert()
+        .success();
     let svg = fs::read_to_string(dir.path().join("c.svg")).unwrap();
     assert_eq!(data_curves(&svg).len(), 14);
     assert!(svg.contains("rad/s^2") && svg.contains("cycle"));

@@ -21,8 +21,14 @@ fn setup(dir: &Path) {
         ("baddrive.toml", "[drive]\nsign = [1, 0, 1, 1]\n"),
         ("syntax.toml", "[geometry\nr1 = 0.15\n"),
         ("m.csv", GOOD_MOVES),
-        ("gap.csv", "x0,y0,z0,x1,y1,z1\n-0.15,0,-0.45,0.15,0,-0.45\n0.1,0,-0.45,0,0,-0.45\n"),
-        ("badcol.csv", "x0,y0,z0,x1,y1,z1,zz\n-0.15,0,-0.45,0.15,0,-0.45,1\n"),
+        (
+            "gap.csv",
+            "x0,y0,z0,x1,y1,z1\n-0.15,0,-0.45,0.15,0,-0.45\n0.1,0,-0.45,0,0,-0.45\n",
+        ),
+        (
+            "badcol.csv",
+            "x0,y0,z0,x1,y1,z1,zz\n-0.15,0,-0.45,0.15,0,-0.45,1\n",
+        ),
         ("nan.csv", "x0,y0,z0,x1,y1,z1\n-0.15,0,-0.45,abc,0,-0.45\n"),
         ("empty.csv", "x0,y0,z0,x1,y1,z1\n"),
         ("far.csv", "x0,y0,z0,x1,y1,z1\n-0.15,0,-0.45,5,0,-0.45\n"),
@@ -30,71 +36,240 @@ fn setup(dir: &Path) {
     for (name, text) in files {
         fs::write(dir.join(name), text).unwrap();
     }
-    fs::write(dir.join("bad.toml"), "[[move]]\nfrom = [0, 0, -0.45]\nto = [0.1, 0, -0.45]\nspeed = 3\n").unwrap();
+    fs::write(
+        dir.join("bad.toml"),
+        "[[move]]\nfrom = [0, 0, -0.45]\nto = [0.1, 0, -0.45]\nspeed = 3\n",
+    )
+    .unwrap();
     fs::create_dir(dir.join("sub")).unwrap();
 }
 
 /// (arguments, words the message must contain).
 const CASES: &[(&[&str], &[&str])] = &[
     // plan: flag values
-    (&["plan", "--law", "nope", "--out", "keep.csv"], &["--law", "nope"]),
-    (&["plan", "--kmix", "banana", "--out", "keep.csv"], &["--kmix", "banana"]),
-    (&["plan", "--kmix", "2", "--out", "keep.csv"], &["--kmix", "exceed 1"]),
-    (&["plan", "--kmix", "-0.5", "--out", "keep.csv"], &["--kmix", "lower bound"]),
-    (&["plan", "--kmix", "nan", "--out", "keep.csv"], &["--kmix", "finite"]),
-    (&["plan", "--from", "nan,0,-0.45", "--out", "keep.csv"], &["--from", "finite"]),
-    (&["plan", "--from", "1,2", "--out", "keep.csv"], &["--from", "2 value(s)"]),
-    (&["plan", "--from", "a,b,c", "--out", "keep.csv"], &["--from", "not a number"]),
-    (&["plan", "--to", "5,0,-0.45", "--out", "keep.csv"], &["--to", "unreachable by chain"]),
-    (&["plan", "--to", "0.15,0,-0.45,0.3", "--out", "keep.csv"], &["--to", "singularity"]),
-    (&["plan", "--lift", "-0.01", "--out", "keep.csv"], &["--lift", "negative"]),
-    (&["plan", "--lift", "0.01", "--descent", "0.5", "--out", "keep.csv"], &["--descent", "--lift"]),
-    (&["plan", "--to", "0.15,0,-0.3", "--out", "keep.csv"], &["--lift", "below the place pose"]),
-    (&["plan", "--amax", "0", "--out", "keep.csv"], &["--amax", "greater than zero"]),
-    (&["plan", "--amax", "nan", "--out", "keep.csv"], &["--amax", "finite"]),
-    (&["plan", "--amax-lift", "-1", "--out", "keep.csv"], &["--amax-lift"]),
+    (
+        &["plan", "--law", "nope", "--out", "keep.csv"],
+        &["--law", "nope"],
+    ),
+    (
+        &["plan", "--kmix", "banana", "--out", "keep.csv"],
+        &["--kmix", "banana"],
+    ),
+    (
+        &["plan", "--kmix", "2", "--out", "keep.csv"],
+        &["--kmix", "exceed 1"],
+    ),
+    (
+        &["plan", "--kmix", "-0.5", "--out", "keep.csv"],
+        &["--kmix", "lower bound"],
+    ),
+    (
+        &["plan", "--kmix", "nan", "--out", "keep.csv"],
+        &["--kmix", "finite"],
+    ),
+    (
+        &["plan", "--from", "nan,0,-0.45", "--out", "keep.csv"],
+        &["--from", "finite"],
+    ),
+    (
+        &["plan", "--from", "1,2", "--out", "keep.csv"],
+        &["--from", "2 value(s)"],
+    ),
+    (
+        &["plan", "--from", "a,b,c", "--out", "keep.csv"],
+        &["--from", "not a number"],
+    ),
+    (
+        &["plan", "--to", "5,0,-0.45", "--out", "keep.csv"],
+        &["--to", "unreachable by chain"],
+    ),
+    (
+        &["plan", "--to", "0.15,0,-0.45,0.3", "--out", "keep.csv"],
+        &["--to", "singularity"],
+    ),
+    (
+        &["plan", "--lift", "-0.01", "--out", "keep.csv"],
+        &["--lift", "negative"],
+    ),
+    (
+        &[
+            "plan",
+            "--lift",
+            "0.01",
+            "--descent",
+            "0.5",
+            "--out",
+            "keep.csv",
+        ],
+        &["--descent", "--lift"],
+    ),
+    (
+        &["plan", "--to", "0.15,0,-0.3", "--out", "keep.csv"],
+        &["--lift", "below the place pose"],
+    ),
+    (
+        &["plan", "--amax", "0", "--out", "keep.csv"],
+        &["--amax", "greater than zero"],
+    ),
+    (
+        &["plan", "--amax", "nan", "--out", "keep.csv"],
+        &["--amax", "finite"],
+    ),
+    (
+        &["plan", "--amax-lift", "-1", "--out", "keep.csv"],
+        &["--amax-lift"],
+    ),
     (&["plan", "--vmax", "0", "--out", "keep.csv"], &["--vmax"]),
-    (&["plan", "--rotation-amax", "0", "--out", "keep.csv"], &["--rotation-amax"]),
-    (&["plan", "--dt", "0", "--out", "keep.csv"], &["--dt", "greater than zero"]),
-    (&["plan", "--dt", "1e-12", "--out", "keep.csv"], &["--dt", "too small"]),
+    (
+        &["plan", "--rotation-amax", "0", "--out", "keep.csv"],
+        &["--rotation-amax"],
+    ),
+    (
+        &["plan", "--dt", "0", "--out", "keep.csv"],
+        &["--dt", "greater than zero"],
+    ),
+    (
+        &["plan", "--dt", "1e-12", "--out", "keep.csv"],
+        &["--dt", "too small"],
+    ),
     (&["plan", "--dk", "0", "--out", "keep.csv"], &["--dk"]),
-    (&["plan", "--lambda1", "2", "--out", "keep.csv"], &["--lambda1", "[0, 1]"]),
-    (&["plan", "--law", "345", "--lambda1", "0.3", "--out", "keep.csv"], &["--lambda1", "345-corrected"]),
-    (&["plan", "--units", "furlongs", "--out", "keep.csv"], &["--units", "furlongs"]),
-    (&["plan", "--state", "some", "--out", "keep.csv"], &["--state"]),
+    (
+        &["plan", "--lambda1", "2", "--out", "keep.csv"],
+        &["--lambda1", "[0, 1]"],
+    ),
+    (
+        &[
+            "plan",
+            "--law",
+            "345",
+            "--lambda1",
+            "0.3",
+            "--out",
+            "keep.csv",
+        ],
+        &["--lambda1", "345-corrected"],
+    ),
+    (
+        &["plan", "--units", "furlongs", "--out", "keep.csv"],
+        &["--units", "furlongs"],
+    ),
+    (
+        &["plan", "--state", "some", "--out", "keep.csv"],
+        &["--state"],
+    ),
     (&["plan", "--bogus", "--out", "keep.csv"], &["--bogus"]),
     // plan: infeasible limits
-    (&["plan", "--qdd-max", "10", "--out", "keep.csv"], &["--qdd-max 10", "every k_mix"]),
-    (&["plan", "--qd-max", "1", "--out", "keep.csv"], &["--qd-max 1", "every k_mix"]),
-    (&["plan", "--qd-max", "-1", "--out", "keep.csv"], &["--qd-max", "greater than zero"]),
-    (&["plan", "--clearance-z", "0", "--clearance-radius", "0.01", "--out", "keep.csv"], &["--clearance-z", "clearance"]),
-    (&["plan", "--clearance-z", "-0.4", "--out", "keep.csv"], &["--clearance-radius"]),
+    (
+        &["plan", "--qdd-max", "10", "--out", "keep.csv"],
+        &["--qdd-max 10", "every k_mix"],
+    ),
+    (
+        &["plan", "--qd-max", "1", "--out", "keep.csv"],
+        &["--qd-max 1", "every k_mix"],
+    ),
+    (
+        &["plan", "--qd-max", "-1", "--out", "keep.csv"],
+        &["--qd-max", "greater than zero"],
+    ),
+    (
+        &[
+            "plan",
+            "--clearance-z",
+            "0",
+            "--clearance-radius",
+            "0.01",
+            "--out",
+            "keep.csv",
+        ],
+        &["--clearance-z", "clearance"],
+    ),
+    (
+        &["plan", "--clearance-z", "-0.4", "--out", "keep.csv"],
+        &["--clearance-radius"],
+    ),
     // plan: cycle and output
-    (&["plan", "--dwell", "0.1", "--out", "keep.csv"], &["--cycle"]),
-    (&["plan", "--cycle", "--dwell", "-1", "--out", "keep.csv"], &["--dwell", "negative"]),
+    (
+        &["plan", "--dwell", "0.1", "--out", "keep.csv"],
+        &["--cycle"],
+    ),
+    (
+        &["plan", "--cycle", "--dwell", "-1", "--out", "keep.csv"],
+        &["--dwell", "negative"],
+    ),
     (&["plan", "--json"], &["--json", "--out"]),
     (&["plan", "--json", "--out", "-"], &["--json", "--out"]),
     (&["plan", "--out", "sub"], &["--out", "directory"]),
-    (&["plan", "--out", "missing-dir/x.csv"], &["--out", "missing-dir"]),
-    (&["plan", "--out", "/proc/rrss-test-output.csv"], &["--out", "/proc/rrss-test-output.csv"]),
+    (
+        &["plan", "--out", "missing-dir/x.csv"],
+        &["--out", "missing-dir"],
+    ),
+    (
+        &["plan", "--out", "/proc/rrss-test-output.csv"],
+        &["--out", "/proc/rrss-test-output.csv"],
+    ),
     // robot files
-    (&["--robot", "missing.toml", "plan", "--out", "keep.csv"], &["--robot", "missing.toml"]),
-    (&["--robot", "sub", "plan", "--out", "keep.csv"], &["--robot", "sub"]),
-    (&["--robot", "unknown.toml", "plan", "--out", "keep.csv"], &["geometry.foo", "unknown.toml:3:1"]),
-    (&["--robot", "nonphys.toml", "plan", "--out", "keep.csv"], &["geometry.l2", "longer than l1"]),
-    (&["--robot", "baddrive.toml", "plan", "--out", "keep.csv"], &["drive.sign", "axis 2"]),
-    (&["--robot", "syntax.toml", "plan", "--out", "keep.csv"], &["syntax.toml:1"]),
-    (&["--robot", "nonphys.toml", "robot", "--out", "keep.csv"], &["geometry.l2"]),
+    (
+        &["--robot", "missing.toml", "plan", "--out", "keep.csv"],
+        &["--robot", "missing.toml"],
+    ),
+    (
+        &["--robot", "sub", "plan", "--out", "keep.csv"],
+        &["--robot", "sub"],
+    ),
+    (
+        &["--robot", "unknown.toml", "plan", "--out", "keep.csv"],
+        &["geometry.foo", "unknown.toml:3:1"],
+    ),
+    (
+        &["--robot", "nonphys.toml", "plan", "--out", "keep.csv"],
+        &["geometry.l2", "longer than l1"],
+    ),
+    (
+        &["--robot", "baddrive.toml", "plan", "--out", "keep.csv"],
+        &["drive.sign", "axis 2"],
+    ),
+    (
+        &["--robot", "syntax.toml", "plan", "--out", "keep.csv"],
+        &["syntax.toml:1"],
+    ),
+    (
+        &["--robot", "nonphys.toml", "robot", "--out", "keep.csv"],
+        &["geometry.l2"],
+    ),
     (&["robot", "--out", "sub"], &["--out", "directory"]),
     // moves
-    (&["moves", "missing.csv", "--out", "keep.csv"], &["missing.csv", "cannot read"]),
-    (&["moves", "gap.csv", "--out", "keep.csv"], &["gap.csv: move 2 (line 3)", "previous move ends"]),
-    (&["moves", "badcol.csv", "--out", "keep.csv"], &["unknown column `zz`"]),
-    (&["moves", "nan.csv", "--out", "keep.csv"], &["move 1 (line 2)", "column `x1`", "abc"]),
-    (&["moves", "empty.csv", "--out", "keep.csv"], &["empty.csv", "no moves"]),
-    (&["moves", "bad.toml", "--out", "keep.csv"], &["bad.toml:4", "speed"]),
-    (&["moves", "far.csv", "--out", "keep.csv"], &["far.csv: move 1 (line 2): to", "unreachable"]),
-    (&["moves", "m.csv", "--dwell", "-1", "--out", "keep.csv"], &["--dwell"]),
+    (
+        &["moves", "missing.csv", "--out", "keep.csv"],
+        &["missing.csv", "cannot read"],
+    ),
+    (
+        &["moves", "gap.csv", "--out", "keep.csv"],
+        &["gap.csv: move 2 (line 3)", "previous move ends"],
+    ),
+    (
+        &["moves", "badcol.csv", "--out", "keep.csv"],
+        &["unknown column `zz`"],
+    ),
+    (
+        &["moves", "nan.csv", "--out", "keep.csv"],
+        &["move 1 (line 2)", "column `x1`", "abc"],
+    ),
+    (
+        &["moves", "empty.csv", "--out", "keep.csv"],
+        &["empty.csv", "no moves"],
+    ),
+    (
+        &["moves", "bad.toml", "--out", "keep.csv"],
+        &["bad.toml:4", "speed"],
+    ),
+    (
+        &["moves", "far.csv", "--out", "keep.csv"],
+        &["far.csv: move 1 (line 2): to", "unreachable"],
+    ),
+    (
+        &["moves", "m.csv", "--dwell", "-1", "--out", "keep.csv"],
+        &["--dwell"],
+    ),
     (&["moves", "m.csv", "--json"], &["--json"]),
     // kmix
     (&["kmix", "--dk", "2"], &["--dk", "exceed 1"]),
@@ -102,17 +277,43 @@ const CASES: &[(&[&str], &[&str])] = &[
     (&["kmix", "--to", "5,0,-0.45"], &["--to", "unreachable"]),
     (&["kmix", "--qdd-max", "10"], &["--qdd-max"]),
     // laws
-    (&["laws", "--distance", "-1", "--amax", "25"], &["--distance"]),
-    (&["laws", "--distance", "nan", "--amax", "25"], &["--distance"]),
+    (
+        &["laws", "--distance", "-1", "--amax", "25"],
+        &["--distance"],
+    ),
+    (
+        &["laws", "--distance", "nan", "--amax", "25"],
+        &["--distance"],
+    ),
     (&["laws", "--distance", "0.025", "--amax", "0"], &["--amax"]),
-    (&["laws", "--distance", "0.025", "--amax", "25", "--vmax", "-1"], &["--vmax"]),
+    (
+        &[
+            "laws",
+            "--distance",
+            "0.025",
+            "--amax",
+            "25",
+            "--vmax",
+            "-1",
+        ],
+        &["--vmax"],
+    ),
     (&["laws", "--amax", "25"], &["--distance"]),
-    (&["laws", "--distance", "2", "--amax", "25"], &["--at/--distance", "not reachable"]),
+    (
+        &["laws", "--distance", "2", "--amax", "25"],
+        &["--at/--distance", "not reachable"],
+    ),
     // plot
     (&["plot"], &["--out"]),
-    (&["plot", "--out", "keep.svg", "--to", "5,0,-0.45"], &["--to", "unreachable"]),
+    (
+        &["plot", "--out", "keep.svg", "--to", "5,0,-0.45"],
+        &["--to", "unreachable"],
+    ),
     (&["plot", "--out", "keep.svg", "--dt", "0"], &["--dt"]),
-    (&["plot", "--out", "keep.svg", "--units", "counts"], &["--units"]),
+    (
+        &["plot", "--out", "keep.svg", "--units", "counts"],
+        &["--units"],
+    ),
     // no subcommand
     (&[], &["a subcommand is required"]),
     (&["--robot", "m.csv"], &["a subcommand is required"]),
@@ -141,16 +342,28 @@ fn bad_inputs_exit_2_name_the_problem_and_change_no_file() {
             }
         }
         if !out.stdout.is_empty() {
-            why.push(format!("stdout not empty: {:?}", String::from_utf8_lossy(&out.stdout)));
+            why.push(format!(
+                "stdout not empty: {:?}",
+                String::from_utf8_lossy(&out.stdout)
+            ));
         }
         if snapshot(dir.path()) != before {
             why.push("the directory changed".to_string());
         }
         if !why.is_empty() {
-            failures.push(format!("rrss {}\n  {}\n  stderr: {err}", args.join(" "), why.join("; ")));
+            failures.push(format!(
+                "rrss {}\n  {}\n  stderr: {err}",
+                args.join(" "),
+                why.join("; ")
+            ));
         }
     }
-    assert!(failures.is_empty(), "{} case(s) failed:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} case(s) failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }
 
 /// A read-only directory (when the tests do not run as root, who may
@@ -171,10 +384,16 @@ fn read_only_output_paths_are_refused() {
         targets.push(ro.join("keep.csv").display().to_string());
     }
     for t in &targets {
-        let out = rrss(dir.path()).args(["plan", "--out", t]).output().unwrap();
+        let out = rrss(dir.path())
+            .args(["plan", "--out", t])
+            .output()
+            .unwrap();
         assert_eq!(out.status.code(), Some(2), "{t}");
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.starts_with("rrss: --out ") && err.contains(t.as_str()), "{err}");
+        assert!(
+            err.starts_with("rrss: --out ") && err.contains(t.as_str()),
+            "{err}"
+        );
     }
     assert_eq!(fs::read_to_string(ro.join("keep.csv")).unwrap(), "old\n");
     assert_eq!(fs::read_dir(&ro).unwrap().count(), 1);
@@ -188,10 +407,16 @@ fn success_replaces_and_failure_keeps() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("out.csv");
     fs::write(&p, "old\n").unwrap();
-    rrss(dir.path()).args(["plan", "--out", "out.csv"]).assert().success();
+    rrss(dir.path())
+        .args(["plan", "--out", "out.csv"])
+        .assert()
+        .success();
     let good = fs::read(&p).unwrap();
     assert!(good.starts_with(b"t_s,"));
-    rrss(dir.path()).args(["plan", "--out", "out.csv", "--amax", "-3"]).assert().code(2);
+    rrss(dir.path())
+        .args(["plan", "--out", "out.csv", "--amax", "-3"])
+        .assert()
+        .code(2);
     assert_eq!(fs::read(&p).unwrap(), good);
     assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
 }

@@ -21,7 +21,11 @@ fn pose(r: &[f64]) -> Vector4<f64> {
 #[test]
 fn readme_main_job_writes_the_standard_move() {
     let dir = tempfile::tempdir().unwrap();
-    rrss(dir.path()).args(["plan", "--out", "plan.csv"]).assert().success().stdout("");
+    rrss(dir.path())
+        .args(["plan", "--out", "plan.csv"])
+        .assert()
+        .success()
+        .stdout("");
     let text = fs::read_to_string(dir.path().join("plan.csv")).unwrap();
     assert_eq!(text.lines().next(), Some(HEADER));
     let csv = Csv::parse(&text);
@@ -35,16 +39,29 @@ fn readme_main_job_writes_the_standard_move() {
 #[test]
 fn q_columns_are_the_cores_ik_of_the_pose_columns() {
     let dir = tempfile::tempdir().unwrap();
-    rrss(dir.path()).args(["plan", "--out", "p.csv"]).assert().success();
+    rrss(dir.path())
+        .args(["plan", "--out", "p.csv"])
+        .assert()
+        .success();
     let csv = Csv::read(&dir.path().join("p.csv"));
     let robot = Robot::<f64>::default();
     for (i, r) in csv.rows.iter().enumerate() {
         let q = robot.inverse(&pose(r)).unwrap();
         for k in 0..4 {
-            assert!(close(r[5 + k], q[k], 1e-12), "row {i} q{}: {} vs IK {}", k + 1, r[5 + k], q[k]);
+            assert!(
+                close(r[5 + k], q[k], 1e-12),
+                "row {i} q{}: {} vs IK {}",
+                k + 1,
+                r[5 + k],
+                q[k]
+            );
         }
         // The gate: never below the work plane, never above the lift.
-        assert!(r[3] >= -0.45 - 1e-12 && r[3] <= -0.425 + 1e-12, "row {i} z = {}", r[3]);
+        assert!(
+            r[3] >= -0.45 - 1e-12 && r[3] <= -0.425 + 1e-12,
+            "row {i} z = {}",
+            r[3]
+        );
     }
 }
 
@@ -69,7 +86,10 @@ fn time_column_is_spaced_by_dt_and_row_count_matches_the_duration() {
         let duration = json["duration_s"].as_f64().unwrap();
         assert_eq!(csv.rows.len(), (duration / dt).ceil() as usize + 1);
         assert!(*t.last().unwrap() >= duration && t[t.len() - 2] < duration);
-        assert_eq!(json["output"]["rows"].as_u64().unwrap() as usize, csv.rows.len());
+        assert_eq!(
+            json["output"]["rows"].as_u64().unwrap() as usize,
+            csv.rows.len()
+        );
         assert_eq!(json["output"]["dt_s"].as_f64().unwrap(), dt);
     }
 }
@@ -77,7 +97,10 @@ fn time_column_is_spaced_by_dt_and_row_count_matches_the_duration() {
 #[test]
 fn json_summary_reports_the_choice_and_the_limits() {
     let dir = tempfile::tempdir().unwrap();
-    let a = rrss(dir.path()).args(["plan", "--out", "p.csv", "--json"]).assert().success();
+    let a = rrss(dir.path())
+        .args(["plan", "--out", "p.csv", "--json"])
+        .assert()
+        .success();
     let j: serde_json::Value = serde_json::from_slice(&a.get_output().stdout).unwrap();
     assert_eq!(j["law"], "345-corrected");
     assert_eq!(j["k_mix_rule"], "constrained");
@@ -88,7 +111,11 @@ fn json_summary_reports_the_choice_and_the_limits() {
     let t = m["leg_durations_s"].as_array().unwrap();
     let t: Vec<f64> = t.iter().map(|v| v.as_f64().unwrap()).collect();
     // T_sum = k (T1 + T3) + T2 (gate.rs).
-    assert!(close(j["duration_s"].as_f64().unwrap(), k * (t[0] + t[2]) + t[1], 1e-12));
+    assert!(close(
+        j["duration_s"].as_f64().unwrap(),
+        k * (t[0] + t[2]) + t[1],
+        1e-12
+    ));
     assert_eq!(j["limits"]["qd_max_rad_s"], 20.0);
     assert_eq!(j["limits"]["qdd_max_rad_s2"], 1000.0);
     assert_eq!(j["limits"]["within"], true);
@@ -101,12 +128,24 @@ fn stdout_and_file_output_are_identical_and_the_summary_goes_to_stderr() {
     let dir = tempfile::tempdir().unwrap();
     let a = rrss(dir.path()).arg("plan").assert().success();
     let out = a.get_output();
-    let b = rrss(dir.path()).args(["plan", "--out", "-"]).assert().success();
-    rrss(dir.path()).args(["plan", "--out", "f.csv"]).assert().success();
+    let b = rrss(dir.path())
+        .args(["plan", "--out", "-"])
+        .assert()
+        .success();
+    rrss(dir.path())
+        .args(["plan", "--out", "f.csv"])
+        .assert()
+        .success();
     assert_eq!(out.stdout, b.get_output().stdout);
     assert_eq!(out.stdout, fs::read(dir.path().join("f.csv")).unwrap());
     let err = String::from_utf8_lossy(&out.stderr);
-    for want in ["total time", "k_mix", "peak arm vel", "peak arm acc", "limit 1000 rad/s^2"] {
+    for want in [
+        "total time",
+        "k_mix",
+        "peak arm vel",
+        "peak arm acc",
+        "limit 1000 rad/s^2",
+    ] {
         assert!(err.contains(want), "{err}");
     }
 }
@@ -117,7 +156,15 @@ fn deg_and_counts_follow_the_drive_table() {
     fs::write(dir.path().join("robot.toml"), DRIVE_ROBOT).unwrap();
     for units in ["rad", "deg", "counts"] {
         rrss(dir.path())
-            .args(["--robot", "robot.toml", "plan", "--state", "full", "--units", units])
+            .args([
+                "--robot",
+                "robot.toml",
+                "plan",
+                "--state",
+                "full",
+                "--units",
+                units,
+            ])
             .args(["--out", &format!("{units}.csv")])
             .assert()
             .success();
@@ -126,7 +173,10 @@ fn deg_and_counts_follow_the_drive_table() {
     let deg = Csv::read(&dir.path().join("deg.csv"));
     let cnt = Csv::read(&dir.path().join("counts.csv"));
     assert_eq!(deg.header[5], "q1_deg");
-    assert_eq!(cnt.header[5..9], ["q1_counts", "q2_counts", "q3_counts", "q4_counts"]);
+    assert_eq!(
+        cnt.header[5..9],
+        ["q1_counts", "q2_counts", "q3_counts", "q4_counts"]
+    );
     assert!(deg.header.contains(&"qdd4_deg_s2".to_string()));
     assert!(cnt.header.contains(&"qd2_counts_s".to_string()));
     // The drive table of DRIVE_ROBOT, written out again here.
@@ -142,7 +192,11 @@ fn deg_and_counts_follow_the_drive_table() {
             let want = (q - offset[k]) * per_rad(k);
             let got = cnt.rows[i][5 + k];
             assert_eq!(got, got.round(), "counts are whole numbers");
-            assert!((got - want).abs() <= 0.5 + 1e-6, "row {i} axis {}: {got} vs {want}", k + 1);
+            assert!(
+                (got - want).abs() <= 0.5 + 1e-6,
+                "row {i} axis {}: {got} vs {want}",
+                k + 1
+            );
             for (name, scale) in [("qd", "_s"), ("qdd", "_s2")] {
                 let v = r[rad.col(&format!("{name}{}_rad{scale}", k + 1))];
                 let c = cnt.rows[i][cnt.col(&format!("{name}{}_counts{scale}", k + 1))];
@@ -157,10 +211,22 @@ fn deg_and_counts_follow_the_drive_table() {
 #[test]
 fn full_state_agrees_with_the_core_and_with_finite_differences() {
     let dir = tempfile::tempdir().unwrap();
-    rrss(dir.path()).args(["plan", "--state", "full", "--out", "f.csv"]).assert().success();
+    rrss(dir.path())
+        .args(["plan", "--state", "full", "--out", "f.csv"])
+        .assert()
+        .success();
     let csv = Csv::read(&dir.path().join("f.csv"));
     let mut want: Vec<String> = HEADER.split(',').map(str::to_string).collect();
-    for s in ["vx_m_s", "vy_m_s", "vz_m_s", "omega_rad_s", "ax_m_s2", "ay_m_s2", "az_m_s2", "alpha_rad_s2"] {
+    for s in [
+        "vx_m_s",
+        "vy_m_s",
+        "vz_m_s",
+        "omega_rad_s",
+        "ax_m_s2",
+        "ay_m_s2",
+        "az_m_s2",
+        "alpha_rad_s2",
+    ] {
         want.push(s.into());
     }
     want.extend((1..=4).map(|i| format!("qd{i}_rad_s")));
@@ -179,9 +245,18 @@ fn full_state_agrees_with_the_core_and_with_finite_differences() {
             // Central differences of the file's own columns.
             let (prev, next) = (&csv.rows[i - 1], &csv.rows[i + 1]);
             let fd_v = (next[1 + k] - prev[1 + k]) / (2.0 * dt);
-            assert!((fd_v - r[9 + k]).abs() < 2e-3, "row {i} v{k}: {fd_v} vs {}", r[9 + k]);
+            assert!(
+                (fd_v - r[9 + k]).abs() < 2e-3,
+                "row {i} v{k}: {fd_v} vs {}",
+                r[9 + k]
+            );
             let fd_qd = (next[5 + k] - prev[5 + k]) / (2.0 * dt);
-            assert!((fd_qd - r[17 + k]).abs() < 2e-2, "row {i} qd{}: {fd_qd} vs {}", k + 1, r[17 + k]);
+            assert!(
+                (fd_qd - r[17 + k]).abs() < 2e-2,
+                "row {i} qd{}: {fd_qd} vs {}",
+                k + 1,
+                r[17 + k]
+            );
         }
     }
     // At rest at both ends.
@@ -194,7 +269,9 @@ fn full_state_agrees_with_the_core_and_with_finite_differences() {
 fn cycle_goes_there_and_back_with_dwells() {
     let dir = tempfile::tempdir().unwrap();
     let a = rrss(dir.path())
-        .args(["plan", "--cycle", "--dwell", "0.1", "--out", "c.csv", "--json"])
+        .args([
+            "plan", "--cycle", "--dwell", "0.1", "--out", "c.csv", "--json",
+        ])
         .assert()
         .success();
     let j: serde_json::Value = serde_json::from_slice(&a.get_output().stdout).unwrap();
@@ -203,7 +280,11 @@ fn cycle_goes_there_and_back_with_dwells() {
     let m1 = j["moves"][1]["duration_s"].as_f64().unwrap();
     let total = j["cycle"]["cycle_time_s"].as_f64().unwrap();
     assert!(close(total, m0 + m1 + 0.2, 1e-12));
-    assert!(close(j["cycle"]["cycles_per_minute"].as_f64().unwrap(), 60.0 / total, 1e-12));
+    assert!(close(
+        j["cycle"]["cycles_per_minute"].as_f64().unwrap(),
+        60.0 / total,
+        1e-12
+    ));
     assert_eq!(csv.rows[0][1..5], PICK);
     assert_eq!(csv.rows.last().unwrap()[1..5], PICK);
     let robot = Robot::<f64>::default();
@@ -221,15 +302,34 @@ fn cycle_goes_there_and_back_with_dwells() {
 fn other_moves_laws_and_fixed_kmix() {
     let dir = tempfile::tempdir().unwrap();
     let a = rrss(dir.path())
-        .args(["plan", "--from", "-0.1,0.05,-0.44,0.1", "--to", "0.1,-0.05,-0.46,-0.1"])
-        .args(["--lift", "0.03", "--law", "cycloidal", "--kmix", "0.5", "--amax", "20"])
+        .args([
+            "plan",
+            "--from",
+            "-0.1,0.05,-0.44,0.1",
+            "--to",
+            "0.1,-0.05,-0.46,-0.1",
+        ])
+        .args([
+            "--lift",
+            "0.03",
+            "--law",
+            "cycloidal",
+            "--kmix",
+            "0.5",
+            "--amax",
+            "20",
+        ])
         .args(["--out", "o.csv", "--json"])
         .assert()
         .success();
     let j: serde_json::Value = serde_json::from_slice(&a.get_output().stdout).unwrap();
     assert_eq!(j["k_mix"], 0.5);
     assert_eq!(j["law"], "cycloidal");
-    assert!(close(j["moves"][0]["descent_m"].as_f64().unwrap(), 0.05, 1e-12));
+    assert!(close(
+        j["moves"][0]["descent_m"].as_f64().unwrap(),
+        0.05,
+        1e-12
+    ));
     let csv = Csv::read(&dir.path().join("o.csv"));
     assert_eq!(csv.rows[0][1..5], [-0.1, 0.05, -0.44, 0.1]);
     assert_eq!(csv.rows.last().unwrap()[1..5], [0.1, -0.05, -0.46, -0.1]);

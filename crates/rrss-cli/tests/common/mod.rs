@@ -32,7 +32,10 @@ impl Csv {
             .map(|l| {
                 let r: Vec<f64> = l
                     .split(',')
-                    .map(|v| v.parse().unwrap_or_else(|_| panic!("`{v}` is not a number in `{l}`")))
+                    .map(|v| {
+                        v.parse()
+                            .unwrap_or_else(|_| panic!("`{v}` is not a number in `{l}`"))
+                    })
                     .collect();
                 assert_eq!(r.len(), header.len(), "row `{l}`");
                 r
@@ -42,7 +45,9 @@ impl Csv {
     }
 
     pub fn read(path: &Path) -> Csv {
-        Csv::parse(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())))
+        Csv::parse(
+            &std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())),
+        )
     }
 
     /// Index of a column by name.
