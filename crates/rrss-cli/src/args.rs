@@ -237,7 +237,8 @@ pub struct PlanArgs {
 
 #[derive(Debug, Args)]
 pub struct MovesArgs {
-    /// Moves: CSV with header x0,y0,z0,theta0,x1,y1,z1,theta1,lift[,dwell], or TOML with [[move]] from = [..], to = [..], lift = ...
+    /// Moves: `.toml` with [[move]] tables (from, to, lift, descent, dwell), or CSV with header
+    /// x0,y0,z0,x1,y1,z1 and optional theta0,theta1,lift,descent,dwell columns (m, rad, s).
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
     #[command(flatten)]

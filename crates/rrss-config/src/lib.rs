@@ -16,9 +16,9 @@
 //!
 //! [limits]            # rad, m, dimensionless (rrss_core::RobotLimits)
 //! alpha_min = -1.0471975511965976
-//! alpha_max = 1.7453292519943295
+//! alpha_max = 1.4835298641951802
 //! min_transmission = 0.1
-//! min_parallel = 0.01
+//! min_parallel = 0.08
 //! work_plane_z = -0.45
 //! branch = "elbow-out"  # or "elbow-in"
 //!
