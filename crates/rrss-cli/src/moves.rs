@@ -72,7 +72,7 @@ fn pose(v: &[f64], what: &str) -> Result<[f64; 4]> {
 pub fn parse_toml(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
     let file: TomlFile = toml::from_str(text).map_err(|e| {
         let at = e.span().map_or(String::new(), |s| {
-            let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
+            let line = text.get(..s.start).unwrap_or(text).matches('\n').count() + 1;
             format!(":{line}")
         });
         anyhow!("{origin}{at}: {}", e.message().trim())
