@@ -67,13 +67,29 @@ fn clap_exit(e: clap::Error) -> ExitCode {
             ExitCode::from(2)
         }
         _ => {
-            let text = e.render().to_string();
-            let text = text.trim_end();
-            let text = text.strip_prefix("error: ").unwrap_or(text);
-            let _ = writeln!(io::stderr(), "rrss: {text}");
+            let _ = writeln!(io::stderr(), "rrss: {}", one_line(&e.render().to_string()));
             ExitCode::from(2)
         }
     }
+}
+
+/// A clap message as one line: its first paragraph (the problem and,
+/// when clap gives them, the missing flags or the possible values), with
+/// a pointer to the help.
+fn one_line(rendered: &str) -> String {
+    let text = rendered.trim();
+    let text = text.strip_prefix("error: ").unwrap_or(text);
+    let first = text.split("\n\n").next().unwrap_or(text);
+    let words: Vec<&str> = first
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    let sub = std::env::args()
+        .skip(1)
+        .find(|a| ["robot", "plan", "moves", "kmix", "laws", "plot"].contains(&a.as_str()))
+        .map_or(String::new(), |s| format!("{s} "));
+    format!("{} (see rrss {sub}--help)", words.join(" "))
 }
 
 /// True when the error (or a cause) is a broken pipe.

@@ -336,6 +336,9 @@ fn bad_inputs_exit_2_name_the_problem_and_change_no_file() {
         if !err.starts_with("rrss: ") || err.contains("panicked") {
             why.push("not an `rrss: ` message".to_string());
         }
+        if err.trim_end().lines().count() != 1 {
+            why.push("not one line".to_string());
+        }
         for w in *words {
             if !err.contains(w) {
                 why.push(format!("no `{w}` in the message"));
