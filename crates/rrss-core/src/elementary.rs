@@ -1,12 +1,21 @@
-//! A branch-free `atan2` for the inverse kinematics, the one
-//! transcendental function per chain on the setpoint hot path.
+//! The elementary functions of the inverse kinematics, the setpoint hot
+//! path: `sin_cos` of the platform angle and a four-lane `atan2` for the
+//! arm angles.
 //!
-//! The libm and glibc `atan2` take branches on the octant and call out of
-//! line; this one is straight-line code that the compiler inlines into
-//! the four chains (and may vectorize across them), within 2 ulp of the
-//! correctly rounded result in f64 (checked against `std` in the tests).
+//! The libm and glibc versions take branches, call out of line (glibc's
+//! `sincos` also saves and restores the floating-point environment), and
+//! cannot be evaluated for the four chains side by side. These are
+//! straight-line fdlibm kernels that the compiler inlines and vectorizes,
+//! within 2 ulp of `std` in f64 and f32 (checked in the tests).
 //!
-//! ## Reduction
+//! ## sin_cos
+//! `theta = k pi/2 + r`, `|r| <= pi/4`, with `k` the nearest integer and
+//! `pi/2` split in two parts (`PIO2_1` has 33 significant bits, so
+//! `k PIO2_1` is exact for `|k| < 2^20`); fdlibm's `__kernel_sin` and
+//! `__kernel_cos` polynomials on `r`; the quadrant `k mod 4` swaps and
+//! negates. Beyond `|theta| = SIN_COS_RANGE` the library function is used.
+//!
+//! ## atan2: reduction
 //! With `lo = min(|x|, |y|)` and `hi = max(|x|, |y|)` the angle
 //! `a = atan(lo / hi)` lies in `[0, pi/4]`. For `lo / hi > tan(pi/8)`,
 //! `atan(t) = pi/4 + atan((t - 1) / (t + 1))`, and `(t - 1) / (t + 1) =
@@ -17,7 +26,10 @@
 //! The octant is then restored: `pi/2 - a` if `|y| > |x|`, `pi - a` if
 //! `x < 0`, and the sign of `y`.
 
-use crate::real::{c, Real};
+// The coefficients are printed as in fdlibm, to more digits than f64 holds.
+#![allow(clippy::excessive_precision)]
+
+use crate::real::{c, lanes, Real};
 
 /// fdlibm's `aT[0..10]`: atan(b) = b - b z (aT0 + aT1 z + ... + aT10 z^10).
 const AT: [f64; 11] = [
@@ -48,50 +60,157 @@ const TAN_PI_8: f64 = 0.414_213_562_373_095_048_8;
 
 /// Angle of the point `(x, y)` in `(-pi, pi]` (rad), as `f64::atan2`;
 /// 0 for the origin.
-#[inline(always)]
+#[cfg(test)]
 pub(crate) fn atan2<T: Real>(y: T, x: T) -> T {
-    let (ax, ay) = (x.abs(), y.abs());
-    let (lo, hi) = if ay > ax { (ax, ay) } else { (ay, ax) };
-    let shifted = lo > hi * c(TAN_PI_8);
-    let (num, den) = if shifted {
-        (lo - hi, lo + hi)
-    } else {
-        (lo, hi)
-    };
-    // The origin: 0 / 1 instead of 0 / 0.
-    let den = if den > T::zero() { den } else { T::one() };
-    let b = num / den;
-    let z = b * b;
+    atan2_4([y; 4], [x; 4])[0]
+}
+
+/// [`atan2`] of four points at once, written lane by lane so that the
+/// compiler evaluates the lanes side by side in SIMD registers.
+#[inline(always)]
+pub(crate) fn atan2_4<T: Real>(y: [T; 4], x: [T; 4]) -> [T; 4] {
+    let zero = T::zero();
+    let ax = x.map(|v| v.abs());
+    let ay = y.map(|v| v.abs());
+    let steep: [bool; 4] = lanes(|i| ay[i] > ax[i]);
+    let lo: [T; 4] = lanes(|i| if steep[i] { ax[i] } else { ay[i] });
+    let hi: [T; 4] = lanes(|i| if steep[i] { ay[i] } else { ax[i] });
+    let shifted: [bool; 4] = lanes(|i| lo[i] > hi[i] * c(TAN_PI_8));
+    let b: [T; 4] = lanes(|i| {
+        let (num, den) = if shifted[i] {
+            (lo[i] - hi[i], lo[i] + hi[i])
+        } else {
+            (lo[i], hi[i])
+        };
+        // The origin: 0 / 1 instead of 0 / 0.
+        num / if den > zero { den } else { T::one() }
+    });
+    let z = b.map(|v| v * v);
     // The branch on the precision folds away in each monomorphization.
     let coefficients: &[f64] = if T::default_epsilon() > c(1e-10) {
         &AT_F32
     } else {
         &AT
     };
-    let mut p = T::zero();
+    let mut p = [zero; 4];
     for &k in coefficients.iter().rev() {
-        p = p * z + c(k);
+        p = lanes(|i| p[i] * z[i] + c(k));
     }
-    let mut a = b - b * z * p;
-    if shifted {
-        a += T::frac_pi_4();
+    lanes(|i| {
+        let mut a = b[i] - b[i] * z[i] * p[i];
+        if shifted[i] {
+            a += T::frac_pi_4();
+        }
+        if steep[i] {
+            a = T::frac_pi_2() - a;
+        }
+        if x[i] < zero {
+            a = T::pi() - a;
+        }
+        if y[i] < zero {
+            -a
+        } else {
+            a
+        }
+    })
+}
+
+/// fdlibm's `__kernel_sin` coefficients S1..S6 (`x + x^3 (S1 + ...)`).
+const SIN: [f64; 6] = [
+    -1.666_666_666_666_663_243_48e-1,
+    8.333_333_333_322_489_461_24e-3,
+    -1.984_126_982_985_794_931_34e-4,
+    2.755_731_370_707_006_767_89e-6,
+    -2.505_076_025_340_686_341_95e-8,
+    1.589_690_995_211_550_102_21e-10,
+];
+
+/// fdlibm's `__kernel_cos` coefficients C1..C6 (`1 - x^2/2 + x^4 (C1 + ...)`).
+const COS: [f64; 6] = [
+    4.166_666_666_666_660_190_37e-2,
+    -1.388_888_888_887_410_957_49e-3,
+    2.480_158_728_947_672_941_78e-5,
+    -2.755_731_435_139_066_330_35e-7,
+    2.087_572_321_298_174_827_90e-9,
+    -1.135_964_755_778_819_482_65e-11,
+];
+
+/// pi/2 in two parts and the largest |theta| (rad) reduced with them
+/// (beyond it `T::sin_cos` is used): f64, the first 33 bits (fdlibm's
+/// `pio2_1`, `pio2_1t`, `k pio2_1` exact for |k| < 2^20); f32, the first
+/// 17 bits (`k pio2_1` exact in f32 for |k| < 2^7).
+const PIO2_F64: (f64, f64, f64) = (
+    1.570_796_326_734_125_614_17,
+    6.077_100_506_506_192_249_32e-11,
+    1.0e5,
+);
+const PIO2_F32: (f64, f64, f64) = (1.570_785_522_460_937_5, 1.080_433_412_4e-5, 100.0);
+
+/// `(sin(theta), cos(theta))`, as `T::sin_cos`.
+#[inline(always)]
+pub(crate) fn sin_cos<T: Real>(theta: T) -> (T, T) {
+    // The branches on the precision fold away in each monomorphization;
+    // f32 needs only the first terms (the rest are below its ulp).
+    let single = T::default_epsilon() > c(1e-10);
+    let (pio2_1, pio2_1t, range) = if single { PIO2_F32 } else { PIO2_F64 };
+    if !(theta.abs() <= c(range)) {
+        return theta.sin_cos();
     }
-    if ay > ax {
-        a = T::frac_pi_2() - a;
-    }
-    if x < T::zero() {
-        a = T::pi() - a;
-    }
-    if y < T::zero() {
-        -a
+    // Nearest integer by the 1.5 * 2^(p-1) trick (no libcall for round):
+    // adding it leaves no fraction bits, and ties go to even.
+    let magic: T = c(if single {
+        12_582_912.0
     } else {
-        a
+        6_755_399_441_055_744.0
+    });
+    let k = (theta * c(core::f64::consts::FRAC_2_PI) + magic) - magic;
+    let r = (theta - k * c(pio2_1)) - k * c(pio2_1t);
+    let z = r * r;
+    let terms = if single { 4 } else { 6 };
+    let (mut ps, mut pc) = (T::zero(), T::zero());
+    for i in (0..terms).rev() {
+        ps = ps * z + c(SIN[i]);
+        pc = pc * z + c(COS[i]);
+    }
+    let sin = r + r * z * ps;
+    let cos = T::one() - z * c(0.5) + z * z * pc;
+    let quadrant = nalgebra::try_convert::<T, f64>(k).unwrap_or(0.0) as i64 & 3;
+    match quadrant {
+        0 => (sin, cos),
+        1 => (cos, -sin),
+        2 => (-sin, -cos),
+        _ => (-cos, sin),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::atan2;
+
+    #[test]
+    fn sin_cos_agrees_with_std() {
+        use super::sin_cos;
+        let ulps = |a: f64, b: f64| (a - b).abs() / f64::EPSILON;
+        for i in 0..200_001 {
+            let theta = (i as f64 - 100_000.0) * 1e-4 * 7.3 + 1e-7;
+            let ((s, c), (rs, rc)) = (sin_cos(theta), theta.sin_cos());
+            // Absolute error in ulps of 1 (the values are at most 1).
+            assert!(
+                ulps(s, rs) <= 2.0 && ulps(c, rc) <= 2.0,
+                "theta {theta}: {s} {c} vs {rs} {rc}"
+            );
+            let ((s, c), (rs, rc)) = (sin_cos(theta as f32), (theta as f32).sin_cos());
+            assert!(
+                (s - rs).abs() <= 2.0 * f32::EPSILON && (c - rc).abs() <= 2.0 * f32::EPSILON,
+                "f32 theta {theta}"
+            );
+        }
+        for theta in [0.0, -0.0, 1e6, -3e7, f64::INFINITY, f64::NAN] {
+            let ((s, c), (rs, rc)) = (sin_cos(theta), theta.sin_cos());
+            assert!(s == rs || (s.is_nan() && rs.is_nan()));
+            assert!(c == rc || (c.is_nan() && rc.is_nan()));
+        }
+    }
 
     #[test]
     fn agrees_with_std_to_two_ulp() {

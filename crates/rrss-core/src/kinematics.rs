@@ -38,11 +38,11 @@
 //! `f_i = (|q'|^2 - theta'^2 q.p - l1 theta' q.(z x u') - l1 alpha' q.(v' x u + v x u')) / (l1 q.(v x u))`,
 //! `v' = theta' z x v`, `q' = m' - l1 u'`.
 
-use crate::atan::atan2;
+use crate::elementary::{atan2_4, sin_cos};
 use crate::geometry::{Branch, Robot};
-use crate::real::{c, Real};
+use crate::real::{c, lanes, Real};
 use crate::Error;
-use nalgebra::{Matrix4, Vector3, Vector4};
+use nalgebra::{Matrix4, RowVector4, Vector3, Vector4};
 
 /// Arm angles, angular velocities and angular accelerations (rad, rad/s, rad/s^2).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,17 +68,19 @@ pub struct Conditioning<T> {
     pub parallel: T,
 }
 
-/// The arm angle of one chain with the intermediate results of eq. (4).
+/// The four chains solved at one pose, with the intermediate results of
+/// eq. (4) that the velocity level needs; arrays over the chains, so that
+/// the compiler can evaluate the chains side by side.
 #[derive(Clone, Copy)]
 struct Solved<T> {
-    alpha: T,
+    alpha: [T; 4],
     /// R^2 cos(alpha) and R^2 sin(alpha), and R^2.
-    rc: T,
-    rs: T,
-    r2: T,
-    dir: (T, T),
-    p: Vector3<T>,
-    m: Vector3<T>,
+    rc: [T; 4],
+    rs: [T; 4],
+    r2: [T; 4],
+    dir: [(T, T); 4],
+    p: [Vector3<T>; 4],
+    m: [Vector3<T>; 4],
 }
 
 /// One chain solved at one pose.
@@ -95,15 +97,32 @@ struct Chain<T> {
 }
 
 impl<T: Real> Chain<T> {
-    fn u(&self) -> Vector3<T> {
-        Vector3::new(self.dir.0 * self.ca, self.dir.1 * self.ca, -self.sa)
-    }
     /// v x u = du/dalpha.
     fn v_cross_u(&self) -> Vector3<T> {
         Vector3::new(-self.dir.0 * self.sa, -self.dir.1 * self.sa, -self.ca)
     }
+    /// The arm axis v = (-s_i, c_i, 0).
     fn v(&self) -> Vector3<T> {
         Vector3::new(-self.dir.1, self.dir.0, T::zero())
+    }
+    /// Components of the rod vector q along the fork's radial direction
+    /// h = (c_i, s_i, 0) and its axis v.
+    fn q_hv(&self) -> (T, T) {
+        let (c, s) = self.dir;
+        (self.q.x * c + self.q.y * s, self.q.y * c - self.q.x * s)
+    }
+    /// `l1 q.(v x u)` (m^2): the diagonal entry of J_q times l2.
+    fn den(&self, l1: T) -> T {
+        -l1 * (self.sa * self.q_hv().0 + self.ca * self.q.z)
+    }
+    /// `q.(z x (p - l1 u))` (m^2): the rotation entry of J_x times l2,
+    /// with `z x u = cos(alpha) v`.
+    fn rot(&self, l1: T) -> T {
+        self.q.y * self.p.x - self.q.x * self.p.y - l1 * self.ca * self.q_hv().1
+    }
+    /// The row of J_x times l2, its rotation entry divided by `scale`.
+    fn jx_row(&self, l1: T, scale: T) -> RowVector4<T> {
+        RowVector4::new(self.q.x, self.q.y, self.q.z, self.rot(l1) / scale)
     }
 }
 
@@ -133,42 +152,57 @@ pub(crate) fn check_pose<T: Real>(x: &Vector4<T>, name: &'static str) -> Result<
 }
 
 impl<T: Real> Robot<T> {
-    /// Solves the arm angle of chain `i` (0-based) at position `r` with
-    /// (sin, cos) of theta; everything the velocity level needs is kept.
-    #[inline]
-    fn solve(&self, i: usize, r: &Vector3<T>, st: T, ct: T) -> Result<Solved<T>, Error> {
+    /// Solves the arm angles of the four chains at pose `x`; everything
+    /// the velocity level needs is kept. Errors name the first chain that
+    /// is out of reach or too close to a serial singularity, then the
+    /// first outside its joint limits.
+    #[inline(always)]
+    fn solve(&self, x: &Vector4<T>) -> Result<Solved<T>, Error> {
+        check_pose(x, "pose")?;
         let g = self.geometry();
         let lim = self.limits();
-        let chain = (i + 1) as u8;
-        let dir = fork_dir(i, st, ct);
-        let pl = self.platform[i];
-        let p = Vector3::new(ct * pl.x - st * pl.y, st * pl.x + ct * pl.y, T::zero());
-        let m = r + p - self.anchors[i];
+        let (st, ct) = sin_cos(x.w);
+        let r = x.xyz();
         let two_l1 = g.l1 + g.l1;
-        let e = two_l1 * (m.x * dir.0 + m.y * dir.1);
-        let f = -two_l1 * m.z;
-        let cc = m.norm_squared() + g.l1 * g.l1 - g.l2 * g.l2;
-        let r2 = e * e + f * f;
-        let d2 = r2 - cc * cc;
-        if !(d2 >= T::zero()) {
-            return Err(Error::Unreachable { chain });
-        }
+        let rods = g.l1 * g.l1 - g.l2 * g.l2;
+        let dir: [(T, T); 4] = lanes(|i| fork_dir(i, st, ct));
+        let p: [Vector3<T>; 4] = lanes(|i| {
+            let pl = self.platform[i];
+            Vector3::new(ct * pl.x - st * pl.y, st * pl.x + ct * pl.y, T::zero())
+        });
+        let m: [Vector3<T>; 4] = lanes(|i| r + p[i] - self.anchors[i]);
+        let e: [T; 4] = lanes(|i| two_l1 * (m[i].x * dir[i].0 + m[i].y * dir[i].1));
+        let f: [T; 4] = lanes(|i| -two_l1 * m[i].z);
+        let cc: [T; 4] = lanes(|i| m[i].norm_squared() + rods);
+        let r2: [T; 4] = lanes(|i| e[i] * e[i] + f[i] * f[i]);
+        let d2: [T; 4] = lanes(|i| r2[i] - cc[i] * cc[i]);
         // Transmission D / (2 l1 l2) >= margin, compared squared.
         let margin = lim.min_transmission * two_l1 * g.l2;
-        if d2 < margin * margin {
-            return Err(Error::SerialSingularity { chain });
+        for (i, &d2) in d2.iter().enumerate() {
+            let chain = (i + 1) as u8;
+            if !(d2 >= T::zero()) {
+                return Err(Error::Unreachable { chain });
+            }
+            if d2 < margin * margin {
+                return Err(Error::SerialSingularity { chain });
+            }
         }
-        let d = d2.sqrt();
         let s = match lim.branch {
             Branch::ElbowOut => -T::one(),
             Branch::ElbowIn => T::one(),
         };
         // R^2 (cos a, sin a): the solution of E cos + F sin = C on the
         // circle of radius R = sqrt(E^2 + F^2), taken with branch sign s.
-        let (rc, rs) = (e * cc - s * f * d, f * cc + s * e * d);
-        let alpha = atan2(rs, rc);
-        if !(alpha >= lim.alpha_min && alpha <= lim.alpha_max) {
-            return Err(Error::JointLimit { chain });
+        let d: [T; 4] = lanes(|i| d2[i].sqrt());
+        let rc: [T; 4] = lanes(|i| e[i] * cc[i] - s * f[i] * d[i]);
+        let rs: [T; 4] = lanes(|i| f[i] * cc[i] + s * e[i] * d[i]);
+        let alpha = atan2_4(rs, rc);
+        for (i, &a) in alpha.iter().enumerate() {
+            if !(a >= lim.alpha_min && a <= lim.alpha_max) {
+                return Err(Error::JointLimit {
+                    chain: (i + 1) as u8,
+                });
+            }
         }
         Ok(Solved {
             alpha,
@@ -181,32 +215,22 @@ impl<T: Real> Robot<T> {
         })
     }
 
-    /// Solves chain `i` with its direction vectors, for the velocity level.
-    #[inline]
-    fn chain(&self, i: usize, r: &Vector3<T>, st: T, ct: T) -> Result<Chain<T>, Error> {
-        let k = self.solve(i, r, st, ct)?;
-        let (ca, sa) = (k.rc / k.r2, k.rs / k.r2);
-        let u = Vector3::new(k.dir.0 * ca, k.dir.1 * ca, -sa);
-        Ok(Chain {
-            alpha: k.alpha,
-            dir: k.dir,
-            sa,
-            ca,
-            p: k.p,
-            q: k.m - u * self.geometry().l1,
-        })
-    }
-
+    /// The four chains with their direction vectors, for the velocity level.
     fn chains(&self, x: &Vector4<T>) -> Result<[Chain<T>; 4], Error> {
-        check_pose(x, "pose")?;
-        let r = x.xyz();
-        let (st, ct) = x.w.sin_cos();
-        Ok([
-            self.chain(0, &r, st, ct)?,
-            self.chain(1, &r, st, ct)?,
-            self.chain(2, &r, st, ct)?,
-            self.chain(3, &r, st, ct)?,
-        ])
+        let k = self.solve(x)?;
+        let l1 = self.geometry().l1;
+        Ok(lanes(|i| {
+            let (ca, sa) = (k.rc[i] / k.r2[i], k.rs[i] / k.r2[i]);
+            let u = Vector3::new(k.dir[i].0 * ca, k.dir[i].1 * ca, -sa);
+            Chain {
+                alpha: k.alpha[i],
+                dir: k.dir[i],
+                sa,
+                ca,
+                p: k.p[i],
+                q: k.m[i] - u * l1,
+            }
+        }))
     }
 
     /// Arm angles for pose `x = (x, y, z, theta)` (m, rad), eq. (1), (4).
@@ -226,15 +250,7 @@ impl<T: Real> Robot<T> {
     /// assert!(q.iter().all(|a| a.cos() > 0.0));
     /// ```
     pub fn inverse(&self, x: &Vector4<T>) -> Result<Vector4<T>, Error> {
-        check_pose(x, "pose")?;
-        let r = x.xyz();
-        let (st, ct) = x.w.sin_cos();
-        Ok(Vector4::new(
-            self.solve(0, &r, st, ct)?.alpha,
-            self.solve(1, &r, st, ct)?.alpha,
-            self.solve(2, &r, st, ct)?.alpha,
-            self.solve(3, &r, st, ct)?.alpha,
-        ))
+        Ok(Vector4::from(self.solve(x)?.alpha))
     }
 
     /// Arm angles for pose `x` with every check, the parallel-singularity
@@ -255,7 +271,7 @@ impl<T: Real> Robot<T> {
         check_pose(xd, "velocity")?;
         check_pose(xdd, "acceleration")?;
         let ch = self.chains(x)?;
-        let l1 = self.geometry().l1;
+        let (l1, r2) = (self.geometry().l1, self.geometry().r2);
         let (rd, thd) = (xd.xyz(), xd.w);
         let (rdd, thdd) = (xdd.xyz(), xdd.w);
         let mut out = JointState {
@@ -265,27 +281,22 @@ impl<T: Real> Robot<T> {
         };
         let mut jx = Matrix4::zeros();
         for (i, k) in ch.iter().enumerate() {
-            let u = k.u();
-            let vxu = k.v_cross_u();
-            let den = l1 * k.q.dot(&vxu);
-            let rot = k.q.dot(&(zx(&k.p) - zx(&u) * l1));
+            let (qh, qv) = k.q_hv();
+            let (den, rot) = (k.den(l1), k.rot(l1));
             let ad = (k.q.dot(&rd) + thd * rot) / den;
-            // Velocity-product term f_i of eq. (6).
-            let ud = zx(&u) * thd + vxu * ad;
-            let qd = rd + zx(&k.p) * thd - ud * l1;
-            let vd = zx(&k.v()) * thd;
-            let num = qd.norm_squared()
-                - thd * thd * k.q.dot(&k.p)
-                - l1 * thd * k.q.dot(&zx(&ud))
-                - l1 * ad * k.q.dot(&(vd.cross(&u) + k.v().cross(&ud)));
-            let add = (k.q.dot(&rdd) + thdd * rot + num) / den;
+            // q' = r' + theta' z x p - l1 u' with
+            // u' = theta' cos(alpha) v + alpha' v x u.
+            let qd = rd + zx(&k.p) * thd - (k.v() * (thd * k.ca) + k.v_cross_u() * ad) * l1;
+            // The velocity-product term f_i of eq. (6) (module docs), with
+            // q.(z x u') = -theta' cos(a) q_h - alpha' sin(a) q_v and
+            // q.(v' x u + v x u') = -theta' sin(a) q_v - alpha' q.u.
+            let q_u = k.ca * qh - k.sa * k.q.z;
+            let num = qd.norm_squared() - thd * thd * k.q.dot(&k.p)
+                + l1 * (thd * thd * k.ca * qh + (thd + thd) * ad * k.sa * qv + ad * ad * q_u);
             out.q[i] = k.alpha;
             out.qd[i] = ad;
-            out.qdd[i] = add;
-            jx.set_row(
-                i,
-                &nalgebra::RowVector4::new(k.q.x, k.q.y, k.q.z, rot / self.geometry().r2),
-            );
+            out.qdd[i] = (k.q.dot(&rdd) + thdd * rot + num) / den;
+            jx.set_row(i, &k.jx_row(l1, r2));
         }
         if parallel_measure(&jx) < self.limits().min_parallel {
             return Err(Error::ParallelSingularity);
@@ -300,13 +311,7 @@ impl<T: Real> Robot<T> {
         let l1 = self.geometry().l1;
         let mut j = Matrix4::zeros();
         for (i, k) in ch.iter().enumerate() {
-            let u = k.u();
-            let den = l1 * k.q.dot(&k.v_cross_u());
-            let rot = k.q.dot(&(zx(&k.p) - zx(&u) * l1));
-            j.set_row(
-                i,
-                &(nalgebra::RowVector4::new(k.q.x, k.q.y, k.q.z, rot) / den),
-            );
+            j.set_row(i, &(k.jx_row(l1, T::one()) / k.den(l1)));
         }
         Ok(j)
     }
@@ -327,13 +332,8 @@ impl<T: Real> Robot<T> {
         let mut jx = Matrix4::zeros();
         let mut transmission = Vector4::zeros();
         for (i, k) in ch.iter().enumerate() {
-            let u = k.u();
-            let rot = k.q.dot(&(zx(&k.p) - zx(&u) * g.l1));
-            jx.set_row(
-                i,
-                &nalgebra::RowVector4::new(k.q.x, k.q.y, k.q.z, rot / g.r2),
-            );
-            transmission[i] = (k.q.dot(&k.v_cross_u()) / g.l2).abs();
+            jx.set_row(i, &k.jx_row(g.l1, g.r2));
+            transmission[i] = (k.den(g.l1) / (g.l1 * g.l2)).abs();
         }
         Ok(Conditioning {
             condition: sv.max() / sv.min(),
@@ -351,8 +351,43 @@ fn parallel_measure<T: Real>(m: &Matrix4<T>) -> T {
         norms *= m.row(i).norm();
     }
     if norms > T::zero() {
-        (m.determinant() / norms).abs()
+        (determinant(m) / norms).abs()
     } else {
         T::zero()
+    }
+}
+
+/// Determinant of a 4x4 matrix by Laplace expansion in the 2x2 minors of
+/// its top and bottom row pairs (a fifth of the work of an LU).
+fn determinant<T: Real>(m: &Matrix4<T>) -> T {
+    let minor =
+        |r: usize, a: usize, b: usize| m[(r, a)] * m[(r + 1, b)] - m[(r, b)] * m[(r + 1, a)];
+    let (s01, s02, s03) = (minor(0, 0, 1), minor(0, 0, 2), minor(0, 0, 3));
+    let (s12, s13, s23) = (minor(0, 1, 2), minor(0, 1, 3), minor(0, 2, 3));
+    let (c01, c02, c03) = (minor(2, 0, 1), minor(2, 0, 2), minor(2, 0, 3));
+    let (c12, c13, c23) = (minor(2, 1, 2), minor(2, 1, 3), minor(2, 2, 3));
+    s01 * c23 - s02 * c13 + s03 * c12 + s12 * c03 - s13 * c02 + s23 * c01
+}
+
+#[cfg(test)]
+mod tests {
+    use super::determinant;
+    use nalgebra::Matrix4;
+
+    #[test]
+    fn determinant_agrees_with_lu() {
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..1000 {
+            let m = Matrix4::from_fn(|_, _| next());
+            let (ours, lu) = (determinant(&m), m.determinant());
+            assert!((ours - lu).abs() < 1e-14, "{ours} vs {lu}");
+        }
+        assert_eq!(determinant(&Matrix4::<f64>::identity()), 1.0);
     }
 }

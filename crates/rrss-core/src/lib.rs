@@ -28,7 +28,7 @@
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("rrss-core needs the `std` feature or, on a microcontroller, the `libm` feature");
 
-mod atan;
+mod elementary;
 pub mod error;
 pub mod law;
 mod maximize;

@@ -43,3 +43,11 @@ pub(crate) fn non_negative<T: Real>(value: T, param: &'static str) -> Result<T, 
         Err(crate::Error::Negative(param))
     }
 }
+
+/// `[f(0), f(1), f(2), f(3)]`: one value per chain, written out so that
+/// the compiler inlines `f` and evaluates the chains side by side (it does
+/// not for `core::array::from_fn`).
+#[inline(always)]
+pub(crate) fn lanes<V>(f: impl Fn(usize) -> V) -> [V; 4] {
+    [f(0), f(1), f(2), f(3)]
+}
