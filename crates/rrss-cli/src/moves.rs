@@ -323,3 +323,45 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
     );
     report(&summary, args.output.json)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_columns_in_any_order_with_defaults() {
+        let m = parse_csv(
+            "z1,x0,y0,z0,x1,y1,dwell\n-0.44,-0.1,0,-0.45,0.1,0,\n",
+            "m.csv",
+        )
+        .unwrap();
+        assert_eq!(m.len(), 1);
+        assert_eq!(m[0].from, Some([-0.1, 0.0, -0.45, 0.0]));
+        assert_eq!(m[0].to, [0.1, 0.0, -0.44, 0.0]);
+        assert_eq!((m[0].lift, m[0].descent, m[0].dwell), (None, None, None));
+        assert_eq!(m[0].label, "m.csv: move 1 (line 2)");
+        assert!(parse_csv("x0,y0,z0,x1,y1\n", "m.csv")
+            .unwrap_err()
+            .to_string()
+            .contains("`z1`"));
+        assert!(parse_csv("x0,x0,y0,z0,x1,y1,z1\n", "m.csv")
+            .unwrap_err()
+            .to_string()
+            .contains("twice"));
+    }
+
+    #[test]
+    fn toml_from_is_optional_and_poses_take_three_or_four_values() {
+        let m = parse_toml("[[move]]\nfrom = [0, 0, -0.45]\nto = [0.1, 0, -0.45, 0.2]\n[[move]]\nto = [0, 0, -0.45]\n", "m.toml")
+            .unwrap();
+        assert_eq!(m[1].from, None);
+        assert_eq!(m[0].to, [0.1, 0.0, -0.45, 0.2]);
+        let e = parse_toml("[[move]]\nto = [0, 0]\n", "m.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("m.toml: move 1: to") && e.contains("2 value(s)"),
+            "{e}"
+        );
+    }
+}

@@ -372,6 +372,7 @@ fn bad_inputs_exit_2_name_the_problem_and_change_no_file() {
 /// A read-only directory (when the tests do not run as root, who may
 /// write anyway) and a read-only file system refuse the output, and
 /// the message names --out.
+#[cfg(unix)]
 #[test]
 fn read_only_output_paths_are_refused() {
     use std::os::unix::fs::PermissionsExt;
