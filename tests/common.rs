@@ -61,3 +61,7 @@ pub fn sampled_peaks(robot: &Robot<f64>, plan: &GatePlan<f64>, dt: f64) -> (f64,
     }
     (qd, qdd)
 }
+
+/// The README's Rust example, compiled and run as a doctest.
+#[doc = include_str!("../README.md")]
+pub struct ReadmeExamples;
