@@ -1,6 +1,8 @@
 """Gate moves, k_mix rules, the sweep, fastest-feasible scaling and sampling."""
 
+import re
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -196,3 +198,58 @@ def test_threads_share_the_module(standard):
     for th in threads:
         th.join()
     assert len(set(out.values())) == 1 and len(out) == 4
+
+
+def longest_stall(call) -> tuple[float, float]:
+    """Runs call() in a worker thread while this thread loops; returns the
+    call's duration and the longest time this thread went without running
+    (s). A call that keeps the GIL stalls this thread for its whole length."""
+    started, done = threading.Event(), threading.Event()
+    t0, duration = [0.0], [0.0]
+
+    def work():
+        t0[0] = time.perf_counter()
+        started.set()
+        call()
+        duration[0] = time.perf_counter() - t0[0]
+        done.set()
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    started.wait()
+    # Counted from the worker's start: if the call keeps the GIL, this
+    # thread cannot even return from wait() until the call is over.
+    last = t0[0]
+    stall = 0.0
+    while not done.is_set():
+        now = time.perf_counter()
+        stall = max(stall, now - last)
+        last = now
+    worker.join()
+    return duration[0], stall
+
+
+def test_stall_detector_sees_a_call_that_keeps_the_gil():
+    # The re module keeps the GIL while it matches; this pattern backtracks
+    # through 2^20 paths.
+    text = "a" * 20
+    duration, stall = longest_stall(lambda: re.search("(a+)+b", text))
+    assert duration > 0.02 and stall > 0.5 * duration
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda st: rrss.sweep_kmix(*st, a_max=A_MAX, dk=0.0005),
+        lambda st: rrss.plan_gate(*st, a_max=A_MAX, k_mix="entropy", dk=0.0005),
+        lambda st: rrss.plan_gate(*st, a_max=A_MAX, k_mix=0.73).sample(1e-6, positions_only=True),
+        lambda st: rrss.Robot().ik(np.tile(st[0], (1_000_000, 1))),
+        lambda st: rrss.Law("345-corrected").plan(0.3, a_max=A_MAX).evaluate(np.linspace(0, 0.3, 2_000_000)),
+    ],
+    ids=["sweep_kmix", "plan_gate-entropy", "sample", "ik-batch", "profile-evaluate"],
+)
+def test_long_calls_release_the_gil(standard, call):
+    duration, stall = longest_stall(lambda: call(standard))
+    assert duration > 0.02, "the call is too short to tell"
+    # Argument conversion and array output hold the GIL; the work does not.
+    assert stall < 0.5 * duration, f"this thread stalled {stall:.3f} s of a {duration:.3f} s call"
