@@ -106,3 +106,39 @@ def test_stubtest(tmp_path):
         timeout=600,
     )
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_examples_type_check_against_the_stub(tmp_path):
+    # The README example, the example script and the benchmark use the
+    # module only as the stub describes it.
+    if importlib.util.find_spec("mypy") is None:
+        if os.environ.get("RRSS_REQUIRE_STUBTEST") == "1":
+            pytest.fail("mypy is not installed but RRSS_REQUIRE_STUBTEST=1")
+        pytest.skip("mypy not installed")
+    import re
+
+    crate = Path(__file__).resolve().parents[1]
+    readme = (crate / "README.md").read_text(encoding="utf-8")
+    example = tmp_path / "readme_example.py"
+    example.write_text(re.findall(r"^```python[ \t]*\n(.*?)^```", readme, re.S | re.M)[0], encoding="utf-8")
+    files = [str(example), str(crate / "examples" / "paper_figures.py"), str(crate / "benches" / "bench_sampling.py")]
+    env = dict(os.environ, MYPY_CACHE_DIR=str(tmp_path / "mypy-cache"))
+    result = subprocess.run(
+        [sys.executable, "-m", "mypy", "--check-untyped-defs", "--no-incremental", "--config-file", os.devnull, *files],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env=env,
+        timeout=600,
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_version_matches_the_crate():
+    from importlib.metadata import version
+
+    cargo = Path(__file__).resolve().parents[3] / "Cargo.toml"
+    text = cargo.read_text(encoding="utf-8")
+    workspace = text[text.index("[workspace.package]") :]
+    crate_version = workspace.split('version = "', 1)[1].split('"', 1)[0]
+    assert rrss.__version__ == crate_version == version("rrss")
