@@ -496,9 +496,102 @@ fn count(out: &mut Out, tag: &str, op: &dyn fmt::Display, cal: Calibration, tick
     )
 }
 
+/// Brackets one operation of the profiling run in its trace.
+#[inline(never)]
+fn mark_begin() {
+    cortex_m::asm::nop();
+}
+
+#[inline(never)]
+fn mark_end() {
+    cortex_m::asm::nop();
+    cortex_m::asm::nop();
+}
+
+/// Runs `f` once between the marks and names it on stdout (the names come
+/// out in the order of the bracketed runs in the trace); then times it
+/// with SysTick, as the measuring run does, for comparison.
+fn traced<R>(out: &mut Out, timed: Option<(&Clock, Calibration)>, name: core::fmt::Arguments<'_>, f: impl Fn() -> R) -> R {
+    let _ = writeln!(out, "traced {}", name);
+    mark_begin();
+    let r = f();
+    mark_end();
+    let Some((clock, cal)) = timed else {
+        return r;
+    };
+    const REPS: u64 = 64;
+    let (ticks, ()) = clock.ticks(|| {
+        for _ in 0..REPS {
+            black_box(f());
+        }
+    });
+    let _ = count(out, "systick", &name, cal, ticks, REPS);
+    r
+}
+
+/// The profiling run: each operation once, at a few setpoints of its
+/// stream, each between `mark_begin` and `mark_end`.
+fn profile<T: Real>(out: &mut Out, timed: Option<(&Clock, Calibration)>, tag: &str) -> Result<(), rrss_core::Error> {
+    let robot = Robot::<T>::default();
+    let fixed = plan_fixed(&robot)?;
+    let turning = plan_turning(&robot, TURN)?;
+    for (name, plan) in [("fixed", &fixed), ("turning", &turning)] {
+        let sp = stream(&robot, plan)?;
+        let n = sp.count_total();
+        for i in [n / 2, n / 5, (4 * n) / 5] {
+            let t = sp.time(i);
+            let pose = plan.pose(t);
+            traced(out, timed, format_args!("{tag} positions/{name} setpoint {i}"), || {
+                black_box(positions_once(black_box(&sp), black_box(i)))
+            })?;
+            traced(out, timed, format_args!("{tag} gate_state/{name} setpoint {i}"), || {
+                black_box(cartesian_once(black_box(plan), black_box(t)))
+            });
+            traced(out, timed, format_args!("{tag} inverse/{name} setpoint {i}"), || {
+                black_box(inverse_once(black_box(&robot), black_box(&pose)))
+            })?;
+            traced(out, timed, format_args!("{tag} full/{name} setpoint {i}"), || {
+                black_box(full_once(black_box(&robot), black_box(plan), black_box(t)))
+            })?;
+        }
+    }
+    Ok(())
+}
+
+/// The command line QEMU passes with `-append` (semihosting
+/// SYS_GET_CMDLINE), or nothing.
+fn cmdline(buf: &mut [u8]) -> &[u8] {
+    let mut block = [buf.as_mut_ptr() as usize, buf.len()];
+    // SAFETY: SYS_GET_CMDLINE writes at most `block[1]` bytes to
+    // `block[0]` (our buffer) and stores the length it wrote in `block[1]`.
+    let r = unsafe { cortex_m_semihosting::syscall(cortex_m_semihosting::nr::GET_CMDLINE, &mut block) };
+    if r != 0 {
+        return &[];
+    }
+    &buf[..block[1].min(buf.len())]
+}
+
 #[entry]
 fn main() -> ! {
     let mut out = Out::new();
+    // `-append profile`: the profiling run instead of the measuring one
+    // (same binary, so the same code is traced as is measured).
+    // `-append "profile timed"`: the same, each operation also timed with
+    // SysTick (too long a run to trace).
+    let mut buf = [0u8; 512];
+    let args = cmdline(&mut buf);
+    let has = |word: &[u8]| args.split(|&b| b == b' ').any(|w| w == word);
+    if has(b"profile") {
+        let ok = match cortex_m::Peripherals::take() {
+            Some(p) => {
+                let clock = Clock::new(p.SYST);
+                let timed = if has(b"timed") { Some((&clock, calibrate(&clock, &mut out))) } else { None };
+                profile::<f32>(&mut out, timed, "f32").is_ok() && profile::<f64>(&mut out, timed, "f64").is_ok()
+            }
+            None => false,
+        };
+        debug::exit(if ok { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+    }
     let _ = writeln!(out, "rrss-embedded 1 (thumbv7em-none-eabihf, QEMU mps2-an386)");
     let status = match cortex_m::Peripherals::take() {
         Some(p) => {

@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Where the instructions of one setpoint go: runs the firmware under QEMU
+# with `-append profile` (instead of measuring, it calls each operation once
+# at a few setpoints, each between calls of `mark_begin` and `mark_end`),
+# one instruction per translation block with an exec trace, and counts the
+# executed instructions of each operation by the function they belong to.
+# It is the same binary as the measuring run, so the code is the same.
+#
+#   examples/embedded/profile.sh            # all operations, top 12 functions
+#   TOP=30 examples/embedded/profile.sh
+#
+# Needs what scripts/embedded.sh installs (target, qemu-system-arm).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")"
+TOP="${TOP:-12}"
+cargo build --release --locked >&2
+ELF=target/thumbv7em-none-eabihf/release/rrss-embedded
+mkdir -p target/profile
+TRACE=target/profile/trace.log
+LABELS=target/profile/labels.txt
+qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
+    -semihosting-config enable=on,target=native -icount shift=0 \
+    -singlestep -d exec,nochain -D "$TRACE" -kernel "$ELF" -append profile >"$LABELS"
+
+# Trace lines: `Trace 0: HOST [FLAGS/PC/...] SYMBOL`; one per instruction.
+awk -v top="$TOP" '
+# Enough of Rust symbol demangling (legacy _ZN and v0 _R) to read a name.
+function demangle(s,    out, n, i, v0) {
+    out = ""
+    v0 = (s ~ /^_R/)
+    if (v0) gsub(/Cs[0-9A-Za-z]+_/, "", s)
+    while (match(s, /[0-9]+/)) {
+        n = substr(s, RSTART, RLENGTH) + 0
+        i = RSTART + RLENGTH
+        if (v0 && substr(s, i, 1) == "_") { i++ }
+        name = substr(s, i, n)
+        s = substr(s, i + n)
+        if (name ~ /^h[0-9a-f]{16}$/ || n == 0) continue
+        out = out (out == "" ? "" : "::") name
+    }
+    gsub(/\$LT\$/, "<", out); gsub(/\$GT\$/, ">", out); gsub(/\$u20\$/, " ", out)
+    gsub(/\.\./, "::", out); gsub(/\$RF\$/, "\\&", out)
+    return out == "" ? s : out
+}
+FNR == NR { if ($1 == "traced") { sub(/^traced /, ""); label[++nl] = $0 }; next }
+{
+    sym = $NF
+    if (sym ~ /10mark_begin17h/) { inbegin = 1; next }
+    if (inbegin) { inbegin = 0; on = 1; w++; n = 0; delete cnt }
+    if (sym ~ /8mark_end17h/) { if (on) flush(); on = 0; next }
+    if (on) { cnt[sym]++; n++ }
+}
+function flush(    k, m, i, j, best, bk, shown) {
+    printf "\n%s: %d instructions\n", label[w], n
+    m = 0
+    for (k in cnt) { keys[++m] = k }
+    for (i = 1; i <= m && i <= top; i++) {
+        best = -1
+        for (j = 1; j <= m; j++) if (keys[j] != "" && cnt[keys[j]] > best) { best = cnt[keys[j]]; bk = j }
+        printf "  %7d  %5.1f%%  %s\n", best, 100 * best / n, demangle(keys[bk])
+        shown += best
+        keys[bk] = ""
+    }
+    if (n > shown) printf "  %7d  %5.1f%%  (other)\n", n - shown, 100 * (n - shown) / n
+    delete keys
+}
+' "$LABELS" "$TRACE"
