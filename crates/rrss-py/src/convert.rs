@@ -17,9 +17,12 @@ pub struct Floats {
     pub shape: Vec<usize>,
 }
 
-/// Converts any array-like (number, sequence, ndarray of any real dtype)
-/// to float64, naming the Python argument `name` on failure.
-pub fn floats(obj: &Bound<'_, PyAny>, name: &str) -> Res<Floats> {
+/// The float64 view of any array-like (number, sequence, ndarray of any
+/// real dtype), naming the Python argument `name` on failure.
+fn array_like<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> Res<PyArrayLike<'py, f64, IxDyn, AllowTypeChange>> {
     // numpy would drop the imaginary part of a complex array (with a
     // ComplexWarning); refuse it instead.
     if is_complex(obj) {
@@ -27,15 +30,30 @@ pub fn floats(obj: &Bound<'_, PyAny>, name: &str) -> Res<Floats> {
             "{name} must be real numbers (got a complex array)"
         )));
     }
-    let arr: PyArrayLike<'_, f64, IxDyn, AllowTypeChange> = obj.extract().map_err(|e: PyErr| {
+    obj.extract().map_err(|e: PyErr| {
         Fail::arg(format!(
             "{name} must be a number or an array of real numbers ({e})"
         ))
-    })?;
+    })
+}
+
+/// An empty vector with room for `n` values, or a MemoryError naming `what`.
+pub fn with_capacity<T>(n: usize, what: &str) -> Res<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|_| Fail::Memory(format!("cannot allocate {n} values for {what}")))?;
+    Ok(v)
+}
+
+/// Converts any array-like to a float64 copy in C order.
+pub fn floats(obj: &Bound<'_, PyAny>, name: &str) -> Res<Floats> {
+    let arr = array_like(obj, name)?;
     let view = arr.as_array();
+    let mut data = with_capacity(view.len(), name)?;
+    data.extend(view.iter().copied());
     Ok(Floats {
         shape: view.shape().to_vec(),
-        data: view.iter().copied().collect(),
+        data,
     })
 }
 
@@ -69,8 +87,9 @@ impl Rows {
 
 /// Reads a `(4,)` or `(N, 4)` argument.
 pub fn rows4(obj: &Bound<'_, PyAny>, name: &str) -> Res<Rows> {
-    let f = floats(obj, name)?;
-    let single = match f.shape.as_slice() {
+    let arr = array_like(obj, name)?;
+    let view = arr.as_array();
+    let single = match view.shape() {
         [4] => true,
         [_, 4] => false,
         other => {
@@ -80,11 +99,13 @@ pub fn rows4(obj: &Bound<'_, PyAny>, name: &str) -> Res<Rows> {
             )))
         }
     };
-    let rows = f
-        .data
-        .chunks_exact(4)
-        .map(Vector4::from_column_slice)
-        .collect();
+    let mut rows = with_capacity(view.len() / 4, name)?;
+    let mut values = view.iter().copied();
+    while let (Some(a), Some(b), Some(c), Some(d)) =
+        (values.next(), values.next(), values.next(), values.next())
+    {
+        rows.push(Vector4::new(a, b, c, d));
+    }
     Ok(Rows { rows, single })
 }
 
@@ -96,12 +117,17 @@ pub fn rows4_like(
     like: &Rows,
 ) -> Res<Vec<Vector4<f64>>> {
     let n = like.rows.len();
+    let fill = |row: Vector4<f64>| -> Res<Vec<Vector4<f64>>> {
+        let mut v = with_capacity(n, name)?;
+        v.resize(n, row);
+        Ok(v)
+    };
     let Some(obj) = obj else {
-        return Ok(vec![Vector4::zeros(); n]);
+        return fill(Vector4::zeros());
     };
     let r = rows4(obj, name)?;
     if r.single {
-        Ok(vec![r.rows[0]; n])
+        fill(r.rows[0])
     } else if r.rows.len() == n && !like.single {
         Ok(r.rows)
     } else {
@@ -131,9 +157,7 @@ pub fn shape_str(shape: &[usize]) -> String {
 
 /// A zero-filled buffer of `n` floats, or a MemoryError naming `what`.
 pub fn zeros(n: usize, what: &str) -> Res<Vec<f64>> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(n)
-        .map_err(|_| Fail::Memory(format!("cannot allocate {n} values for {what}")))?;
+    let mut v = with_capacity(n, what)?;
     v.resize(n, 0.0);
     Ok(v)
 }
