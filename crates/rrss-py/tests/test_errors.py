@@ -176,8 +176,9 @@ def test_plan_error_is_a_value_error():
 def test_wrong_types_are_type_errors_noting_the_argument(call, name):
     with pytest.raises(TypeError) as err:
         call()
-    notes = " ".join(getattr(err.value, "__notes__", []))
-    assert name in str(err.value) + notes
+    if sys.version_info >= (3, 11):  # exception notes (PEP 678), added by pyo3
+        notes = " ".join(getattr(err.value, "__notes__", []))
+        assert name in str(err.value) + notes
 
 
 BAD = [NAN, INF, -INF, -1.0, 0.0, 1e308, -1e308, 1e-300, "x", None, [], [1.0], [[NAN] * 4], np.zeros((0, 4)), np.zeros(4), object()]

@@ -163,3 +163,22 @@ def test_robot_geometry_and_limits(robot):
     custom = rrss.Robot(l2=0.5, qd_max=15.0)
     assert custom.geometry["l2"] == 0.5 and custom.arm_limits["qd_max"] == 15.0
     assert "l2=0.5" in repr(custom)
+
+
+def test_robot_file_round_trip(tmp_path):
+    custom = rrss.Robot(l2=0.5, zeta1=np.radians(110), alpha_max=1.2, branch="elbow-out", qdd_max=800.0)
+    path = tmp_path / "robot.toml"
+    path.write_text(custom.to_toml(), encoding="utf-8")
+    back = rrss.Robot.from_toml(path)
+    assert back.geometry == custom.geometry
+    assert back.limits == custom.limits
+    assert back.arm_limits == custom.arm_limits == {"qd_max": 20.0, "qdd_max": 800.0}
+    assert rrss.Robot.from_toml(str(path)).geometry == custom.geometry
+    # Every table and key is optional: the rest are the defaults.
+    partial = rrss.Robot.from_toml_str("[geometry]\nl2 = 0.5\n\n[arm_limits]\nqd_max = 15.0\n")
+    assert partial.geometry == rrss.Robot(l2=0.5).geometry
+    assert partial.arm_limits == {"qd_max": 15.0, "qdd_max": 1000.0}
+    assert rrss.Robot.from_toml_str("").geometry == rrss.Robot().geometry
+    # The file's robot plans like the keyword robot.
+    pose = [0.02, -0.03, -0.47, 0.1]
+    np.testing.assert_array_equal(back.ik(pose), custom.ik(pose))
