@@ -75,8 +75,12 @@ mkdir -p "$OUT_DIR"
 # ------------------------------------------------------------------ build
 say "build firmware ($TARGET, release)"
 # From its own directory: examples/embedded/.cargo/config.toml sets the
-# target, the linker script (cortex-m-rt's link.x) and target-cpu.
-(cd "$FW_DIR" && cargo build --release --locked) || die "firmware build"
+# target and target-cpu (build.rs adds cortex-m-rt's link.x). RUSTFLAGS
+# from the environment would replace those flags and change the measured
+# code, so it is unset here; the target directory is fixed for the same
+# reason (the ELF path below).
+(cd "$FW_DIR" && env -u RUSTFLAGS -u CARGO_ENCODED_RUSTFLAGS CARGO_TARGET_DIR="$FW_DIR/target" \
+    cargo build --release) || die "firmware build"
 [ -f "$ELF" ] || die "no firmware ELF at $ELF"
 
 say "build host reference"
@@ -128,15 +132,22 @@ grep -E '^stack ' "$FW_OUT"
 
 # ------------------------------------------------------------------ target
 say "acceptance: one f32 positions-only setpoint < 1500 instructions"
-mean=$(awk '$1 == "count" && $2 == "f32" && $3 == "setpoint_positions/fixed" { print $4 }' "$FW_OUT")
-worst=$(awk '$1 == "worst" && $2 == "f32" && $3 == "fixed" { sub("setpoint_positions=", "", $4); print $4 }' "$FW_OUT")
-[ -n "$mean" ] && [ -n "$worst" ] || die "no f32 setpoint_positions/fixed count in the firmware output"
-verdict=$(awk -v m="$mean" -v w="$worst" 'BEGIN { print (m < 1500 && w < 1500) ? "MET" : "NOT MET" }')
-echo "standard move, fixed k_mix: mean $mean, worst $worst instructions: target $verdict"
+verdict=MET
+for plan in fixed constrained turning; do
+    mean=$(awk -v p="setpoint_positions/$plan" '$1 == "count" && $2 == "f32" && $3 == p { print $4 }' "$FW_OUT")
+    worst=$(awk -v p="$plan" '$1 == "worst" && $2 == "f32" && $3 == p { sub("setpoint_positions=", "", $4); print $4 }' "$FW_OUT")
+    [ -n "$mean" ] && [ -n "$worst" ] || die "no f32 setpoint_positions/$plan count in the firmware output"
+    v=$(awk -v m="$mean" -v w="$worst" 'BEGIN { print (m < 1500 && w < 1500) ? "MET" : "NOT MET" }')
+    printf '  %-12s mean %7s  worst %7s instructions  %s\n' "$plan" "$mean" "$worst" "$v"
+    [ "$v" = MET ] || verdict="NOT MET"
+    if [ "$plan" = fixed ]; then std_mean=$mean; std_worst=$worst; fi
+done
+echo "target (mean and worst case of every plan): $verdict"
 
 say "summary"
 echo "embedded: firmware ran under QEMU, setpoints match the host; flash $FLASH B, static RAM $RAM B;"
-echo "          f32 positions-only setpoint mean $mean / worst $worst instructions (target 1500: $verdict)"
+echo "          f32 positions-only setpoint, standard move: mean $std_mean / worst $std_worst instructions"
+echo "          (target < 1500 for the mean and worst case of every plan: $verdict)"
 echo "          full output in $OUT_DIR"
 if [ "${EMBEDDED_STRICT:-0}" = 1 ] && [ "$verdict" != MET ]; then
     die "EMBEDDED_STRICT=1 and the 1500-instruction target is not met"

@@ -1,11 +1,12 @@
 //! Puts `memory.x` where the linker finds it (cortex-m-rt's `link.x`
-//! includes it) and relinks when it changes.
+//! includes it), links with `link.x`, and relinks when they change.
 use std::{env, fs, path::PathBuf};
 
 fn main() {
     let out = PathBuf::from(env::var_os("OUT_DIR").expect("OUT_DIR"));
     fs::copy("memory.x", out.join("memory.x")).expect("copy memory.x");
     println!("cargo:rustc-link-search={}", out.display());
+    println!("cargo:rustc-link-arg-bins=-Tlink.x");
     println!("cargo:rerun-if-changed=memory.x");
     println!("cargo:rerun-if-changed=build.rs");
 }

@@ -13,7 +13,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 TOP="${TOP:-12}"
-cargo build --release --locked >&2
+env -u RUSTFLAGS -u CARGO_ENCODED_RUSTFLAGS CARGO_TARGET_DIR="$PWD/target" cargo build --release >&2
 ELF=target/thumbv7em-none-eabihf/release/rrss-embedded
 mkdir -p target/profile
 TRACE=target/profile/trace.log

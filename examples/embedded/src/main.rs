@@ -481,6 +481,48 @@ fn primitives<T: Real + LowerExp>(tag: &str, clock: &Clock, cal: Calibration, ou
     Ok(())
 }
 
+/// The FPU's own square root (`vsqrt.f32`, one instruction, 14 cycles on
+/// a Cortex-M4F), for comparison with libm's `sqrtf`, which is integer
+/// code: what rrss-core would save by using it.
+fn vsqrt(x: f32) -> f32 {
+    let (r, bits): (f32, u32);
+    // SAFETY: a register-only FPU instruction; the eabihf target has the FPU.
+    // (Through core registers and a saved s0: on stable Rust the `sreg`
+    // operand class asks for the `vfp2` target feature, which this target
+    // does not report.)
+    unsafe {
+        core::arch::asm!(
+            "vpush {{s0}}",
+            "vmov s0, {x}",
+            "vsqrt.f32 s0, s0",
+            "vmov {r}, s0",
+            "vpop {{s0}}",
+            x = in(reg) x.to_bits(),
+            r = lateout(reg) bits,
+            options(pure, nomem),
+        )
+    };
+    r = f32::from_bits(bits);
+    r
+}
+
+fn primitives_hw(clock: &Clock, cal: Calibration, out: &mut Out) -> fmt::Result {
+    const N: usize = 256;
+    let args: [f32; N] = black_box(core::array::from_fn(|k| 0.05 + 0.011 * k as f32));
+    let time = |f: &dyn Fn(f32) -> f32| {
+        clock
+            .ticks(|| {
+                for a in &args {
+                    black_box(f(black_box(*a)));
+                }
+            })
+            .0
+    };
+    let base = time(&|x| x);
+    let ticks = time(&vsqrt).saturating_sub(base);
+    count(out, "f32", &"sqrt_vsqrt", cal, ticks, N as u64)
+}
+
 fn count(out: &mut Out, tag: &str, op: &dyn fmt::Display, cal: Calibration, ticks: u64, reps: u64) -> fmt::Result {
     // Mean instructions per call with one decimal: ticks * ipt / reps.
     let tenths = (ticks * cal.milli_instr_per_tick / 100 + reps / 2) / reps;
@@ -601,6 +643,7 @@ fn main() -> ! {
             for r in [
                 primitives::<f32>("f32", &clock, cal, &mut out).map_err(ReportError::from),
                 primitives::<f64>("f64", &clock, cal, &mut out).map_err(ReportError::from),
+                primitives_hw(&clock, cal, &mut out).map_err(ReportError::from),
                 run::<f32>("f32", &clock, cal, &mut out),
                 run::<f64>("f64", &clock, cal, &mut out),
             ] {
