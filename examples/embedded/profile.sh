@@ -22,10 +22,17 @@ qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
     -semihosting-config enable=on,target=native -icount shift=0 \
     -singlestep -d exec,nochain -D "$TRACE" -kernel "$ELF" -append profile >"$LABELS"
 
+# Symbol sizes, for the code size of each operation (the functions it ran).
+NM="$(rustc --print sysroot)/lib/rustlib/$(rustc -vV | sed -n 's/^host: //p')/bin/llvm-nm"
+command -v "$NM" >/dev/null || NM=llvm-nm
+"$NM" -S --defined-only "$ELF" | awk 'NF == 4 { print "size", strtonum("0x" $2), $4 }' >target/profile/sizes.txt 2>/dev/null \
+    || "$NM" -S --defined-only "$ELF" | awk 'NF == 4 { print "sizehex", $2, $4 }' >target/profile/sizes.txt
+
 # Trace lines: `Trace 0: HOST [FLAGS/PC/...] SYMBOL`; one per instruction.
 awk -v top="$TOP" '
 # Enough of Rust symbol demangling (legacy _ZN and v0 _R) to read a name.
 function demangle(s,    out, n, i, v0) {
+    if (s !~ /^_ZN/ && s !~ /^_R/) return s
     out = ""
     v0 = (s ~ /^_R/)
     if (v0) gsub(/Cs[0-9A-Za-z]+_/, "", s)
@@ -42,7 +49,9 @@ function demangle(s,    out, n, i, v0) {
     gsub(/\.\./, "::", out); gsub(/\$RF\$/, "\\&", out)
     return out == "" ? s : out
 }
-FNR == NR { if ($1 == "traced") { sub(/^traced /, ""); label[++nl] = $0 }; next }
+function hex(h,    v, i, c) { v = 0; h = tolower(h); for (i = 1; i <= length(h); i++) { c = index("0123456789abcdef", substr(h, i, 1)) - 1; v = v * 16 + c }; return v }
+FILENAME == ARGV[1] { if ($1 == "traced") { sub(/^traced /, ""); label[++nl] = $0 }; next }
+FILENAME == ARGV[2] { symsize[$3] = ($1 == "size") ? $2 : hex($2); next }
 {
     sym = $NF
     if (sym ~ /10mark_begin17h/) { inbegin = 1; next }
@@ -62,6 +71,9 @@ function flush(    k, m, i, j, best, bk, shown) {
         keys[bk] = ""
     }
     if (n > shown) printf "  %7d  %5.1f%%  (other)\n", n - shown, 100 * (n - shown) / n
+    code = 0; nf = 0
+    for (k in cnt) if (k !~ /cortex_m_rt_main/) { code += symsize[k]; nf++ }
+    printf "  code: %d bytes in the %d functions it ran (besides main)\n", code, nf
     delete keys
 }
-' "$LABELS" "$TRACE"
+' "$LABELS" target/profile/sizes.txt "$TRACE"
