@@ -211,8 +211,8 @@ fn compare(fw_text: &str) -> ExitCode {
     }
 }
 
-/// `count TAG OP MEAN (...)` lines, `worst` and `stack` lines, as a
-/// table with f32 and f64 side by side.
+/// `count TAG OP MEAN (...)` lines, `worst`, `stack` and `sizeof` lines,
+/// as a table with f32 and f64 side by side.
 fn table(fw_text: &str) -> ExitCode {
     let mut rows: Vec<String> = Vec::new();
     let mut val: BTreeMap<(String, String), String> = BTreeMap::new();
@@ -226,6 +226,13 @@ fn table(fw_text: &str) -> ExitCode {
         let t: Vec<&str> = line.split_whitespace().collect();
         match t.as_slice() {
             ["count", tag, op, mean, ..] => put(format!("{op} (mean)"), tag, mean.to_string()),
+            ["sizeof", tag, rest @ ..] => {
+                for kv in rest {
+                    if let Some((k, v)) = kv.split_once('=') {
+                        put(format!("size_of {k} (bytes)"), tag, v.to_string());
+                    }
+                }
+            }
             ["worst", tag, name, rest @ ..] | ["stack", tag, name, rest @ ..] => {
                 for kv in rest {
                     if let Some((k, v)) = kv.split_once('=') {

@@ -273,6 +273,15 @@ fn cartesian_once<T: Real>(plan: &GatePlan<T>, t: T) -> CartesianState<T> {
 /// the setpoint calls need, then prints the plan reports.
 fn run<T: Real + LowerExp>(tag: &str, clock: &Clock, cal: Calibration, out: &mut Out) -> Result<(), ReportError> {
     let robot = Robot::<T>::default();
+    writeln!(
+        out,
+        "sizeof {} robot={} gate_plan={} setpoints={} setpoint={} (bytes)",
+        tag,
+        core::mem::size_of::<Robot<T>>(),
+        core::mem::size_of::<GatePlan<T>>(),
+        core::mem::size_of::<Stream<'_, T>>(),
+        core::mem::size_of::<Setpoint<T>>()
+    )?;
 
     // Planning: mean over a few repetitions.
     const PLAN_REPS: u64 = 10;
