@@ -723,13 +723,19 @@ impl PyGatePlan {
             let mut pose = zeros(4 * n, "pose")?;
             let mut q = zeros(4 * n, "q")?;
             if positions_only {
-                for i in 0..n {
-                    let (ti, x, a) = stream
-                        .positions(i as u32)
-                        .map_err(|e| at_time(e, i as f64 * dt))?;
-                    t[i] = ti;
-                    pose[4 * i..4 * i + 4].copy_from_slice(x.as_slice());
-                    q[4 * i..4 * i + 4].copy_from_slice(a.as_slice());
+                let rows = t
+                    .iter_mut()
+                    .zip(pose.chunks_exact_mut(4))
+                    .zip(q.chunks_exact_mut(4));
+                for (i, ((t, pose), q)) in rows.enumerate() {
+                    match stream.positions(i as u32) {
+                        Ok((ti, x, a)) => {
+                            *t = ti;
+                            pose.copy_from_slice(x.as_slice());
+                            q.copy_from_slice(a.as_slice());
+                        }
+                        Err(e) => return Err(at_time(e, i as f64 * dt)),
+                    }
                 }
                 return Ok(vec![("t", t, 1), ("pose", pose, 4), ("q", q, 4)]);
             }
@@ -737,16 +743,27 @@ impl PyGatePlan {
             let mut acc = zeros(4 * n, "acceleration")?;
             let mut qd = zeros(4 * n, "qd")?;
             let mut qdd = zeros(4 * n, "qdd")?;
-            for (i, sp) in stream.enumerate() {
-                let sp = sp.map_err(|e| at_time(e, i as f64 * dt))?;
-                let r = 4 * i..4 * i + 4;
-                t[i] = sp.t;
-                pose[r.clone()].copy_from_slice(sp.cartesian.pose.as_slice());
-                vel[r.clone()].copy_from_slice(sp.cartesian.velocity.as_slice());
-                acc[r.clone()].copy_from_slice(sp.cartesian.acceleration.as_slice());
-                q[r.clone()].copy_from_slice(sp.joints.q.as_slice());
-                qd[r.clone()].copy_from_slice(sp.joints.qd.as_slice());
-                qdd[r].copy_from_slice(sp.joints.qdd.as_slice());
+            let rows = t.iter_mut().zip(
+                pose.chunks_exact_mut(4).zip(vel.chunks_exact_mut(4)).zip(
+                    acc.chunks_exact_mut(4)
+                        .zip(q.chunks_exact_mut(4))
+                        .zip(qd.chunks_exact_mut(4).zip(qdd.chunks_exact_mut(4))),
+                ),
+            );
+            for (i, (sp, (t, ((pose, vel), ((acc, q), (qd, qdd)))))) in stream.zip(rows).enumerate()
+            {
+                match sp {
+                    Ok(sp) => {
+                        *t = sp.t;
+                        pose.copy_from_slice(sp.cartesian.pose.as_slice());
+                        vel.copy_from_slice(sp.cartesian.velocity.as_slice());
+                        acc.copy_from_slice(sp.cartesian.acceleration.as_slice());
+                        q.copy_from_slice(sp.joints.q.as_slice());
+                        qd.copy_from_slice(sp.joints.qd.as_slice());
+                        qdd.copy_from_slice(sp.joints.qdd.as_slice());
+                    }
+                    Err(e) => return Err(at_time(e, i as f64 * dt)),
+                }
             }
             Ok(vec![
                 ("t", t, 1),
@@ -778,6 +795,7 @@ impl PyGatePlan {
 }
 
 /// A core error at sample time `t`.
+#[cold]
 fn at_time(e: rrss_core::Error, t: f64) -> Fail {
     Fail::arg(format!("{e} (at t = {t} s)"))
 }

@@ -414,6 +414,7 @@ impl PyRobot {
 }
 
 /// A core error for one row of a batch, or for the single value.
+#[cold]
 fn row_fail(e: rrss_core::Error, name: &str, row: usize, single: bool) -> Fail {
     if single {
         e.into()
