@@ -49,8 +49,8 @@ if ! command -v qemu-system-arm >/dev/null; then
     fi
     export DEBIAN_FRONTEND=noninteractive
     # On a fresh machine the package lists may be empty: update and retry.
-    "${SUDO[@]}" apt-get install -y --no-install-recommends qemu-system-arm \
-        || { "${SUDO[@]}" apt-get update && "${SUDO[@]}" apt-get install -y --no-install-recommends qemu-system-arm; } \
+    ${SUDO[@]+"${SUDO[@]}"} apt-get install -y --no-install-recommends qemu-system-arm \
+        || { ${SUDO[@]+"${SUDO[@]}"} apt-get update && ${SUDO[@]+"${SUDO[@]}"} apt-get install -y --no-install-recommends qemu-system-arm; } \
         || die "apt-get install qemu-system-arm"
 fi
 command -v qemu-system-arm >/dev/null || die "qemu-system-arm still missing"

@@ -155,7 +155,7 @@ fn compare_line(key: &str, host: &[String], fw: &[String], st: &mut Stats) {
         *st.compared.entry(name.clone()).or_default() += 1;
         let m = st.max_dev.entry(name).or_default();
         *m = m.max(dev / scale);
-        if !(dev <= tol * scale) {
+        if dev.is_nan() || dev > tol * scale {
             st.fail(format!(
                 "{key}: {quantity} field {i}: host {hv}, firmware {fv}, |diff| = {dev:e} > {:e}",
                 tol * scale

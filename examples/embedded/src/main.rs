@@ -239,14 +239,21 @@ type Stream<'a, T> = rrss_core::Setpoints<'a, T, GatePlan<T>>;
 /// servo interrupt (kept out of line so that the measured code is the
 /// code such a call gets).
 #[inline(never)]
-fn positions_once<T: Real>(sp: &Stream<'_, T>, i: u32) -> Result<(T, Vector4<T>, Vector4<T>), rrss_core::Error> {
+fn positions_once<T: Real>(
+    sp: &Stream<'_, T>,
+    i: u32,
+) -> Result<(T, Vector4<T>, Vector4<T>), rrss_core::Error> {
     sp.positions(i)
 }
 
 /// One full-state setpoint (pose, velocity, acceleration and the joint
 /// angles, velocities and accelerations) at time `t`.
 #[inline(never)]
-fn full_once<T: Real>(robot: &Robot<T>, plan: &GatePlan<T>, t: T) -> Result<Setpoint<T>, rrss_core::Error> {
+fn full_once<T: Real>(
+    robot: &Robot<T>,
+    plan: &GatePlan<T>,
+    t: T,
+) -> Result<Setpoint<T>, rrss_core::Error> {
     setpoint_at(robot, plan, t)
 }
 
@@ -271,7 +278,12 @@ fn cartesian_once<T: Real>(plan: &GatePlan<T>, t: T) -> CartesianState<T> {
 
 /// Times planning and setpoints in scalar type `T`, measures the stack
 /// the setpoint calls need, then prints the plan reports.
-fn run<T: Real + LowerExp>(tag: &str, clock: &Clock, cal: Calibration, out: &mut Out) -> Result<(), ReportError> {
+fn run<T: Real + LowerExp>(
+    tag: &str,
+    clock: &Clock,
+    cal: Calibration,
+    out: &mut Out,
+) -> Result<(), ReportError> {
     let robot = Robot::<T>::default();
     writeln!(
         out,
@@ -307,7 +319,11 @@ fn run<T: Real + LowerExp>(tag: &str, clock: &Clock, cal: Calibration, out: &mut
     count(out, tag, &"plan_constrained", cal, ticks, CPLAN_REPS)?;
 
     let turning = plan_turning(&robot, TURN)?;
-    for (name, plan) in [("fixed", &fixed), ("constrained", &constrained), ("turning", &turning)] {
+    for (name, plan) in [
+        ("fixed", &fixed),
+        ("constrained", &constrained),
+        ("turning", &turning),
+    ] {
         let sp = stream(&robot, plan)?;
         let n = sp.count_total();
         // The motion-law parts alone.
@@ -353,7 +369,14 @@ fn run<T: Real + LowerExp>(tag: &str, clock: &Clock, cal: Calibration, out: &mut
             Ok::<(), rrss_core::Error>(())
         });
         r?;
-        count(out, tag, &Op("setpoint_positions", name), cal, ticks, u64::from(n))?;
+        count(
+            out,
+            tag,
+            &Op("setpoint_positions", name),
+            cal,
+            ticks,
+            u64::from(n),
+        )?;
         // The iterator, as a firmware would drain it.
         let (ticks, r) = clock.ticks(|| {
             for s in stream(black_box(&robot), black_box(plan))? {
@@ -362,7 +385,14 @@ fn run<T: Real + LowerExp>(tag: &str, clock: &Clock, cal: Calibration, out: &mut
             Ok::<(), rrss_core::Error>(())
         });
         r?;
-        count(out, tag, &Op("setpoint_full_iter", name), cal, ticks, u64::from(n))?;
+        count(
+            out,
+            tag,
+            &Op("setpoint_full_iter", name),
+            cal,
+            ticks,
+            u64::from(n),
+        )?;
         let (ticks, r) = clock.ticks(|| {
             for i in 0..n {
                 black_box(full_once(black_box(&robot), black_box(plan), sp.time(i))?);
@@ -370,7 +400,14 @@ fn run<T: Real + LowerExp>(tag: &str, clock: &Clock, cal: Calibration, out: &mut
             Ok::<(), rrss_core::Error>(())
         });
         r?;
-        count(out, tag, &Op("setpoint_full", name), cal, ticks, u64::from(n))?;
+        count(
+            out,
+            tag,
+            &Op("setpoint_full", name),
+            cal,
+            ticks,
+            u64::from(n),
+        )?;
 
         // Slowest single call: each setpoint of the stream repeated
         // WORST_REPS times in a row, so that one tick (40 instructions) is
@@ -396,7 +433,8 @@ fn run<T: Real + LowerExp>(tag: &str, clock: &Clock, cal: Calibration, out: &mut
             }
         }
         // Tenths of an instruction per call.
-        let per = |ticks: u64| (ticks * cal.milli_instr_per_tick / 100 + WORST_REPS / 2) / WORST_REPS;
+        let per =
+            |ticks: u64| (ticks * cal.milli_instr_per_tick / 100 + WORST_REPS / 2) / WORST_REPS;
         writeln!(
             out,
             "worst {} {} setpoint_positions={}.{} setpoint_full={}.{} (instructions; at setpoints {} and {})",
@@ -457,7 +495,12 @@ impl fmt::Display for Op<'_> {
 
 /// Mean cost of the float functions the planner leans on, over `N`
 /// different arguments, less the cost of the bare loop.
-fn primitives<T: Real + LowerExp>(tag: &str, clock: &Clock, cal: Calibration, out: &mut Out) -> fmt::Result {
+fn primitives<T: Real + LowerExp>(
+    tag: &str,
+    clock: &Clock,
+    cal: Calibration,
+    out: &mut Out,
+) -> fmt::Result {
     const N: usize = 256;
     let arg = |k: usize| -> T { nalgebra::convert(0.05 + 0.011 * k as f64) };
     let args: [T; N] = core::array::from_fn(arg);
@@ -472,7 +515,8 @@ fn primitives<T: Real + LowerExp>(tag: &str, clock: &Clock, cal: Calibration, ou
             .0
     };
     let base = time(&|x, _| x);
-    let ops: [(&str, &dyn Fn(T, T) -> T); 6] = [
+    type Named<'a, T> = (&'a str, &'a dyn Fn(T, T) -> T);
+    let ops: [Named<'_, T>; 6] = [
         ("add", &|x, y| x + y),
         ("div", &|x, y| x / y),
         ("sqrt", &|x, _| x.sqrt()),
@@ -532,7 +576,14 @@ fn primitives_hw(clock: &Clock, cal: Calibration, out: &mut Out) -> fmt::Result 
     count(out, "f32", &"sqrt_vsqrt", cal, ticks, N as u64)
 }
 
-fn count(out: &mut Out, tag: &str, op: &dyn fmt::Display, cal: Calibration, ticks: u64, reps: u64) -> fmt::Result {
+fn count(
+    out: &mut Out,
+    tag: &str,
+    op: &dyn fmt::Display,
+    cal: Calibration,
+    ticks: u64,
+    reps: u64,
+) -> fmt::Result {
     // Mean instructions per call with one decimal: ticks * ipt / reps.
     let tenths = (ticks * cal.milli_instr_per_tick / 100 + reps / 2) / reps;
     writeln!(
@@ -562,7 +613,12 @@ fn mark_end() {
 /// Runs `f` once between the marks and names it on stdout (the names come
 /// out in the order of the bracketed runs in the trace); then times it
 /// with SysTick, as the measuring run does, for comparison.
-fn traced<R>(out: &mut Out, timed: Option<(&Clock, Calibration)>, name: core::fmt::Arguments<'_>, f: impl Fn() -> R) -> R {
+fn traced<R>(
+    out: &mut Out,
+    timed: Option<(&Clock, Calibration)>,
+    name: core::fmt::Arguments<'_>,
+    f: impl Fn() -> R,
+) -> R {
     let _ = writeln!(out, "traced {}", name);
     mark_begin();
     let r = f();
@@ -582,7 +638,11 @@ fn traced<R>(out: &mut Out, timed: Option<(&Clock, Calibration)>, name: core::fm
 
 /// The profiling run: each operation once, at a few setpoints of its
 /// stream, each between `mark_begin` and `mark_end`.
-fn profile<T: Real>(out: &mut Out, timed: Option<(&Clock, Calibration)>, tag: &str) -> Result<(), rrss_core::Error> {
+fn profile<T: Real>(
+    out: &mut Out,
+    timed: Option<(&Clock, Calibration)>,
+    tag: &str,
+) -> Result<(), rrss_core::Error> {
     let robot = Robot::<T>::default();
     let fixed = plan_fixed(&robot)?;
     let turning = plan_turning(&robot, TURN)?;
@@ -592,18 +652,30 @@ fn profile<T: Real>(out: &mut Out, timed: Option<(&Clock, Calibration)>, tag: &s
         for i in [n / 2, n / 5, (4 * n) / 5] {
             let t = sp.time(i);
             let pose = plan.pose(t);
-            traced(out, timed, format_args!("{tag} positions/{name} setpoint {i}"), || {
-                black_box(positions_once(black_box(&sp), black_box(i)))
-            })?;
-            traced(out, timed, format_args!("{tag} gate_state/{name} setpoint {i}"), || {
-                black_box(cartesian_once(black_box(plan), black_box(t)))
-            });
-            traced(out, timed, format_args!("{tag} inverse/{name} setpoint {i}"), || {
-                black_box(inverse_once(black_box(&robot), black_box(&pose)))
-            })?;
-            traced(out, timed, format_args!("{tag} full/{name} setpoint {i}"), || {
-                black_box(full_once(black_box(&robot), black_box(plan), black_box(t)))
-            })?;
+            traced(
+                out,
+                timed,
+                format_args!("{tag} positions/{name} setpoint {i}"),
+                || black_box(positions_once(black_box(&sp), black_box(i))),
+            )?;
+            traced(
+                out,
+                timed,
+                format_args!("{tag} gate_state/{name} setpoint {i}"),
+                || black_box(cartesian_once(black_box(plan), black_box(t))),
+            );
+            traced(
+                out,
+                timed,
+                format_args!("{tag} inverse/{name} setpoint {i}"),
+                || black_box(inverse_once(black_box(&robot), black_box(&pose))),
+            )?;
+            traced(
+                out,
+                timed,
+                format_args!("{tag} full/{name} setpoint {i}"),
+                || black_box(full_once(black_box(&robot), black_box(plan), black_box(t))),
+            )?;
         }
     }
     Ok(())
@@ -615,7 +687,12 @@ fn cmdline(buf: &mut [u8]) -> &[u8] {
     let mut block = [buf.as_mut_ptr() as usize, buf.len()];
     // SAFETY: SYS_GET_CMDLINE writes at most `block[1]` bytes to
     // `block[0]` (our buffer) and stores the length it wrote in `block[1]`.
-    let r = unsafe { cortex_m_semihosting::syscall(cortex_m_semihosting::nr::GET_CMDLINE, &mut block) };
+    let r = unsafe {
+        cortex_m_semihosting::syscall1(
+            cortex_m_semihosting::nr::GET_CMDLINE,
+            block.as_mut_ptr() as usize,
+        )
+    };
     if r != 0 {
         return &[];
     }
@@ -636,14 +713,26 @@ fn main() -> ! {
         let ok = match cortex_m::Peripherals::take() {
             Some(p) => {
                 let clock = Clock::new(p.SYST);
-                let timed = if has(b"timed") { Some((&clock, calibrate(&clock, &mut out))) } else { None };
-                profile::<f32>(&mut out, timed, "f32").is_ok() && profile::<f64>(&mut out, timed, "f64").is_ok()
+                let timed = if has(b"timed") {
+                    Some((&clock, calibrate(&clock, &mut out)))
+                } else {
+                    None
+                };
+                profile::<f32>(&mut out, timed, "f32").is_ok()
+                    && profile::<f64>(&mut out, timed, "f64").is_ok()
             }
             None => false,
         };
-        debug::exit(if ok { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+        debug::exit(if ok {
+            debug::EXIT_SUCCESS
+        } else {
+            debug::EXIT_FAILURE
+        });
     }
-    let _ = writeln!(out, "rrss-embedded 1 (thumbv7em-none-eabihf, QEMU mps2-an386)");
+    let _ = writeln!(
+        out,
+        "rrss-embedded 1 (thumbv7em-none-eabihf, QEMU mps2-an386)"
+    );
     let status = match cortex_m::Peripherals::take() {
         Some(p) => {
             let mut ok = true;
@@ -670,7 +759,11 @@ fn main() -> ! {
         None => false,
     };
     let _ = writeln!(out, "end {}", if status { "ok" } else { "failed" });
-    debug::exit(if status { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+    debug::exit(if status {
+        debug::EXIT_SUCCESS
+    } else {
+        debug::EXIT_FAILURE
+    });
     loop {
         cortex_m::asm::wfi();
     }
