@@ -13,6 +13,11 @@
 //! Everything is printed over semihosting; the program exits through
 //! semihosting with status 0, or 1 after an error or a panic.
 //!
+//! With `-append profile` (the semihosting command line) it instead calls
+//! each setpoint operation once at a few setpoints, between `mark_begin`
+//! and `mark_end`, for `profile.sh`'s instruction trace; with
+//! `-append "profile timed"` it also times those calls with SysTick.
+//!
 //! # Instruction counting
 //!
 //! Under `-icount shift=0` QEMU's virtual clock advances exactly 1 ns per
