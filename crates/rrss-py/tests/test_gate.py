@@ -253,3 +253,44 @@ def test_long_calls_release_the_gil(standard, call):
     assert duration > 0.02, "the call is too short to tell"
     # Argument conversion and array output hold the GIL; the work does not.
     assert stall < 0.5 * duration, f"this thread stalled {stall:.3f} s of a {duration:.3f} s call"
+
+
+def test_seeded_sweep_of_random_gate_moves(rng, robot):
+    """Random moves over the workspace with random laws, limits and k_mix:
+    every plan that the core accepts keeps eq. 20's timing, starts and ends
+    at rest on its poses, and samples to arm angles that close every chain
+    (numpy closure, independent of rrss). RRSS_CASES scales the count."""
+    import os
+
+    cases = int(os.environ.get("RRSS_CASES", "60"))
+    planned = 0
+    for _ in range(cases):
+        pick = np.array([*rng.uniform(-0.12, 0.12, 2), rng.uniform(-0.5, -0.42), rng.uniform(-0.4, 0.4)])
+        place = np.array([*rng.uniform(-0.12, 0.12, 2), rng.uniform(-0.5, -0.42), rng.uniform(-0.4, 0.4)])
+        lift = max(0.0, place[2] - pick[2]) + rng.uniform(0.0, 0.04)
+        laws = tuple(rng.choice(rrss.LAW_NAMES, 3))
+        a_max = tuple(rng.uniform(5.0, 40.0, 3))
+        try:
+            probe = rrss.plan_gate(pick, place, lift, a_max=a_max, law=laws, k_mix=1.0)
+        except rrss.PlanError as e:
+            assert "chain" in str(e) or "singularity" in str(e), str(e)
+            continue
+        k = float(rng.uniform(probe.k_mix_min, 1.0))
+        plan = rrss.plan_gate(pick, place, lift, a_max=a_max, law=laws, k_mix=k)
+        t1, t2, t3 = plan.leg_durations
+        t21 = k * t1
+        t32 = max(t21 + t2 - (1 - k) * t3, t1)
+        assert plan.starts == pytest.approx((0.0, t21, t32), rel=1e-12, abs=1e-15)
+        assert plan.duration == pytest.approx(max(t32 + t3, t21 + t2, t1), rel=1e-12)
+        try:
+            s = plan.sample(1e-3)
+        except rrss.PlanError as e:  # the overlapped path may leave the workspace
+            assert "chain" in str(e) or "singularity" in str(e), str(e)
+            continue
+        planned += 1
+        np.testing.assert_allclose(s["pose"][0], pick, atol=1e-15)
+        np.testing.assert_array_equal(s["pose"][-1], place)
+        assert not s["velocity"][-1].any() and not s["qd"][-1].any()
+        assert np.isfinite(s["qdd"]).all()
+        assert closure_residual(s["pose"], s["q"], robot.geometry).max() < 1e-11
+    assert planned >= cases // 4, f"only {planned} of {cases} random moves were plannable"
