@@ -134,6 +134,18 @@ fn superposed_moves_are_continuous_within_limits_and_rest_at_the_ends() {
 }
 
 #[test]
+fn the_pose_alone_is_the_pose_of_the_state() {
+    let mut rng = Rng::new(34);
+    for _ in 0..300 {
+        let (plan, _) = random_plan(&mut rng);
+        for i in 0..=200 {
+            let t = plan.duration() * (i as f64 / 200.0) * 1.01 - 1e-3;
+            assert_eq!(plan.pose(t), plan.state(t).pose, "t = {t}");
+        }
+    }
+}
+
+#[test]
 fn leg_accelerations_keep_their_specified_limits() {
     let mut rng = Rng::new(32);
     for _ in 0..300 {

@@ -116,10 +116,10 @@ fn json_summary_reports_the_choice_and_the_limits() {
         k * (t[0] + t[2]) + t[1],
         1e-12
     ));
-    assert_eq!(j["limits"]["qd_max_rad_s"], 20.0);
-    assert_eq!(j["limits"]["qdd_max_rad_s2"], 1000.0);
+    assert_eq!(j["limits"]["qd_max_rad_s"], 15.0);
+    assert_eq!(j["limits"]["qdd_max_rad_s2"], 150.0);
     assert_eq!(j["limits"]["within"], true);
-    assert!(j["peaks"]["qdd_rad_s2"].as_f64().unwrap() <= 1000.0);
+    assert!(j["peaks"]["qdd_rad_s2"].as_f64().unwrap() <= 150.0);
     assert_eq!(j["output"]["columns"].as_array().unwrap().len(), 9);
 }
 
@@ -144,7 +144,7 @@ fn stdout_and_file_output_are_identical_and_the_summary_goes_to_stderr() {
         "k_mix",
         "peak arm vel",
         "peak arm acc",
-        "limit 1000 rad/s^2",
+        "limit 150 rad/s^2",
     ] {
         assert!(err.contains(want), "{err}");
     }

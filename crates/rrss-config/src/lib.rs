@@ -23,8 +23,8 @@
 //! branch = "elbow-out"  # or "elbow-in"
 //!
 //! [arm_limits]        # rad/s, rad/s^2 (rrss_core::ArmLimits)
-//! qd_max = 20.0
-//! qdd_max = 1000.0
+//! qd_max = 15.0
+//! qdd_max = 150.0
 //!
 //! [drive]             # per axis 1..4: sign (+1/-1) and zero offset (rad)
 //! counts_per_rev = 1048576

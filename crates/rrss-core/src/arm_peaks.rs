@@ -52,11 +52,14 @@ pub struct ArmLimits<T> {
 }
 
 impl<T: Real> Default for ArmLimits<T> {
-    /// 20 rad/s and 1000 rad/s^2: illustrative limits for the default robot.
+    /// 15 rad/s and 150 rad/s^2: illustrative limits for the default robot.
+    /// On the standard move at 25 m/s^2 (peaks 8.1 rad/s and 125-196
+    /// rad/s^2 over k_mix) they make the constrained rule choose
+    /// k_mix = 0.78, a gate with rounded corners near the paper's 0.73.
     fn default() -> Self {
         ArmLimits {
-            qd_max: c(20.0),
-            qdd_max: c(1000.0),
+            qd_max: c(15.0),
+            qdd_max: c(150.0),
         }
     }
 }

@@ -174,7 +174,7 @@ pub(crate) fn sin_cos<T: Real>(theta: T) -> (T, T) {
     }
     let sin = r + r * z * ps;
     let cos = T::one() - z * c(0.5) + z * z * pc;
-    let quadrant = nalgebra::try_convert::<T, f64>(k).unwrap_or(0.0) as i64 & 3;
+    let quadrant = k.truncate_to_i32() & 3;
     match quadrant {
         0 => (sin, cos),
         1 => (cos, -sin),

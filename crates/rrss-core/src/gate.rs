@@ -329,10 +329,18 @@ impl<T: Real> GatePlan<T> {
         out
     }
 
-    /// Pose only at time `t` (s).
+    /// Pose only at time `t` (s): `state(t).pose`, computed alone.
     #[inline]
     pub fn pose(&self, t: T) -> Vector4<T> {
-        self.state(t).pose
+        let gate = &self.legs.gate;
+        if t >= self.duration {
+            return gate.place;
+        }
+        let mut pose = gate.pick;
+        for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
+            pose += leg.direction * leg.profile.position(t - start);
+        }
+        pose
     }
 
     /// Every time (s) at which some leg changes segment, starts or ends:

@@ -100,6 +100,24 @@ impl<T: Real> Segment<T> {
         }
         out
     }
+
+    /// Position only at local time `u`: the first component of
+    /// [`Segment::state`] at a quarter of its cost (the setpoint stream's
+    /// positions-only path).
+    #[inline]
+    pub fn position(&self, u: T) -> T {
+        let p = &self.poly;
+        let mut s = p[7];
+        for &ck in p[..7].iter().rev() {
+            s = s * u + ck;
+        }
+        let h = &self.harmonic;
+        if h.amplitude != T::zero() {
+            // sin_cos, not sin, so that the value is bit-identical to `state`.
+            s += h.amplitude * (h.omega * u + h.phase).sin_cos().0;
+        }
+        s
+    }
 }
 
 /// Builds a chain of segments from acceleration shapes, carrying the
@@ -369,6 +387,18 @@ impl<T: Real> Profile<T> {
             Some(seg) => seg.state(t - seg.start),
             None => MotionState::default_zero(),
         }
+    }
+
+    /// Distance travelled at time `t` (s): `state(t).s`, computed alone.
+    #[inline]
+    pub fn position(&self, t: T) -> T {
+        if !(t > T::zero()) {
+            return T::zero();
+        }
+        if t >= self.duration {
+            return self.distance;
+        }
+        locate(self.segments(), t).map_or(T::zero(), |seg| seg.position(t - seg.start))
     }
 
     /// Peak |v|, |a| and |j| over the move, found per segment by a scan

@@ -6,9 +6,25 @@ use nalgebra::RealField;
 ///
 /// Float functions come from `std` on the host and from `libm` on a
 /// microcontroller (enable the `libm` feature there).
-pub trait Real: RealField + Copy {}
+pub trait Real: RealField + Copy {
+    /// `self as i32`: toward zero, saturating, 0 for NaN. Without a trip
+    /// through f64, which is soft-float on a Cortex-M4F.
+    fn truncate_to_i32(self) -> i32;
+}
 
-impl<T: RealField + Copy> Real for T {}
+impl Real for f32 {
+    #[inline(always)]
+    fn truncate_to_i32(self) -> i32 {
+        self as i32
+    }
+}
+
+impl Real for f64 {
+    #[inline(always)]
+    fn truncate_to_i32(self) -> i32 {
+        self as i32
+    }
+}
 
 /// Converts an `f64` constant into the scalar type (exact for `f64`,
 /// rounded to nearest for `f32`).

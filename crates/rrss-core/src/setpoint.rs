@@ -13,6 +13,10 @@ pub trait Trajectory<T: Real> {
     fn duration(&self) -> T;
     /// Pose, velocity and acceleration at `t` (s), at rest outside `[0, duration]`.
     fn state(&self, t: T) -> CartesianState<T>;
+    /// Pose only at `t` (s); override where it is cheaper than `state`.
+    fn pose(&self, t: T) -> Vector4<T> {
+        self.state(t).pose
+    }
 }
 
 impl<T: Real> Trajectory<T> for GatePlan<T> {
@@ -21,6 +25,9 @@ impl<T: Real> Trajectory<T> for GatePlan<T> {
     }
     fn state(&self, t: T) -> CartesianState<T> {
         GatePlan::state(self, t)
+    }
+    fn pose(&self, t: T) -> Vector4<T> {
+        GatePlan::pose(self, t)
     }
 }
 
@@ -62,7 +69,7 @@ pub fn positions_at<T: Real, P: Trajectory<T>>(
     path: &P,
     t: T,
 ) -> Result<(Vector4<T>, Vector4<T>), Error> {
-    let pose = path.state(t).pose;
+    let pose = path.pose(t);
     Ok((pose, robot.inverse(&pose)?))
 }
 
@@ -197,6 +204,15 @@ impl<T: Real> Trajectory<T> for Cycle<T> {
             self.forward.state(t)
         } else {
             self.back.state(t - t_back)
+        }
+    }
+
+    fn pose(&self, t: T) -> Vector4<T> {
+        let t_back = self.forward.duration() + self.dwell;
+        if t < t_back {
+            self.forward.pose(t)
+        } else {
+            self.back.pose(t - t_back)
         }
     }
 }

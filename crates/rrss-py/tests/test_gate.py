@@ -112,13 +112,17 @@ def test_constrained_is_the_smallest_feasible_grid_point(standard):
     plan = rrss.plan_gate(*standard, a_max=A_MAX, k_mix="constrained", qdd_max=qdd_max)
     assert plan.peaks.qdd <= qdd_max
     assert plan.sweep is None
-    feasible = sweep["k_mix"][(sweep["peak_qdd"] <= qdd_max) & (sweep["peak_qd"] <= 20.0)]
+    feasible = sweep["k_mix"][(sweep["peak_qdd"] <= qdd_max) & (sweep["peak_qd"] <= 15.0)]
     assert plan.k_mix == pytest.approx(feasible.min(), abs=1e-12)
     # The robot's own arm limits are the default.
     strict = rrss.Robot(qdd_max=qdd_max)
     assert rrss.plan_gate(*standard, a_max=A_MAX, robot=strict).k_mix == plan.k_mix
-    # Default rule is "constrained"; with loose limits that is k_mix_min.
-    loose = rrss.plan_gate(*standard, a_max=A_MAX)
+    # The default rule is "constrained" with the robot's own limits
+    # (15 rad/s, 150 rad/s^2); with loose limits it gives k_mix_min.
+    default = rrss.plan_gate(*standard, a_max=A_MAX)
+    explicit = rrss.plan_gate(*standard, a_max=A_MAX, k_mix="constrained", qd_max=15.0, qdd_max=150.0)
+    assert default.k_mix == explicit.k_mix > default.k_mix_min
+    loose = rrss.plan_gate(*standard, a_max=A_MAX, qd_max=20.0, qdd_max=1000.0)
     assert loose.k_mix == pytest.approx(loose.k_mix_min)
 
 
@@ -131,9 +135,11 @@ def test_constrained_with_clearance(standard):
         guarded = (np.abs(pose[:, 0] - plan.pick[0]) > radius) & (np.abs(pose[:, 0] - plan.place[0]) > radius)
         return pose[guarded, 2].min()
 
-    plan = rrss.plan_gate(*standard, a_max=A_MAX, z_min=z_min, radius=radius)
+    # Loose arm limits, so that the clearance alone decides.
+    loose = dict(qd_max=20.0, qdd_max=1000.0)
+    plan = rrss.plan_gate(*standard, a_max=A_MAX, z_min=z_min, radius=radius, **loose)
     assert lowest_guarded(plan) >= z_min - 1e-12
-    assert plan.k_mix > rrss.plan_gate(*standard, a_max=A_MAX).k_mix
+    assert plan.k_mix > rrss.plan_gate(*standard, a_max=A_MAX, **loose).k_mix
     # One grid step lower, the path dips below z_min in the guarded region.
     below = rrss.plan_gate(*standard, a_max=A_MAX, k_mix=plan.k_mix - 0.01)
     assert lowest_guarded(below) < z_min

@@ -159,9 +159,9 @@ def test_robot_geometry_and_limits(robot):
         dict(r1=0.15, r2=0.06, l1=0.2, l2=0.45, zeta1=np.radians(120), zeta2=np.radians(10), zeta3=np.radians(10))
     )
     assert robot.limits["branch"] == "elbow-out"
-    assert robot.arm_limits == {"qd_max": 20.0, "qdd_max": 1000.0}
-    custom = rrss.Robot(l2=0.5, qd_max=15.0)
-    assert custom.geometry["l2"] == 0.5 and custom.arm_limits["qd_max"] == 15.0
+    assert robot.arm_limits == {"qd_max": 15.0, "qdd_max": 150.0}
+    custom = rrss.Robot(l2=0.5, qd_max=12.0)
+    assert custom.geometry["l2"] == 0.5 and custom.arm_limits["qd_max"] == 12.0
     assert "l2=0.5" in repr(custom)
 
 
@@ -172,12 +172,12 @@ def test_robot_file_round_trip(tmp_path):
     back = rrss.Robot.from_toml(path)
     assert back.geometry == custom.geometry
     assert back.limits == custom.limits
-    assert back.arm_limits == custom.arm_limits == {"qd_max": 20.0, "qdd_max": 800.0}
+    assert back.arm_limits == custom.arm_limits == {"qd_max": 15.0, "qdd_max": 800.0}
     assert rrss.Robot.from_toml(str(path)).geometry == custom.geometry
     # Every table and key is optional: the rest are the defaults.
-    partial = rrss.Robot.from_toml_str("[geometry]\nl2 = 0.5\n\n[arm_limits]\nqd_max = 15.0\n")
+    partial = rrss.Robot.from_toml_str("[geometry]\nl2 = 0.5\n\n[arm_limits]\nqd_max = 12.0\n")
     assert partial.geometry == rrss.Robot(l2=0.5).geometry
-    assert partial.arm_limits == {"qd_max": 15.0, "qdd_max": 1000.0}
+    assert partial.arm_limits == {"qd_max": 12.0, "qdd_max": 150.0}
     assert rrss.Robot.from_toml_str("").geometry == rrss.Robot().geometry
     # The file's robot plans like the keyword robot.
     pose = [0.02, -0.03, -0.47, 0.1]
