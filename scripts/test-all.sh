@@ -52,7 +52,8 @@ fi
 
 if [[ "$skip" != *,embedded,* ]]; then
     step "embedded proof: scripts/embedded.sh"
-    bash scripts/embedded.sh
+    # The 1,500-instruction target of one f32 setpoint is enforced here.
+    EMBEDDED_STRICT=1 bash scripts/embedded.sh
 fi
 
 step "all checks passed"
