@@ -92,27 +92,48 @@ pub(crate) fn atan2_4<T: Real>(y: [T; 4], x: [T; 4]) -> [T; 4] {
     } else {
         &AT
     };
-    let mut p = [zero; 4];
-    for &k in coefficients.iter().rev() {
-        p = lanes(|i| p[i] * z[i] + c(k));
-    }
-    lanes(|i| {
-        let mut a = b[i] - b[i] * z[i] * p[i];
-        if shifted[i] {
-            a += T::frac_pi_4();
+    // The octant, folded into an offset k and a sign s off the critical
+    // path: the angle is k + s atan(b), with k and s of
+    //   a0 = shifted pi/4 + atan(b), a1 = steep ? pi/2 - a0 : a0,
+    //   a2 = x < 0 ? pi - a1 : a1,   a = y < 0 ? -a2 : a2.
+    let (k, sb): ([T; 4], [T; 4]) = {
+        let mut k = [zero; 4];
+        let mut sb = b;
+        for i in 0..4 {
+            k[i] = if shifted[i] { T::frac_pi_4() } else { zero };
+            if steep[i] {
+                (k[i], sb[i]) = (T::frac_pi_2() - k[i], -sb[i]);
+            }
+            if x[i] < zero {
+                (k[i], sb[i]) = (T::pi() - k[i], -sb[i]);
+            }
+            if y[i] < zero {
+                (k[i], sb[i]) = (-k[i], -sb[i]);
+            }
         }
-        if steep[i] {
-            a = T::frac_pi_2() - a;
-        }
-        if x[i] < zero {
-            a = T::pi() - a;
-        }
-        if y[i] < zero {
-            -a
+        (k, sb)
+    };
+    let p: [T; 4] = lanes(|i| polynomial(z[i], coefficients));
+    // atan(b) = b - b z P(z), times the sign, plus the offset.
+    lanes(|i| (k[i] + sb[i]) - sb[i] * (z[i] * p[i]))
+}
+
+/// `sum_k coefficients[k] z^k`, as the even and odd halves in `z^2`
+/// evaluated side by side: `E(z^2) + z O(z^2)`. Half the dependent
+/// multiply-adds of Horner's scheme (the IK is latency-bound), with the
+/// same accuracy on these small arguments.
+#[inline(always)]
+fn polynomial<T: Real>(z: T, coefficients: &[f64]) -> T {
+    let z2 = z * z;
+    let (mut even, mut odd) = (T::zero(), T::zero());
+    for (k, &ck) in coefficients.iter().enumerate().rev() {
+        if k % 2 == 0 {
+            even = even * z2 + c(ck);
         } else {
-            a
+            odd = odd * z2 + c(ck);
         }
-    })
+    }
+    even + z * odd
 }
 
 /// fdlibm's `__kernel_sin` coefficients S1..S6 (`x + x^3 (S1 + ...)`).
@@ -163,15 +184,17 @@ pub(crate) fn sin_cos<T: Real>(theta: T) -> (T, T) {
     } else {
         6_755_399_441_055_744.0
     });
-    let k = (theta * c(core::f64::consts::FRAC_2_PI) + magic) - magic;
-    let r = (theta - k * c(pio2_1)) - k * c(pio2_1t);
+    // Within +-pi/4 (the platform's usual range) there is nothing to
+    // reduce; the branch is predictable and shortens the dependency chain.
+    let (k, r) = if theta.abs() <= T::frac_pi_4() {
+        (T::zero(), theta)
+    } else {
+        let k = (theta * c(core::f64::consts::FRAC_2_PI) + magic) - magic;
+        (k, (theta - k * c(pio2_1)) - k * c(pio2_1t))
+    };
     let z = r * r;
     let terms = if single { 4 } else { 6 };
-    let (mut ps, mut pc) = (T::zero(), T::zero());
-    for i in (0..terms).rev() {
-        ps = ps * z + c(SIN[i]);
-        pc = pc * z + c(COS[i]);
-    }
+    let (ps, pc) = (polynomial(z, &SIN[..terms]), polynomial(z, &COS[..terms]));
     let sin = r + r * z * ps;
     let cos = T::one() - z * c(0.5) + z * z * pc;
     let quadrant = k.truncate_to_i32() & 3;

@@ -127,9 +127,8 @@ impl<T: Real> Robot<T> {
         let centre = |i: usize| {
             let (sa, ca) = arms[i];
             let dir = fork_dir(i, st, ct);
-            let pl = self.platform[i];
-            let p = Vector3::new(ct * pl.x - st * pl.y, st * pl.x + ct * pl.y, T::zero());
-            self.anchors[i] + Vector3::new(dir.0 * ca, dir.1 * ca, -sa) * g.l1 - p
+            self.anchor(i) + Vector3::new(dir.0 * ca, dir.1 * ca, -sa) * g.l1
+                - self.platform_point(i, st, ct)
         };
         let (c1, c2, c3) = (centre(0), centre(1), centre(2));
         // Circumcentre o of the triangle c1 c2 c3 and the unit normal n of
@@ -206,10 +205,9 @@ impl<T: Real> Robot<T> {
         let mut res = Vector4::zeros();
         for (i, &(sa, ca)) in arms.iter().enumerate() {
             let dir = fork_dir(i, st, ct);
-            let pl = self.platform[i];
-            let p = Vector3::new(ct * pl.x - st * pl.y, st * pl.x + ct * pl.y, T::zero());
+            let p = self.platform_point(i, st, ct);
             let u = Vector3::new(dir.0 * ca, dir.1 * ca, -sa);
-            let q = r + p - self.anchors[i] - u * g.l1;
+            let q = r + p - self.anchor(i) - u * g.l1;
             // d q / d theta = z x (p - l1 u).
             let zxpl = Vector3::new(-(p.y - g.l1 * u.y), p.x - g.l1 * u.x, T::zero());
             res[i] = (q.norm_squared() - g.l2 * g.l2) / (g.l2 + g.l2);

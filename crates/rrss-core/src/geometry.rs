@@ -2,7 +2,7 @@
 
 use crate::real::{c, finite, positive, Real};
 use crate::Error;
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector3;
 
 /// Which of the two inverse solutions of every chain the robot is built in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -96,10 +96,12 @@ impl<T: Real> Geometry<T> {
 pub struct Robot<T> {
     geometry: Geometry<T>,
     limits: RobotLimits<T>,
-    /// a_i: O to A'_i (m).
-    pub(crate) anchors: [Vector3<T>; 4],
-    /// p_i at theta = 0: O' to P'_i in the platform frame (m).
-    pub(crate) platform: [Vector2<T>; 4],
+    /// x and y of a_i, O to A'_i (m; z is 0), one entry per chain.
+    pub(crate) anchor_x: [T; 4],
+    pub(crate) anchor_y: [T; 4],
+    /// x and y of p_i at theta = 0, O' to P'_i in the platform frame (m).
+    pub(crate) platform_x: [T; 4],
+    pub(crate) platform_y: [T; 4],
 }
 
 /// Joint limits, branch and singularity margins of a robot.
@@ -187,25 +189,38 @@ impl<T: Real> Robot<T> {
 
     fn build(g: Geometry<T>, limits: RobotLimits<T>) -> Self {
         let z = T::zero();
-        let mut anchors = [Vector3::zeros(); 4];
-        let mut platform = [Vector2::zeros(); 4];
+        let (mut anchor_x, mut anchor_y) = ([z; 4], [z; 4]);
+        let (mut platform_x, mut platform_y) = ([z; 4], [z; 4]);
         for i in 0..4 {
             // gamma_i = (i-1) pi/2; a_i = R1 (cos, sin)(gamma_i + zeta3).
             let gamma = T::frac_pi_2() * c(i as f64);
             let (s, co) = (gamma + g.zeta3).sin_cos();
-            anchors[i] = Vector3::new(g.r1 * co, g.r1 * s, z);
+            (anchor_x[i], anchor_y[i]) = (g.r1 * co, g.r1 * s);
             // beta_i - theta = (i-1-eps_i) pi/2 + eps_i zeta1 + zeta2, eps_i = 1 for chains 2, 4.
             let eps = (i % 2) as f64;
             let beta = T::frac_pi_2() * c(i as f64 - eps) + g.zeta1 * c(eps) + g.zeta2;
             let (s, co) = beta.sin_cos();
-            platform[i] = Vector2::new(g.r2 * co, g.r2 * s);
+            (platform_x[i], platform_y[i]) = (g.r2 * co, g.r2 * s);
         }
         Robot {
             geometry: g,
             limits,
-            anchors,
-            platform,
+            anchor_x,
+            anchor_y,
+            platform_x,
+            platform_y,
         }
+    }
+
+    /// a_i of chain `i` (0-based): O to A'_i (m).
+    pub(crate) fn anchor(&self, i: usize) -> Vector3<T> {
+        Vector3::new(self.anchor_x[i], self.anchor_y[i], T::zero())
+    }
+
+    /// p_i of chain `i` at platform angle (sin, cos) = `(st, ct)`: O' to P'_i (m).
+    pub(crate) fn platform_point(&self, i: usize, st: T, ct: T) -> Vector3<T> {
+        let (x, y) = (self.platform_x[i], self.platform_y[i]);
+        Vector3::new(ct * x - st * y, st * x + ct * y, T::zero())
     }
 
     /// The robot's dimensions.

@@ -166,15 +166,19 @@ impl<T: Real> Robot<T> {
         let two_l1 = g.l1 + g.l1;
         let rods = g.l1 * g.l1 - g.l2 * g.l2;
         let dir: [(T, T); 4] = lanes(|i| fork_dir(i, st, ct));
-        let p: [Vector3<T>; 4] = lanes(|i| {
-            let pl = self.platform[i];
-            Vector3::new(ct * pl.x - st * pl.y, st * pl.x + ct * pl.y, T::zero())
-        });
-        let m: [Vector3<T>; 4] = lanes(|i| r + p[i] - self.anchors[i]);
-        let e: [T; 4] = lanes(|i| two_l1 * (m[i].x * dir[i].0 + m[i].y * dir[i].1));
-        let f: [T; 4] = lanes(|i| -two_l1 * m[i].z);
-        let cc: [T; 4] = lanes(|i| m[i].norm_squared() + rods);
-        let r2: [T; 4] = lanes(|i| e[i] * e[i] + f[i] * f[i]);
+        // Component arrays, one entry per chain (the a_i and p_i lie in
+        // their platforms' planes, so m_z = z for every chain and F is
+        // common).
+        let (px, py) = (&self.platform_x, &self.platform_y);
+        let px: [T; 4] = lanes(|i| ct * px[i] - st * py[i]);
+        let py: [T; 4] = lanes(|i| st * self.platform_x[i] + ct * py[i]);
+        let mx: [T; 4] = lanes(|i| r.x + px[i] - self.anchor_x[i]);
+        let my: [T; 4] = lanes(|i| r.y + py[i] - self.anchor_y[i]);
+        let e: [T; 4] = lanes(|i| two_l1 * (mx[i] * dir[i].0 + my[i] * dir[i].1));
+        let f = -two_l1 * r.z;
+        let cz = r.z * r.z + rods;
+        let cc: [T; 4] = lanes(|i| mx[i] * mx[i] + my[i] * my[i] + cz);
+        let r2: [T; 4] = lanes(|i| e[i] * e[i] + f * f);
         let d2: [T; 4] = lanes(|i| r2[i] - cc[i] * cc[i]);
         // Transmission D / (2 l1 l2) >= margin, compared squared.
         let margin = lim.min_transmission * two_l1 * g.l2;
@@ -194,8 +198,8 @@ impl<T: Real> Robot<T> {
         // R^2 (cos a, sin a): the solution of E cos + F sin = C on the
         // circle of radius R = sqrt(E^2 + F^2), taken with branch sign s.
         let d: [T; 4] = lanes(|i| d2[i].sqrt());
-        let rc: [T; 4] = lanes(|i| e[i] * cc[i] - s * f[i] * d[i]);
-        let rs: [T; 4] = lanes(|i| f[i] * cc[i] + s * e[i] * d[i]);
+        let rc: [T; 4] = lanes(|i| e[i] * cc[i] - s * f * d[i]);
+        let rs: [T; 4] = lanes(|i| f * cc[i] + s * e[i] * d[i]);
         let alpha = atan2_4(rs, rc);
         for (i, &a) in alpha.iter().enumerate() {
             if !(a >= lim.alpha_min && a <= lim.alpha_max) {
@@ -210,8 +214,8 @@ impl<T: Real> Robot<T> {
             rs,
             r2,
             dir,
-            p,
-            m,
+            p: lanes(|i| Vector3::new(px[i], py[i], T::zero())),
+            m: lanes(|i| Vector3::new(mx[i], my[i], r.z)),
         })
     }
 
