@@ -2,12 +2,12 @@
 //! rule, as a table on stdout or as JSON.
 
 use crate::args::{KmixArgs, KmixChoice, Rule};
+use crate::output::print_report;
 use crate::setup::{build_move, build_rule, build_spec, empty_row, plan_move, Ctx, Explain};
 use anyhow::Result;
 use rrss_core::kmix::{self, SweepRow};
 use rrss_core::GateLegs;
 use serde::Serialize;
-use std::io::Write;
 
 #[derive(Debug, Serialize)]
 struct Row {
@@ -95,15 +95,7 @@ pub fn run(ctx: &Ctx, args: &KmixArgs) -> Result<()> {
             })
             .collect(),
     };
-    let mut out = std::io::stdout().lock();
-    if args.json {
-        out.write_all(serde_json::to_string_pretty(&report)?.as_bytes())?;
-        out.write_all(b"\n")?;
-    } else {
-        out.write_all(text(&report).as_bytes())?;
-    }
-    out.flush()?;
-    Ok(())
+    print_report(&report, args.json, text)
 }
 
 fn text(r: &Report) -> String {

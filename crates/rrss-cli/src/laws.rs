@@ -7,13 +7,13 @@
 //! of the work plane), planned and measured by the core.
 
 use crate::args::LawsArgs;
+use crate::output::print_report;
 use crate::setup::{build_law, pose_str, Ctx};
 use anyhow::{anyhow, Result};
 use nalgebra::Vector4;
 use rrss_core::law::LAW_NAMES;
 use rrss_core::{arm_peaks, GateLegs, GateMove, GatePlan, GateSpec, Law, LegSpec, Profile};
 use serde::Serialize;
-use std::io::Write;
 
 #[derive(Debug, Serialize)]
 struct Row {
@@ -137,15 +137,7 @@ pub fn run(ctx: &Ctx, args: &LawsArgs) -> Result<()> {
         at: at.into(),
         laws,
     };
-    let mut out = std::io::stdout().lock();
-    if args.json {
-        out.write_all(serde_json::to_string_pretty(&report)?.as_bytes())?;
-        out.write_all(b"\n")?;
-    } else {
-        out.write_all(text(&report).as_bytes())?;
-    }
-    out.flush()?;
-    Ok(())
+    print_report(&report, args.json, text)
 }
 
 fn text(r: &Report) -> String {

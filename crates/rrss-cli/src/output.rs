@@ -148,6 +148,24 @@ impl Write for Sink {
 }
 
 /// Writes `text` to `out` (stdout for `None`/`-`) atomically.
+/// Prints a command's report on stdout: pretty JSON with `json`, else
+/// the text that `text` makes of it.
+pub fn print_report<R: serde::Serialize>(
+    report: &R,
+    json: bool,
+    text: impl FnOnce(&R) -> String,
+) -> Result<()> {
+    let mut out = io::stdout().lock();
+    if json {
+        out.write_all(serde_json::to_string_pretty(report)?.as_bytes())?;
+        out.write_all(b"\n")?;
+    } else {
+        out.write_all(text(report).as_bytes())?;
+    }
+    out.flush()?;
+    Ok(())
+}
+
 pub fn write_text(out: Option<&Path>, flag: &'static str, text: &str) -> Result<()> {
     let mut sink = Sink::open(out, flag)?;
     sink.write_all(text.as_bytes())?;

@@ -2,7 +2,7 @@
 
 use crate::args::{OutputArgs, PlanArgs};
 use crate::output::{Sink, BUFFER};
-use crate::setup::{build_move, build_rule, build_spec, plan_move, Ctx, Explain, Planned};
+use crate::setup::{Ctx, Explain, Job};
 use crate::summary::{CycleSummary, MoveSummary, Output, Summary};
 use crate::table::Table;
 use anyhow::{anyhow, Result};
@@ -68,33 +68,18 @@ pub fn report(summary: &Summary, json: bool) -> Result<()> {
 
 pub fn run(ctx: &Ctx, args: &PlanArgs) -> Result<()> {
     check_json(&args.output)?;
-    let (mv, names) = build_move(ctx, &args.mv)?;
-    let spec = build_spec(&args.law)?;
-    let rule = build_rule(ctx, args.kmix.kmix, &args.kmix.limits);
-    let explain = Explain {
-        mv: names,
-        law: Some(args.law.clone()),
-        limits: Some(rule.names.clone()),
-        clearance_z: args.kmix.limits.clearance_z,
-    };
-    let fwd = plan_move(ctx, &mv, &spec, &rule, &explain)?;
+    let job = Job::plan(ctx, &args.mv, &args.law, &args.kmix)?;
+    let (fwd, explain) = (&job.fwd, &job.explain);
     let hidden = ProgressBar::hidden();
     let (moves, duration, cycle, output) = if args.cycle {
-        let back_mv = mv.reversed();
-        let mut back_explain = explain.clone();
-        back_explain.mv.pick = format!(
-            "{} (the way back starts at the place pose)",
-            explain.mv.place
-        );
-        back_explain.mv.place = format!("{} (the way back ends at the pick pose)", explain.mv.pick);
-        let back: Planned = plan_move(ctx, &back_mv, &spec, &rule, &back_explain)?;
+        let back = job.plan_back(ctx)?;
         let dwell = args.dwell.unwrap_or(0.0);
         let cyc = Cycle::try_new(fwd.sel.plan, back.sel.plan, dwell)
             .map_err(|e| explain.err(e, "cycle"))?;
-        let output = write_setpoints(ctx, &cyc, &args.output, &explain, &hidden)?;
+        let output = write_setpoints(ctx, &cyc, &args.output, explain, &hidden)?;
         let t_back = fwd.sel.plan.duration() + dwell;
         let moves = vec![
-            MoveSummary::new(&fwd, 0.0, dwell),
+            MoveSummary::new(fwd, 0.0, dwell),
             MoveSummary::new(&back, t_back, dwell),
         ];
         let total = Trajectory::duration(&cyc);
@@ -105,15 +90,15 @@ pub fn run(ctx: &Ctx, args: &PlanArgs) -> Result<()> {
         };
         (moves, total, Some(c), output)
     } else {
-        let output = write_setpoints(ctx, &fwd.sel.plan, &args.output, &explain, &hidden)?;
+        let output = write_setpoints(ctx, &fwd.sel.plan, &args.output, explain, &hidden)?;
         let total = fwd.sel.plan.duration();
-        (vec![MoveSummary::new(&fwd, 0.0, 0.0)], total, None, output)
+        (vec![MoveSummary::new(fwd, 0.0, 0.0)], total, None, output)
     };
     let summary = Summary::new(
         "plan",
         &ctx.origin,
-        &spec,
-        &rule,
+        &job.spec,
+        &job.rule,
         args.kmix.kmix.name(),
         moves,
         duration,

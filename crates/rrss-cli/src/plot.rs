@@ -7,7 +7,7 @@
 
 use crate::args::{PlotArgs, PlotUnits};
 use crate::output::write_text;
-use crate::setup::{build_move, build_rule, build_spec, plan_move, Ctx, Explain, Planned};
+use crate::setup::{Ctx, Explain, Job};
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 use rrss_core::setpoint::{Cycle, Setpoints, Trajectory};
@@ -152,23 +152,15 @@ fn render(s: &Samples, units: PlotUnits, title: &str) -> Result<String> {
 }
 
 pub fn run(ctx: &Ctx, args: &PlotArgs) -> Result<()> {
-    let (mv, names) = build_move(ctx, &args.mv)?;
-    let spec = build_spec(&args.law)?;
-    let rule = build_rule(ctx, args.kmix.kmix, &args.kmix.limits);
-    let explain = Explain {
-        mv: names,
-        law: Some(args.law.clone()),
-        limits: Some(rule.names.clone()),
-        clearance_z: args.kmix.limits.clearance_z,
-    };
-    let fwd = plan_move(ctx, &mv, &spec, &rule, &explain)?;
+    let job = Job::plan(ctx, &args.mv, &args.law, &args.kmix)?;
+    let (fwd, explain, spec) = (&job.fwd, &job.explain, &job.spec);
     let scale = match args.units {
         PlotUnits::Deg => 1f64.to_degrees(),
         PlotUnits::Rad => 1.0,
     };
     let k = fwd.sel.plan.k_mix();
     let (samples, title) = if args.cycle {
-        let back: Planned = plan_move(ctx, &mv.reversed(), &spec, &rule, &explain)?;
+        let back = job.plan_back(ctx)?;
         let dwell = args.dwell.unwrap_or(0.0);
         let cyc = Cycle::try_new(fwd.sel.plan, back.sel.plan, dwell)
             .map_err(|e| explain.err(e, "cycle"))?;
@@ -178,14 +170,14 @@ pub fn run(ctx: &Ctx, args: &PlotArgs) -> Result<()> {
             back.sel.plan.k_mix(),
             Trajectory::duration(&cyc)
         );
-        (sample(ctx, &cyc, args.dt, scale, &explain)?, title)
+        (sample(ctx, &cyc, args.dt, scale, explain)?, title)
     } else {
         let title = format!(
             "rrss: {} gate move, k_mix {k:.2}, {:.4} s",
             spec.lift.law.name(),
             fwd.sel.plan.duration()
         );
-        (sample(ctx, &fwd.sel.plan, args.dt, scale, &explain)?, title)
+        (sample(ctx, &fwd.sel.plan, args.dt, scale, explain)?, title)
     };
     let svg = render(&samples, args.units, &title)?;
     write_text(Some(&args.out), "--out", &svg)

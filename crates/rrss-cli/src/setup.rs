@@ -2,7 +2,7 @@
 //! to the flag, key or chain they are about. The core decides what is
 //! valid; this module only translates.
 
-use crate::args::{KmixChoice, LawArgs, LimitArgs, MoveArgs};
+use crate::args::{KmixChoice, KmixRuleArgs, LawArgs, LimitArgs, MoveArgs};
 use anyhow::{anyhow, Result};
 use nalgebra::Vector4;
 use rrss_config::Config;
@@ -327,6 +327,52 @@ pub fn plan_move(
     let sel = kmix::select(robot, &legs, &rule.rule, rule.dk, &mut rows)
         .map_err(|e| explain.err(e, "choosing k_mix (the path between pick and place)"))?;
     Ok(Planned { legs, sel })
+}
+
+/// A command's move, laws and k_mix rule from its flags, with the move
+/// planned (`plan` and `plot`).
+pub struct Job {
+    pub mv: GateMove<f64>,
+    pub spec: GateSpec<f64>,
+    pub rule: RuleSetup,
+    pub explain: Explain,
+    pub fwd: Planned,
+}
+
+impl Job {
+    pub fn plan(ctx: &Ctx, mv: &MoveArgs, law: &LawArgs, kmix: &KmixRuleArgs) -> Result<Self> {
+        let (mv, names) = build_move(ctx, mv)?;
+        let spec = build_spec(law)?;
+        let rule = build_rule(ctx, kmix.kmix, &kmix.limits);
+        let explain = Explain {
+            mv: names,
+            law: Some(law.clone()),
+            limits: Some(rule.names.clone()),
+            clearance_z: kmix.limits.clearance_z,
+        };
+        let fwd = plan_move(ctx, &mv, &spec, &rule, &explain)?;
+        Ok(Job {
+            mv,
+            spec,
+            rule,
+            explain,
+            fwd,
+        })
+    }
+
+    /// The way back, place to pick, with errors that say so.
+    pub fn plan_back(&self, ctx: &Ctx) -> Result<Planned> {
+        let mut back = self.explain.clone();
+        back.mv.pick = format!(
+            "{} (the way back starts at the place pose)",
+            self.explain.mv.place
+        );
+        back.mv.place = format!(
+            "{} (the way back ends at the pick pose)",
+            self.explain.mv.pick
+        );
+        plan_move(ctx, &self.mv.reversed(), &self.spec, &self.rule, &back)
+    }
 }
 
 pub fn empty_row() -> SweepRow<f64> {
