@@ -22,6 +22,11 @@ fn random_reachable(rng: &mut Rng, robot: &Robot<f64>) -> (Vector4<f64>, Vector4
     }
 }
 
+/// The default geometry with other limits.
+fn with_limits(limits: RobotLimits<f64>) -> Robot<f64> {
+    Robot::try_new(Geometry::default(), limits).unwrap()
+}
+
 /// The closure residual |a_i + l1 u_i - (r + p_i)| - l2 of eq. (1), with
 /// every vector built here from the paper's definitions.
 fn closure_residuals(g: &Geometry<f64>, x: &Vector4<f64>, q: &Vector4<f64>) -> [f64; 4] {
@@ -193,15 +198,11 @@ fn acceleration_map_matches_second_differences() {
     let mut rng = Rng::new(22);
     for _ in 0..500 {
         let (x, q) = random_reachable(&mut rng, &robot);
-        let wide = Robot::try_new(
-            Geometry::default(),
-            RobotLimits {
-                alpha_min: -3.2,
-                alpha_max: 3.2,
-                ..RobotLimits::default()
-            },
-        )
-        .unwrap();
+        let wide = with_limits(RobotLimits {
+            alpha_min: -3.2,
+            alpha_max: 3.2,
+            ..RobotLimits::default()
+        });
         let xd = Vector4::new(
             rng.range(-3.0, 3.0),
             rng.range(-3.0, 3.0),
@@ -241,16 +242,12 @@ fn elbow_out_points_outward_and_down() {
     let robot = Robot::<f64>::default();
     let q = robot.inverse(&Vector4::new(0.0, 0.0, -0.45, 0.0)).unwrap();
     assert!(q.iter().all(|a| a.cos() > 0.0 && *a > 0.0));
-    let inner = Robot::try_new(
-        Geometry::default(),
-        RobotLimits {
-            branch: Branch::ElbowIn,
-            alpha_min: -3.2,
-            alpha_max: 3.2,
-            ..RobotLimits::default()
-        },
-    )
-    .unwrap();
+    let inner = with_limits(RobotLimits {
+        branch: Branch::ElbowIn,
+        alpha_min: -3.2,
+        alpha_max: 3.2,
+        ..RobotLimits::default()
+    });
     let x = Vector4::new(0.02, -0.01, -0.45, 0.1);
     let qi = inner.inverse(&x).unwrap();
     assert!((qi - robot.inverse(&x).unwrap()).amin() > 0.1);
@@ -296,15 +293,11 @@ fn errors_name_the_chain_and_reason() {
     // Walking outward along +x (joint limits opened) the transmission of
     // some chain falls to the margin before the pose becomes unreachable:
     // the first error is serial.
-    let wide = Robot::try_new(
-        Geometry::default(),
-        RobotLimits {
-            alpha_min: -3.2,
-            alpha_max: 3.2,
-            ..RobotLimits::default()
-        },
-    )
-    .unwrap();
+    let wide = with_limits(RobotLimits {
+        alpha_min: -3.2,
+        alpha_max: 3.2,
+        ..RobotLimits::default()
+    });
     let mut first = None;
     for i in 0..10_000 {
         let x = Vector4::new(i as f64 * 1e-4, 0.0, -0.45, 0.0);
@@ -318,27 +311,19 @@ fn errors_name_the_chain_and_reason() {
         "{first:?}"
     );
     // Narrow joint limits.
-    let narrow = Robot::try_new(
-        Geometry::default(),
-        RobotLimits {
-            alpha_max: 0.1,
-            ..RobotLimits::default()
-        },
-    )
-    .unwrap();
+    let narrow = with_limits(RobotLimits {
+        alpha_max: 0.1,
+        ..RobotLimits::default()
+    });
     assert!(matches!(
         narrow.inverse(&Vector4::new(0.0, 0.0, -0.45, 0.0)),
         Err(Error::JointLimit { chain: 1 })
     ));
     // A parallel-singularity margin no pose meets.
-    let strict = Robot::try_new(
-        Geometry::default(),
-        RobotLimits {
-            min_parallel: 0.99,
-            ..RobotLimits::default()
-        },
-    )
-    .unwrap();
+    let strict = with_limits(RobotLimits {
+        min_parallel: 0.99,
+        ..RobotLimits::default()
+    });
     let x = Vector4::new(0.0, 0.0, -0.45, 0.0);
     assert_eq!(
         strict.joint_state(&x, &Vector4::zeros(), &Vector4::zeros()),
