@@ -23,16 +23,7 @@ fn bench_scalar<T: Real>(c: &mut Criterion, tag: &str) {
         ),
         ("entropy", KMix::Entropy),
     ];
-    let mut rows = vec![
-        SweepRow {
-            k_mix: T::zero(),
-            duration: T::zero(),
-            peak_qd: T::zero(),
-            peak_qdd: T::zero(),
-            score: T::zero()
-        };
-        128
-    ];
+    let mut rows = vec![SweepRow::default(); 128];
     for (name, rule) in rules {
         c.bench_function(&format!("gate/plan/{name}/{tag}"), |b| {
             b.iter(|| {

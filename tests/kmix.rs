@@ -15,16 +15,7 @@ const FINE: f64 = 1e-5;
 
 fn standard_sweep() -> Vec<SweepRow<f64>> {
     let (robot, legs) = standard_legs();
-    let mut rows = vec![
-        SweepRow {
-            k_mix: 0.0,
-            duration: 0.0,
-            peak_qd: 0.0,
-            peak_qdd: 0.0,
-            score: 0.0
-        };
-        grid_len(&legs, DEFAULT_DK).unwrap()
-    ];
+    let mut rows = vec![SweepRow::default(); grid_len(&legs, DEFAULT_DK).unwrap()];
     let n = sweep(&robot, &legs, DEFAULT_DK, &mut rows).unwrap();
     rows.truncate(n);
     rows

@@ -3,7 +3,7 @@
 
 use crate::args::{KmixArgs, KmixChoice, Rule};
 use crate::output::print_report;
-use crate::setup::{build_move, build_rule, build_spec, empty_row, plan_move, Ctx, Explain};
+use crate::setup::{build_move, build_rule, build_spec, plan_move, Ctx, Explain};
 use anyhow::Result;
 use rrss_core::kmix::{self, SweepRow};
 use rrss_core::GateLegs;
@@ -62,7 +62,7 @@ pub fn run(ctx: &Ctx, args: &KmixArgs) -> Result<()> {
     let chosen = plan_move(ctx, &mv, &spec, &rule, &explain)?;
     let legs: &GateLegs<f64> = &chosen.legs;
     let n = kmix::grid_len(legs, rule.dk).map_err(|e| explain.err(e, "k_mix grid"))?;
-    let mut rows: Vec<SweepRow<f64>> = vec![empty_row(); n];
+    let mut rows: Vec<SweepRow<f64>> = vec![SweepRow::default(); n];
     let n = kmix::sweep(ctx.robot(), legs, rule.dk, &mut rows).map_err(|e| {
         explain.err(
             e,

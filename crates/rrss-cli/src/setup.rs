@@ -322,7 +322,7 @@ pub fn plan_move(
     let mut rows = Vec::new();
     if matches!(rule.rule, KMix::Entropy | KMix::EntropyLiteral) {
         let n = kmix::grid_len(&legs, rule.dk).map_err(|e| explain.err(e, "k_mix grid"))?;
-        rows = vec![empty_row(); n];
+        rows = vec![SweepRow::default(); n];
     }
     let sel = kmix::select(robot, &legs, &rule.rule, rule.dk, &mut rows)
         .map_err(|e| explain.err(e, "choosing k_mix (the path between pick and place)"))?;
@@ -372,16 +372,6 @@ impl Job {
             self.explain.mv.pick
         );
         plan_move(ctx, &self.mv.reversed(), &self.spec, &self.rule, &back)
-    }
-}
-
-pub fn empty_row() -> SweepRow<f64> {
-    SweepRow {
-        k_mix: 0.0,
-        duration: 0.0,
-        peak_qd: 0.0,
-        peak_qdd: 0.0,
-        score: 0.0,
     }
 }
 

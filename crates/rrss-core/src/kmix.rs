@@ -61,8 +61,9 @@ pub enum KMix<T> {
     EntropyLiteral,
 }
 
-/// One point of a k_mix sweep.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// One point of a k_mix sweep. `Default` is all zeros, to fill a buffer
+/// for [`sweep`] or [`select`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SweepRow<T> {
     /// The overlap ratio.
     pub k_mix: T,

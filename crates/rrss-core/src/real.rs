@@ -6,7 +6,7 @@ use nalgebra::RealField;
 ///
 /// Float functions come from `std` on the host and from `libm` on a
 /// microcontroller (enable the `libm` feature there).
-pub trait Real: RealField + Copy {
+pub trait Real: RealField + Copy + Default {
     /// `self as i32`: toward zero, saturating, 0 for NaN. Without a trip
     /// through f64, which is soft-float on a Cortex-M4F.
     fn truncate_to_i32(self) -> i32;

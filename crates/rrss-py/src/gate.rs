@@ -272,16 +272,7 @@ fn sweep_rows(n: usize) -> Res<Vec<SweepRow<f64>>> {
     let mut v = Vec::new();
     v.try_reserve_exact(n)
         .map_err(|_| Fail::Memory(format!("cannot allocate {n} sweep rows")))?;
-    v.resize(
-        n,
-        SweepRow {
-            k_mix: 0.0,
-            duration: 0.0,
-            peak_qd: 0.0,
-            peak_qdd: 0.0,
-            score: 0.0,
-        },
-    );
+    v.resize(n, SweepRow::default());
     Ok(v)
 }
 
