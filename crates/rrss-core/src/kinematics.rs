@@ -169,9 +169,9 @@ impl<T: Real> Robot<T> {
         // Component arrays, one entry per chain (the a_i and p_i lie in
         // their platforms' planes, so m_z = z for every chain and F is
         // common).
-        let (px, py) = (&self.platform_x, &self.platform_y);
-        let px: [T; 4] = lanes(|i| ct * px[i] - st * py[i]);
-        let py: [T; 4] = lanes(|i| st * self.platform_x[i] + ct * py[i]);
+        let (p0x, p0y) = (&self.platform_x, &self.platform_y);
+        let px: [T; 4] = lanes(|i| ct * p0x[i] - st * p0y[i]);
+        let py: [T; 4] = lanes(|i| st * p0x[i] + ct * p0y[i]);
         let mx: [T; 4] = lanes(|i| r.x + px[i] - self.anchor_x[i]);
         let my: [T; 4] = lanes(|i| r.y + py[i] - self.anchor_y[i]);
         let e: [T; 4] = lanes(|i| two_l1 * (mx[i] * dir[i].0 + my[i] * dir[i].1));
