@@ -118,6 +118,10 @@ fn a_cycle_runs_there_dwells_and_comes_back() {
     assert_eq!(at_place.velocity, Vector4::zeros());
     let mid_back = cycle.state(forward.duration() + dwell + back.duration() / 2.0);
     assert!((mid_back.pose - forward.state(forward.duration() / 2.0).pose).amax() < 1e-12);
+    for i in 0..=400 {
+        let t = cycle.duration() * i as f64 / 400.0;
+        assert_eq!(cycle.pose(t), cycle.state(t).pose, "t = {t}");
+    }
     let end = cycle.state(cycle.duration());
     assert_eq!(end.pose, legs.gate.pick);
     let stream = Setpoints::new(&robot, &cycle, 5e-4).unwrap();
