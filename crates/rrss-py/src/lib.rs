@@ -8,7 +8,9 @@
 mod convert;
 mod error;
 mod gate;
+mod gate_args;
 mod law;
+mod plan;
 mod robot;
 
 use pyo3::prelude::*;
@@ -25,9 +27,9 @@ fn _rrss(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<law::PyLaw>()?;
     m.add_class::<law::PyCoefficients>()?;
     m.add_class::<law::PyProfile>()?;
-    m.add_class::<gate::PyGatePlan>()?;
-    m.add_class::<gate::PyArmPeaks>()?;
-    m.add_class::<gate::PyFastest>()?;
+    m.add_class::<plan::PyGatePlan>()?;
+    m.add_class::<plan::PyArmPeaks>()?;
+    m.add_class::<plan::PyFastest>()?;
     m.add_function(wrap_pyfunction!(gate::standard_move, m)?)?;
     m.add_function(wrap_pyfunction!(gate::plan_gate, m)?)?;
     m.add_function(wrap_pyfunction!(gate::sweep_kmix, m)?)?;
