@@ -8,7 +8,7 @@ use nalgebra::Vector4;
 use rrss_config::Config;
 use rrss_core::error::Limit;
 use rrss_core::kmix::{self, Clearance, Constraints, KMix, Selection, SweepRow};
-use rrss_core::{ArmLimits, Error, GateLegs, GateMove, GateSpec, Law, LegSpec};
+use rrss_core::{ArmLimits, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, LegSpec};
 use std::path::Path;
 
 /// The robot and where it came from.
@@ -324,9 +324,34 @@ pub fn plan_move(
         let n = kmix::grid_len(&legs, rule.dk).map_err(|e| explain.err(e, "k_mix grid"))?;
         rows = vec![SweepRow::default(); n];
     }
-    let sel = kmix::select(robot, &legs, &rule.rule, rule.dk, &mut rows)
-        .map_err(|e| explain.err(e, "choosing k_mix (the path between pick and place)"))?;
+    let sel = kmix::select(robot, &legs, &rule.rule, rule.dk, &mut rows).map_err(|e| {
+        let context = "choosing k_mix (the path between pick and place)";
+        match first_failure(robot, &legs) {
+            Some(place) => anyhow!("{context}: {e}; {place}"),
+            None => explain.err(e, context),
+        }
+    })?;
     Ok(Planned { legs, sel })
+}
+
+/// Where the unblended gate (k_mix = 1, the grid's last point) first
+/// leaves the workspace, from the analytic joint state every 0.1 ms, as
+/// a clause for the error message; `None` when it stays inside (the
+/// failure was then a limit alone).
+fn first_failure(robot: &rrss_core::Robot<f64>, legs: &GateLegs<f64>) -> Option<String> {
+    let plan = GatePlan::new(*legs, 1.0).ok()?;
+    let n = (plan.duration() / 1e-4).ceil() as usize;
+    (0..=n).find_map(|i| {
+        let t = (i as f64 * 1e-4).min(plan.duration());
+        let s = plan.state(t);
+        let e = robot
+            .joint_state(&s.pose, &s.velocity, &s.acceleration)
+            .err()?;
+        Some(format!(
+            "on the unblended gate (k_mix = 1) the path first fails at t = {t:.4} s, pose {}: {e}",
+            pose_str(&s.pose)
+        ))
+    })
 }
 
 /// A command's move, laws and k_mix rule from its flags, with the move

@@ -92,6 +92,18 @@ const CASES: &[(&[&str], &[&str])] = &[
         &["--lift", "negative"],
     ),
     (
+        // A lift that takes the path out of the workspace: the message
+        // says where the path first fails.
+        &["plan", "--lift", "0.3", "--out", "keep.csv"],
+        &[
+            "k_mix",
+            "unblended gate",
+            "first fails at t = ",
+            "chain 3",
+            "joint limits",
+        ],
+    ),
+    (
         &[
             "plan",
             "--lift",
