@@ -32,6 +32,9 @@ cargo fmt --all --check
 step "cargo clippy --workspace --all-targets -- -D warnings"
 cargo clippy --workspace --all-targets --release -- -D warnings
 
+step "cargo doc of the libraries, warnings as errors"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p rrss-core -p rrss-config -p rrss-py
+
 step "cargo test (core, property sweeps, CLI, config) --release"
 cargo test --release
 

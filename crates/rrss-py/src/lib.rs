@@ -1,6 +1,6 @@
 //! The `rrss` Python module (`rrss._rrss`): a thin translation layer over
 //! `rrss-core`. Arguments are converted to float64, the core decides, and
-//! every failure becomes `rrss.PlanError` in [`error`].
+//! every failure becomes `rrss.PlanError` (module `error`).
 //!
 //! Built with maturin (`pip install ./crates/rrss-py`); see the crate's
 //! README.
