@@ -186,6 +186,17 @@ impl<T: Real> Cycle<T> {
         })
     }
 
+    /// The move running at cycle time `t` (s), with the time into it; the
+    /// dwell at the place belongs to the forward move (at rest there).
+    fn move_at(&self, t: T) -> (&GatePlan<T>, T) {
+        let t_back = self.forward.duration() + self.dwell;
+        if t < t_back {
+            (&self.forward, t)
+        } else {
+            (&self.back, t - t_back)
+        }
+    }
+
     /// Cycles per minute, 60 / cycle time.
     pub fn cycles_per_minute(&self) -> T {
         c::<T>(60.0) / Trajectory::duration(self)
@@ -199,20 +210,12 @@ impl<T: Real> Trajectory<T> for Cycle<T> {
     }
 
     fn state(&self, t: T) -> CartesianState<T> {
-        let t_back = self.forward.duration() + self.dwell;
-        if t < t_back {
-            self.forward.state(t)
-        } else {
-            self.back.state(t - t_back)
-        }
+        let (plan, local) = self.move_at(t);
+        plan.state(local)
     }
 
     fn pose(&self, t: T) -> Vector4<T> {
-        let t_back = self.forward.duration() + self.dwell;
-        if t < t_back {
-            self.forward.pose(t)
-        } else {
-            self.back.pose(t - t_back)
-        }
+        let (plan, local) = self.move_at(t);
+        plan.pose(local)
     }
 }
