@@ -40,6 +40,15 @@ fn bench_scalar<T: Real>(c: &mut Criterion, tag: &str) {
             })
         },
     );
+    // The same poses solved as one slice, per pose.
+    let many: Vec<Vector4<T>> = (0..1024).map(|i| poses[i % 64]).collect();
+    let mut q = vec![Vector4::zeros(); many.len()];
+    c.bench_function(&format!("ik/positions-many/{tag}"), |b| {
+        b.iter(|| {
+            robot.inverse_many(black_box(&many), &mut q).unwrap();
+            q[1023] / nalgebra::convert::<f64, T>(1024.0)
+        })
+    });
     let angles: Vec<Vector4<T>> = poses.iter().map(|x| robot.inverse(x).unwrap()).collect();
     let opts = ForwardOptions::default();
     c.bench_function(&format!("fk/{tag}"), |b| {

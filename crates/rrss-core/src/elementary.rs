@@ -29,7 +29,7 @@
 // The coefficients are printed as in fdlibm, to more digits than f64 holds.
 #![allow(clippy::excessive_precision)]
 
-use crate::real::{c, lanes, Real};
+use crate::real::{c, Real};
 
 /// fdlibm's `aT[0..10]`: atan(b) = b - b z (aT0 + aT1 z + ... + aT10 z^10).
 const AT: [f64; 11] = [
@@ -59,33 +59,24 @@ const AT_F32: [f64; 5] = [
 const TAN_PI_8: f64 = 0.414_213_562_373_095_048_8;
 
 /// Angle of the point `(x, y)` in `(-pi, pi]` (rad), as `f64::atan2`;
-/// 0 for the origin.
-#[cfg(test)]
-pub(crate) fn atan2<T: Real>(y: T, x: T) -> T {
-    atan2_4([y; 4], [x; 4])[0]
-}
-
-/// [`atan2`] of four points at once, written lane by lane so that the
-/// compiler evaluates the lanes side by side in SIMD registers.
+/// 0 for the origin. Branch-free: the compiler evaluates many calls side
+/// by side in SIMD registers (the four chains of one pose, or a block of
+/// poses).
 #[inline(always)]
-pub(crate) fn atan2_4<T: Real>(y: [T; 4], x: [T; 4]) -> [T; 4] {
+pub(crate) fn atan2<T: Real>(y: T, x: T) -> T {
     let zero = T::zero();
-    let ax = x.map(|v| v.abs());
-    let ay = y.map(|v| v.abs());
-    let steep: [bool; 4] = lanes(|i| ay[i] > ax[i]);
-    let lo: [T; 4] = lanes(|i| if steep[i] { ax[i] } else { ay[i] });
-    let hi: [T; 4] = lanes(|i| if steep[i] { ay[i] } else { ax[i] });
-    let shifted: [bool; 4] = lanes(|i| lo[i] > hi[i] * c(TAN_PI_8));
-    let b: [T; 4] = lanes(|i| {
-        let (num, den) = if shifted[i] {
-            (lo[i] - hi[i], lo[i] + hi[i])
-        } else {
-            (lo[i], hi[i])
-        };
-        // The origin: 0 / 1 instead of 0 / 0.
-        num / if den > zero { den } else { T::one() }
-    });
-    let z = b.map(|v| v * v);
+    let (ax, ay) = (x.abs(), y.abs());
+    let steep = ay > ax;
+    let (lo, hi) = if steep { (ax, ay) } else { (ay, ax) };
+    let shifted = lo > hi * c(TAN_PI_8);
+    let (num, den) = if shifted {
+        (lo - hi, lo + hi)
+    } else {
+        (lo, hi)
+    };
+    // The origin: 0 / 1 instead of 0 / 0.
+    let b = num / if den > zero { den } else { T::one() };
+    let z = b * b;
     // The branch on the precision folds away in each monomorphization.
     let coefficients: &[f64] = if T::default_epsilon() > c(1e-10) {
         &AT_F32
@@ -96,26 +87,19 @@ pub(crate) fn atan2_4<T: Real>(y: [T; 4], x: [T; 4]) -> [T; 4] {
     // path: the angle is k + s atan(b), with k and s of
     //   a0 = shifted pi/4 + atan(b), a1 = steep ? pi/2 - a0 : a0,
     //   a2 = x < 0 ? pi - a1 : a1,   a = y < 0 ? -a2 : a2.
-    let (k, sb): ([T; 4], [T; 4]) = {
-        let mut k = [zero; 4];
-        let mut sb = b;
-        for i in 0..4 {
-            k[i] = if shifted[i] { T::frac_pi_4() } else { zero };
-            if steep[i] {
-                (k[i], sb[i]) = (T::frac_pi_2() - k[i], -sb[i]);
-            }
-            if x[i] < zero {
-                (k[i], sb[i]) = (T::pi() - k[i], -sb[i]);
-            }
-            if y[i] < zero {
-                (k[i], sb[i]) = (-k[i], -sb[i]);
-            }
-        }
-        (k, sb)
-    };
-    let p: [T; 4] = lanes(|i| polynomial(z[i], coefficients));
+    let mut k = if shifted { T::frac_pi_4() } else { zero };
+    let mut sb = b;
+    if steep {
+        (k, sb) = (T::frac_pi_2() - k, -sb);
+    }
+    if x < zero {
+        (k, sb) = (T::pi() - k, -sb);
+    }
+    if y < zero {
+        (k, sb) = (-k, -sb);
+    }
     // atan(b) = b - b z P(z), times the sign, plus the offset.
-    lanes(|i| (k[i] + sb[i]) - sb[i] * (z[i] * p[i]))
+    (k + sb) - sb * (z * polynomial(z, coefficients))
 }
 
 /// `sum_k coefficients[k] z^k`, as the even and odd halves in `z^2`
@@ -171,7 +155,8 @@ const PIO2_F32: (f64, f64, f64) = (1.570_785_522_460_937_5, 1.080_433_412_4e-5, 
 #[inline(always)]
 pub(crate) fn sin_cos<T: Real>(theta: T) -> (T, T) {
     // The branches on the precision fold away in each monomorphization;
-    // f32 needs only the first terms (the rest are below its ulp).
+    // f32 needs only the first terms of the kernel (the rest are below
+    // its ulp).
     let single = T::default_epsilon() > c(1e-10);
     let (pio2_1, pio2_1t, range) = if single { PIO2_F32 } else { PIO2_F64 };
     if !(theta.abs() <= c(range)) {
@@ -192,11 +177,7 @@ pub(crate) fn sin_cos<T: Real>(theta: T) -> (T, T) {
         let k = (theta * c(core::f64::consts::FRAC_2_PI) + magic) - magic;
         (k, (theta - k * c(pio2_1)) - k * c(pio2_1t))
     };
-    let z = r * r;
-    let terms = if single { 4 } else { 6 };
-    let (ps, pc) = (polynomial(z, &SIN[..terms]), polynomial(z, &COS[..terms]));
-    let sin = r + r * z * ps;
-    let cos = T::one() - z * c(0.5) + z * z * pc;
+    let (sin, cos) = sin_cos_kernel(r);
     let quadrant = k.truncate_to_i32() & 3;
     match quadrant {
         0 => (sin, cos),
@@ -204,6 +185,23 @@ pub(crate) fn sin_cos<T: Real>(theta: T) -> (T, T) {
         2 => (-sin, -cos),
         _ => (-cos, sin),
     }
+}
+
+/// `(sin(r), cos(r))` for `|r| <= pi/4` (rad), with no reduction: what
+/// [`sin_cos`] returns there, bit for bit, and branch-free, so that a
+/// block of angles is evaluated side by side.
+#[inline(always)]
+pub(crate) fn sin_cos_kernel<T: Real>(r: T) -> (T, T) {
+    let terms = if T::default_epsilon() > c(1e-10) {
+        4
+    } else {
+        6
+    };
+    let z = r * r;
+    let (ps, pc) = (polynomial(z, &SIN[..terms]), polynomial(z, &COS[..terms]));
+    let sin = r + r * z * ps;
+    let cos = T::one() - z * c(0.5) + z * z * pc;
+    (sin, cos)
 }
 
 #[cfg(test)]

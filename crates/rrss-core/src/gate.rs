@@ -20,6 +20,7 @@
 //! The descent must not start before the lift ends, `t32 >= T1`, so
 //! `k_mix >= 1 - T2 / (T1 + T3)` (eq. 19 for `T1 = T3`), and `k_mix >= 0`.
 
+use crate::block::BLOCK;
 use crate::law::Law;
 use crate::profile::Profile;
 use crate::real::{c, non_negative, positive, Real};
@@ -341,6 +342,33 @@ impl<T: Real> GatePlan<T> {
             pose += leg.direction * leg.profile.position(t - start);
         }
         pose
+    }
+
+    /// [`GatePlan::pose`] at every time of `t` (s) into `poses`, which
+    /// must be as long: the same values, bit for bit, evaluated a block
+    /// of times at a time, leg by leg.
+    #[inline(always)]
+    pub fn poses(&self, t: &[T], poses: &mut [Vector4<T>]) {
+        let gate = &self.legs.gate;
+        for (t, poses) in t.chunks(BLOCK).zip(poses.chunks_mut(BLOCK)) {
+            let n = t.len().min(poses.len());
+            poses.fill(gate.pick);
+            let (mut local, mut s) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
+            for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
+                for (local, &t) in local.iter_mut().zip(t) {
+                    *local = t - start;
+                }
+                leg.profile.positions(&local[..n], &mut s[..n]);
+                for (pose, &s) in poses.iter_mut().zip(&s[..n]) {
+                    *pose += leg.direction * s;
+                }
+            }
+            for (pose, &t) in poses.iter_mut().zip(t) {
+                if t >= self.duration {
+                    *pose = gate.place;
+                }
+            }
+        }
     }
 
     /// Every time (s) at which some leg changes segment, starts or ends:

@@ -38,7 +38,7 @@
 //! `f_i = (|q'|^2 - theta'^2 q.p - l1 theta' q.(z x u') - l1 alpha' q.(v' x u + v x u')) / (l1 q.(v x u))`,
 //! `v' = theta' z x v`, `q' = m' - l1 u'`.
 
-use crate::elementary::{atan2_4, sin_cos};
+use crate::elementary::{atan2, sin_cos};
 use crate::geometry::{Branch, Robot};
 use crate::real::{c, lanes, Real};
 use crate::Error;
@@ -151,7 +151,94 @@ pub(crate) fn check_pose<T: Real>(x: &Vector4<T>, name: &'static str) -> Result<
     }
 }
 
+/// The terms of eq. (4), `E cos a + F sin a = C`, of one chain at one pose.
+#[derive(Clone, Copy)]
+pub(crate) struct Closure<T> {
+    /// Platform point p_i, turned by theta (m).
+    px: T,
+    py: T,
+    /// m_i = r + p_i - a_i (m; m_z = z).
+    mx: T,
+    my: T,
+    /// R^2 = E^2 + F^2 and D^2 = R^2 - C^2.
+    r2: T,
+    pub(crate) d2: T,
+    /// R^2 cos(alpha) and R^2 sin(alpha) on the robot's branch (NaN when
+    /// `d2 < 0`).
+    pub(crate) rc: T,
+    pub(crate) rs: T,
+}
+
 impl<T: Real> Robot<T> {
+    /// Eq. (4) for chain `i` (0..3) at position `r` (m) with the platform
+    /// angle's sine and cosine. Scalar and branch-free, so that the
+    /// compiler evaluates many chains side by side: the four of one pose
+    /// in [`Robot::solve`], a block of poses in [`Robot::inverse_many`].
+    #[inline(always)]
+    pub(crate) fn chain_closure(&self, i: usize, r: &Vector3<T>, st: T, ct: T) -> Closure<T> {
+        let g = self.geometry();
+        let two_l1 = g.l1 + g.l1;
+        let (c, s) = fork_dir(i, st, ct);
+        // The a_i and p_i lie in their platforms' planes, so m_z = z for
+        // every chain and F is common.
+        let px = ct * self.platform_x[i] - st * self.platform_y[i];
+        let py = st * self.platform_x[i] + ct * self.platform_y[i];
+        let mx = r.x + px - self.anchor_x[i];
+        let my = r.y + py - self.anchor_y[i];
+        let e = two_l1 * (mx * c + my * s);
+        let f = -two_l1 * r.z;
+        let cc = mx * mx + my * my + (r.z * r.z + (g.l1 * g.l1 - g.l2 * g.l2));
+        let r2 = e * e + f * f;
+        let d2 = r2 - cc * cc;
+        // R^2 (cos a, sin a): the solution of E cos + F sin = C on the
+        // circle of radius R = sqrt(E^2 + F^2), taken with branch sign s.
+        let sign = match self.limits().branch {
+            Branch::ElbowOut => -T::one(),
+            Branch::ElbowIn => T::one(),
+        };
+        let d = d2.sqrt();
+        Closure {
+            px,
+            py,
+            mx,
+            my,
+            r2,
+            d2,
+            rc: e * cc - sign * f * d,
+            rs: f * cc + sign * e * d,
+        }
+    }
+
+    /// The first failing check of chain `i` (0..3) before its angle:
+    /// out of reach, or transmission `D / (2 l1 l2)` below the margin
+    /// (compared squared).
+    #[inline(always)]
+    pub(crate) fn check_reach(&self, i: usize, d2: T) -> Result<(), Error> {
+        let g = self.geometry();
+        let margin = self.limits().min_transmission * (g.l1 + g.l1) * g.l2;
+        let chain = (i + 1) as u8;
+        if !(d2 >= T::zero()) {
+            Err(Error::Unreachable { chain })
+        } else if d2 < margin * margin {
+            Err(Error::SerialSingularity { chain })
+        } else {
+            Ok(())
+        }
+    }
+
+    /// The joint-limit check of chain `i` (0..3) at angle `alpha` (rad).
+    #[inline(always)]
+    pub(crate) fn check_angle(&self, i: usize, alpha: T) -> Result<(), Error> {
+        let lim = self.limits();
+        if alpha >= lim.alpha_min && alpha <= lim.alpha_max {
+            Ok(())
+        } else {
+            Err(Error::JointLimit {
+                chain: (i + 1) as u8,
+            })
+        }
+    }
+
     /// Solves the arm angles of the four chains at pose `x`; everything
     /// the velocity level needs is kept. Errors name the first chain that
     /// is out of reach or too close to a serial singularity, then the
@@ -159,63 +246,24 @@ impl<T: Real> Robot<T> {
     #[inline(always)]
     fn solve(&self, x: &Vector4<T>) -> Result<Solved<T>, Error> {
         check_pose(x, "pose")?;
-        let g = self.geometry();
-        let lim = self.limits();
         let (st, ct) = sin_cos(x.w);
         let r = x.xyz();
-        let two_l1 = g.l1 + g.l1;
-        let rods = g.l1 * g.l1 - g.l2 * g.l2;
-        let dir: [(T, T); 4] = lanes(|i| fork_dir(i, st, ct));
-        // Component arrays, one entry per chain (the a_i and p_i lie in
-        // their platforms' planes, so m_z = z for every chain and F is
-        // common).
-        let (p0x, p0y) = (&self.platform_x, &self.platform_y);
-        let px: [T; 4] = lanes(|i| ct * p0x[i] - st * p0y[i]);
-        let py: [T; 4] = lanes(|i| st * p0x[i] + ct * p0y[i]);
-        let mx: [T; 4] = lanes(|i| r.x + px[i] - self.anchor_x[i]);
-        let my: [T; 4] = lanes(|i| r.y + py[i] - self.anchor_y[i]);
-        let e: [T; 4] = lanes(|i| two_l1 * (mx[i] * dir[i].0 + my[i] * dir[i].1));
-        let f = -two_l1 * r.z;
-        let cz = r.z * r.z + rods;
-        let cc: [T; 4] = lanes(|i| mx[i] * mx[i] + my[i] * my[i] + cz);
-        let r2: [T; 4] = lanes(|i| e[i] * e[i] + f * f);
-        let d2: [T; 4] = lanes(|i| r2[i] - cc[i] * cc[i]);
-        // Transmission D / (2 l1 l2) >= margin, compared squared.
-        let margin = lim.min_transmission * two_l1 * g.l2;
-        for (i, &d2) in d2.iter().enumerate() {
-            let chain = (i + 1) as u8;
-            if !(d2 >= T::zero()) {
-                return Err(Error::Unreachable { chain });
-            }
-            if d2 < margin * margin {
-                return Err(Error::SerialSingularity { chain });
-            }
+        let k: [Closure<T>; 4] = lanes(|i| self.chain_closure(i, &r, st, ct));
+        for (i, k) in k.iter().enumerate() {
+            self.check_reach(i, k.d2)?;
         }
-        let s = match lim.branch {
-            Branch::ElbowOut => -T::one(),
-            Branch::ElbowIn => T::one(),
-        };
-        // R^2 (cos a, sin a): the solution of E cos + F sin = C on the
-        // circle of radius R = sqrt(E^2 + F^2), taken with branch sign s.
-        let d: [T; 4] = lanes(|i| d2[i].sqrt());
-        let rc: [T; 4] = lanes(|i| e[i] * cc[i] - s * f * d[i]);
-        let rs: [T; 4] = lanes(|i| f * cc[i] + s * e[i] * d[i]);
-        let alpha = atan2_4(rs, rc);
+        let alpha: [T; 4] = lanes(|i| atan2(k[i].rs, k[i].rc));
         for (i, &a) in alpha.iter().enumerate() {
-            if !(a >= lim.alpha_min && a <= lim.alpha_max) {
-                return Err(Error::JointLimit {
-                    chain: (i + 1) as u8,
-                });
-            }
+            self.check_angle(i, a)?;
         }
         Ok(Solved {
             alpha,
-            rc,
-            rs,
-            r2,
-            dir,
-            p: lanes(|i| Vector3::new(px[i], py[i], T::zero())),
-            m: lanes(|i| Vector3::new(mx[i], my[i], r.z)),
+            rc: k.map(|k| k.rc),
+            rs: k.map(|k| k.rs),
+            r2: k.map(|k| k.r2),
+            dir: lanes(|i| fork_dir(i, st, ct)),
+            p: k.map(|k| Vector3::new(k.px, k.py, T::zero())),
+            m: k.map(|k| Vector3::new(k.mx, k.my, r.z)),
         })
     }
 

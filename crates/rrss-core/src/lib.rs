@@ -48,6 +48,7 @@ pub use kinematics::{Conditioning, JointState};
 pub mod gate;
 pub use gate::{CartesianState, GateLegs, GateMove, GatePlan, GateSpec, Leg, LegSpec};
 pub mod arm_peaks;
+pub mod block;
 pub use arm_peaks::{arm_peaks, ArmLimits, ArmPeaks};
 pub mod kmix;
 pub use kmix::{Clearance, Constraints, KMix, Selection, SweepRow};

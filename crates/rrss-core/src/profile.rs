@@ -101,16 +101,23 @@ impl<T: Real> Segment<T> {
         out
     }
 
-    /// Position only at local time `u`: the first component of
-    /// [`Segment::state`] at a quarter of its cost (the setpoint stream's
-    /// positions-only path).
-    #[inline]
-    pub fn position(&self, u: T) -> T {
+    /// The position polynomial at local time `u` (Horner's scheme).
+    #[inline(always)]
+    fn polynomial(&self, u: T) -> T {
         let p = &self.poly;
         let mut s = p[7];
         for &ck in p[..7].iter().rev() {
             s = s * u + ck;
         }
+        s
+    }
+
+    /// Position only at local time `u`: the first component of
+    /// [`Segment::state`] at a quarter of its cost (the setpoint stream's
+    /// positions-only path).
+    #[inline]
+    pub fn position(&self, u: T) -> T {
+        let mut s = self.polynomial(u);
         let h = &self.harmonic;
         if h.amplitude != T::zero() {
             // sin_cos, not sin, so that the value is bit-identical to `state`.
@@ -399,6 +406,41 @@ impl<T: Real> Profile<T> {
             return self.distance;
         }
         locate(self.segments(), t).map_or(T::zero(), |seg| seg.position(t - seg.start))
+    }
+
+    /// [`Profile::position`] at every time of `t` (s) into `s` (m), which
+    /// must be as long: the same values, bit for bit. When every time
+    /// falls inside one polynomial segment (a block of a fixed-period
+    /// stream, mostly) the polynomial is evaluated for all of them side
+    /// by side.
+    #[inline(always)]
+    pub fn positions(&self, t: &[T], s: &mut [T]) {
+        let segments = self.segments();
+        let one_segment = t.first().and_then(|&t0| {
+            let i = segments.iter().rposition(|seg| t0 >= seg.start)?;
+            let (seg, end) = (
+                &segments[i],
+                segments.get(i + 1).map_or(self.duration, |n| n.start),
+            );
+            // `position` takes this segment for t in [start, end) with
+            // t > 0 and t < duration (false for NaN).
+            let inside = t.iter().fold(true, |ok, &t| {
+                ok & (t > T::zero() && t >= seg.start && t < end)
+            });
+            (inside && seg.harmonic.amplitude == T::zero()).then_some(seg)
+        });
+        match one_segment {
+            Some(seg) => {
+                for (s, &t) in s.iter_mut().zip(t) {
+                    *s = seg.polynomial(t - seg.start);
+                }
+            }
+            None => {
+                for (s, &t) in s.iter_mut().zip(t) {
+                    *s = self.position(t);
+                }
+            }
+        }
     }
 
     /// Peak |v|, |a| and |j| over the move, found per segment by a scan

@@ -17,6 +17,13 @@ pub trait Trajectory<T: Real> {
     fn pose(&self, t: T) -> Vector4<T> {
         self.state(t).pose
     }
+    /// [`Trajectory::pose`] at every time of `t` (s) into `poses` (as
+    /// long); override where a block is cheaper than one pose at a time.
+    fn poses(&self, t: &[T], poses: &mut [Vector4<T>]) {
+        for (pose, &t) in poses.iter_mut().zip(t) {
+            *pose = self.pose(t);
+        }
+    }
 }
 
 impl<T: Real> Trajectory<T> for GatePlan<T> {
@@ -28,6 +35,10 @@ impl<T: Real> Trajectory<T> for GatePlan<T> {
     }
     fn pose(&self, t: T) -> Vector4<T> {
         GatePlan::pose(self, t)
+    }
+    #[inline(always)]
+    fn poses(&self, t: &[T], poses: &mut [Vector4<T>]) {
+        GatePlan::poses(self, t, poses)
     }
 }
 
@@ -128,6 +139,40 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
         let t = self.time(i);
         let (pose, q) = positions_at(self.robot, self.path, t)?;
         Ok((t, pose, q))
+    }
+
+    /// Positions-only setpoints `first, first + 1, ..` into `t` (s),
+    /// `poses` (m, rad) and `q` (arm angles, rad), as many as `t` is long
+    /// (the other two at least as long): the values of
+    /// [`Setpoints::positions`], bit for bit, several times faster
+    /// ([`Trajectory::poses`] and [`Robot::inverse_many`]).
+    ///
+    /// On error returns the index of the first setpoint that fails and
+    /// why; the entries before it are filled. Asking past the end of the
+    /// stream is [`Error::OutOfRange`] on `first`.
+    #[inline(always)]
+    pub fn positions_into(
+        &self,
+        first: u32,
+        t: &mut [T],
+        poses: &mut [Vector4<T>],
+        q: &mut [Vector4<T>],
+    ) -> Result<(), (u32, Error)> {
+        let n = t.len();
+        if first as usize + n > self.count as usize {
+            let why = "the stream has fewer setpoints";
+            return Err((first, Error::OutOfRange("first", why)));
+        }
+        if poses.len() < n || q.len() < n {
+            return Err((first, Error::BufferTooSmall { needed: n }));
+        }
+        for (k, t) in t.iter_mut().enumerate() {
+            *t = self.time(first + k as u32);
+        }
+        self.path.poses(t, &mut poses[..n]);
+        self.robot
+            .inverse_many(&poses[..n], q)
+            .map_err(|(k, e)| (first + k as u32, e))
     }
 }
 

@@ -12,6 +12,7 @@ mod gate_args;
 mod law;
 mod plan;
 mod robot;
+mod sample;
 
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;

@@ -5,6 +5,7 @@ use crate::convert::{array, floats, sample_count, zeros};
 use crate::error::{Fail, Res};
 use crate::gate_args::{py_fail, sweep_dict};
 use crate::robot::PyRobot;
+use crate::sample;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrss_core::setpoint::Setpoints;
@@ -214,20 +215,8 @@ impl PyGatePlan {
             let mut pose = zeros(4 * n, "pose")?;
             let mut q = zeros(4 * n, "q")?;
             if positions_only {
-                let rows = t
-                    .iter_mut()
-                    .zip(pose.chunks_exact_mut(4))
-                    .zip(q.chunks_exact_mut(4));
-                for (i, ((t, pose), q)) in rows.enumerate() {
-                    match stream.positions(i as u32) {
-                        Ok((ti, x, a)) => {
-                            *t = ti;
-                            pose.copy_from_slice(x.as_slice());
-                            q.copy_from_slice(a.as_slice());
-                        }
-                        Err(e) => return Err(at_time(e, i as f64 * dt)),
-                    }
-                }
+                sample::positions(&stream, &mut t, &mut pose, &mut q)
+                    .map_err(|(i, e)| at_time(e, stream.time(i)))?;
                 return Ok(vec![("t", t, 1), ("pose", pose, 4), ("q", q, 4)]);
             }
             let mut vel = zeros(4 * n, "velocity")?;

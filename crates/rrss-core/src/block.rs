@@ -1,0 +1,160 @@
+//! Many poses at once: the inverse kinematics of a whole sampled move,
+//! for analysis and for precomputed setpoint tables.
+//!
+//! [`Robot::inverse`] solves the four chains of one pose side by side,
+//! which leaves most of a wide SIMD unit idle and every pose waiting on
+//! the latency of its own square roots and divisions. Here poses are
+//! taken in blocks of [`BLOCK`], transposed into one array per
+//! coordinate, and every step of eq. (4) runs as a loop over the block
+//! for each chain; the checks come after, pose by pose, in the order of
+//! [`Robot::inverse`]. The arithmetic is the same, operation for
+//! operation (Rust never contracts `a * b + c` into a fused multiply-add),
+//! so the angles are bit for bit those of [`Robot::inverse`].
+//!
+//! Working memory is on the stack: about `14 BLOCK` scalars.
+
+use crate::elementary::{atan2, sin_cos, sin_cos_kernel};
+use crate::geometry::Robot;
+use crate::kinematics::check_pose;
+use crate::real::Real;
+use crate::Error;
+use nalgebra::{Vector3, Vector4};
+
+/// Poses solved together (a multiple of every SIMD width in use).
+pub const BLOCK: usize = 16;
+
+impl<T: Real> Robot<T> {
+    /// Arm angles `q[k]` of every pose `poses[k]` (m, rad), eq. (1), (4):
+    /// the values and the errors of [`Robot::inverse`], pose by pose,
+    /// several times faster on long inputs.
+    ///
+    /// On error returns the index of the first pose that fails and why;
+    /// `q` then holds the angles of every pose before it (later entries
+    /// are unspecified). `q` must be at least as long as `poses`
+    /// ([`Error::BufferTooSmall`] at index `q.len()` otherwise).
+    ///
+    /// ```
+    /// use rrss_core::geometry::Robot;
+    /// use nalgebra::Vector4;
+    /// let robot = Robot::<f64>::default();
+    /// let poses: Vec<_> = (0..100)
+    ///     .map(|i| Vector4::new(0.001 * i as f64, 0.0, -0.45, 0.0))
+    ///     .collect();
+    /// let mut q = vec![Vector4::zeros(); poses.len()];
+    /// robot.inverse_many(&poses, &mut q).unwrap();
+    /// assert_eq!(q[42], robot.inverse(&poses[42]).unwrap());
+    /// ```
+    #[inline(always)]
+    pub fn inverse_many(
+        &self,
+        poses: &[Vector4<T>],
+        q: &mut [Vector4<T>],
+    ) -> Result<(), (usize, Error)> {
+        if q.len() < poses.len() {
+            let needed = poses.len();
+            return Err((q.len(), Error::BufferTooSmall { needed }));
+        }
+        for (b, (x, q)) in poses.chunks(BLOCK).zip(q.chunks_mut(BLOCK)).enumerate() {
+            self.inverse_block(x, q)
+                .map_err(|(k, e)| (b * BLOCK + k, e))?;
+        }
+        Ok(())
+    }
+
+    /// [`Robot::inverse_many`] of at most [`BLOCK`] poses.
+    #[inline(always)]
+    fn inverse_block(
+        &self,
+        poses: &[Vector4<T>],
+        q: &mut [Vector4<T>],
+    ) -> Result<(), (usize, Error)> {
+        let zero = T::zero();
+        // Transposed, one array per coordinate; lanes past the end keep
+        // zeros (solved and ignored).
+        let mut xyzt = [[zero; BLOCK]; 4];
+        for (k, x) in poses.iter().enumerate() {
+            for (c, &v) in xyzt.iter_mut().zip(x.iter()) {
+                c[k] = v;
+            }
+        }
+        let (mut st, mut ct) = ([zero; BLOCK], [zero; BLOCK]);
+        // Within +-pi/4 (the usual case) sin_cos is its kernel, which
+        // vectorizes; the full function otherwise.
+        let theta = &xyzt[3];
+        let small = theta
+            .iter()
+            .fold(true, |ok, &th| ok & (th.abs() <= T::frac_pi_4()));
+        for k in 0..BLOCK {
+            (st[k], ct[k]) = if small {
+                sin_cos_kernel(theta[k])
+            } else {
+                sin_cos(theta[k])
+            };
+        }
+        let (mut d2, mut alpha) = ([[zero; BLOCK]; 4], [[zero; BLOCK]; 4]);
+        self.chain_block::<0>(&xyzt, &st, &ct, &mut d2[0], &mut alpha[0]);
+        self.chain_block::<1>(&xyzt, &st, &ct, &mut d2[1], &mut alpha[1]);
+        self.chain_block::<2>(&xyzt, &st, &ct, &mut d2[2], &mut alpha[2]);
+        self.chain_block::<3>(&xyzt, &st, &ct, &mut d2[3], &mut alpha[3]);
+        // Every check at once, without branches; the exact error (the
+        // first pose, in the order of `inverse`) only when one fails.
+        let lim = self.limits();
+        let g = self.geometry();
+        let margin = lim.min_transmission * (g.l1 + g.l1) * g.l2;
+        let mut ok = true;
+        for (k, x) in poses.iter().enumerate() {
+            ok &= x.iter().fold(true, |f, v| f & v.is_finite());
+            for i in 0..4 {
+                let (d2, a) = (d2[i][k], alpha[i][k]);
+                ok &= d2 >= zero && d2 >= margin * margin;
+                ok &= a >= lim.alpha_min && a <= lim.alpha_max;
+            }
+        }
+        if !ok {
+            self.check_each(poses, &d2, &alpha)?;
+        }
+        for (k, q) in q.iter_mut().take(poses.len()).enumerate() {
+            *q = Vector4::new(alpha[0][k], alpha[1][k], alpha[2][k], alpha[3][k]);
+        }
+        Ok(())
+    }
+
+    /// The checks of [`Robot::inverse`] pose by pose, in its order: the
+    /// first pose of the block that fails, with its error.
+    #[cold]
+    fn check_each(
+        &self,
+        poses: &[Vector4<T>],
+        d2: &[[T; BLOCK]; 4],
+        alpha: &[[T; BLOCK]; 4],
+    ) -> Result<(), (usize, Error)> {
+        for (k, x) in poses.iter().enumerate() {
+            check_pose(x, "pose")
+                .and_then(|()| (0..4).try_for_each(|i| self.check_reach(i, d2[i][k])))
+                .and_then(|()| (0..4).try_for_each(|i| self.check_angle(i, alpha[i][k])))
+                .map_err(|e| (k, e))?;
+        }
+        Ok(())
+    }
+
+    /// `D^2` and the arm angle of chain `I` (0..3) at every pose of a
+    /// block; `I` is a constant so that the fork direction's quarter turn
+    /// folds away and the loop vectorizes.
+    #[inline(always)]
+    fn chain_block<const I: usize>(
+        &self,
+        xyzt: &[[T; BLOCK]; 4],
+        st: &[T; BLOCK],
+        ct: &[T; BLOCK],
+        d2: &mut [T; BLOCK],
+        alpha: &mut [T; BLOCK],
+    ) {
+        let [x, y, z, _] = xyzt;
+        for k in 0..BLOCK {
+            let r = Vector3::new(x[k], y[k], z[k]);
+            let c = self.chain_closure(I, &r, st[k], ct[k]);
+            d2[k] = c.d2;
+            alpha[k] = atan2(c.rs, c.rc);
+        }
+    }
+}
