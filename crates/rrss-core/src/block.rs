@@ -110,31 +110,29 @@ impl<T: Real> Robot<T> {
                 ok &= a >= lim.alpha_min && a <= lim.alpha_max;
             }
         }
-        if !ok {
-            self.check_each(poses, &d2, &alpha)?;
-        }
         for (k, q) in q.iter_mut().take(poses.len()).enumerate() {
+            if !ok {
+                self.check_pose_k(&poses[k], &d2, &alpha, k)
+                    .map_err(|e| (k, e))?;
+            }
             *q = Vector4::new(alpha[0][k], alpha[1][k], alpha[2][k], alpha[3][k]);
         }
         Ok(())
     }
 
-    /// The checks of [`Robot::inverse`] pose by pose, in its order: the
-    /// first pose of the block that fails, with its error.
+    /// The checks of [`Robot::inverse`] on pose `k` of a block, in its
+    /// order.
     #[cold]
-    fn check_each(
+    fn check_pose_k(
         &self,
-        poses: &[Vector4<T>],
+        x: &Vector4<T>,
         d2: &[[T; BLOCK]; 4],
         alpha: &[[T; BLOCK]; 4],
-    ) -> Result<(), (usize, Error)> {
-        for (k, x) in poses.iter().enumerate() {
-            check_pose(x, "pose")
-                .and_then(|()| (0..4).try_for_each(|i| self.check_reach(i, d2[i][k])))
-                .and_then(|()| (0..4).try_for_each(|i| self.check_angle(i, alpha[i][k])))
-                .map_err(|e| (k, e))?;
-        }
-        Ok(())
+        k: usize,
+    ) -> Result<(), Error> {
+        check_pose(x, "pose")?;
+        (0..4).try_for_each(|i| self.check_reach(i, d2[i][k]))?;
+        (0..4).try_for_each(|i| self.check_angle(i, alpha[i][k]))
     }
 
     /// `D^2` and the arm angle of chain `I` (0..3) at every pose of a
