@@ -11,10 +11,7 @@ use rrss_core::{Cycle, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Profi
 use rrss_tests::{cases, standard_legs, Rng};
 
 /// Bitwise equality of two vectors (NaN equal to NaN of the same bits).
-fn same<T: Real>(a: &Vector4<T>, b: &Vector4<T>) -> bool
-where
-    T: Into<f64>,
-{
+fn same<T: Real + Into<f64>>(a: &Vector4<T>, b: &Vector4<T>) -> bool {
     a.iter().zip(b.iter()).all(|(&x, &y)| {
         let (x, y): (f64, f64) = (x.into(), y.into());
         x.to_bits() == y.to_bits()
