@@ -1,9 +1,10 @@
 //! Building a gate plan with each k_mix rule, and the setpoint stream per
 //! setpoint (positions only and full state), for the standard move.
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use nalgebra::Vector4;
 use rrss_core::kmix::{self, Constraints, KMix, SweepRow, DEFAULT_DK};
-use rrss_core::setpoint::{positions_at, setpoint_at};
+use rrss_core::setpoint::{positions_at, setpoint_at, Setpoints};
 use rrss_core::{ArmLimits, GateLegs, GateMove, GatePlan, GateSpec, Law, Real, Robot};
 use std::hint::black_box;
 
@@ -49,6 +50,21 @@ fn bench_scalar<T: Real>(c: &mut Criterion, tag: &str) {
             setpoint_at(&robot, &plan, black_box(dt * nalgebra::convert(i as f64)))
         })
     });
+    // The whole move at 0.1 ms through the block path, one iteration per
+    // move; criterion's throughput line gives the time per setpoint.
+    let stream = Setpoints::new(&robot, &plan, nalgebra::convert(1e-4)).unwrap();
+    let count = stream.count_total() as usize;
+    let (mut t, mut poses, mut q) = (
+        vec![T::zero(); count],
+        vec![Vector4::zeros(); count],
+        vec![Vector4::zeros(); count],
+    );
+    let mut group = c.benchmark_group(format!("setpoint/positions-block/{tag}"));
+    group.throughput(Throughput::Elements(count as u64));
+    group.bench_function("standard-move-0.1ms", |b| {
+        b.iter(|| stream.positions_into(0, black_box(&mut t), &mut poses, &mut q))
+    });
+    group.finish();
 }
 
 fn gate(c: &mut Criterion) {

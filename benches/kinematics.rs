@@ -1,7 +1,7 @@
 //! Inverse kinematics (positions; positions, velocities, accelerations)
 //! and forward kinematics of the default robot, f64 and f32.
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Vector4;
 use rrss_core::{ForwardOptions, Real, Robot};
 use std::hint::black_box;
@@ -43,12 +43,12 @@ fn bench_scalar<T: Real>(c: &mut Criterion, tag: &str) {
     // The same poses solved as one slice, per pose.
     let many: Vec<Vector4<T>> = (0..1024).map(|i| poses[i % 64]).collect();
     let mut q = vec![Vector4::zeros(); many.len()];
-    c.bench_function(&format!("ik/positions-many/{tag}"), |b| {
-        b.iter(|| {
-            robot.inverse_many(black_box(&many), &mut q).unwrap();
-            q[1023] / nalgebra::convert::<f64, T>(1024.0)
-        })
+    let mut group = c.benchmark_group(format!("ik/positions-many/{tag}"));
+    group.throughput(Throughput::Elements(many.len() as u64));
+    group.bench_function("1024-poses", |b| {
+        b.iter(|| robot.inverse_many(black_box(&many), &mut q))
     });
+    group.finish();
     let angles: Vec<Vector4<T>> = poses.iter().map(|x| robot.inverse(x).unwrap()).collect();
     let opts = ForwardOptions::default();
     c.bench_function(&format!("fk/{tag}"), |b| {

@@ -92,10 +92,14 @@ impl<T: Real> Robot<T> {
             };
         }
         let (mut d2, mut alpha) = ([[zero; BLOCK]; 4], [[zero; BLOCK]; 4]);
-        self.chain_block::<0>(&xyzt, &st, &ct, &mut d2[0], &mut alpha[0]);
-        self.chain_block::<1>(&xyzt, &st, &ct, &mut d2[1], &mut alpha[1]);
-        self.chain_block::<2>(&xyzt, &st, &ct, &mut d2[2], &mut alpha[2]);
-        self.chain_block::<3>(&xyzt, &st, &ct, &mut d2[3], &mut alpha[3]);
+        let [x, y, z, _] = &xyzt;
+        for k in 0..BLOCK {
+            let r = Vector3::new(x[k], y[k], z[k]);
+            self.chain_at::<0>(k, &r, st[k], ct[k], &mut d2, &mut alpha);
+            self.chain_at::<1>(k, &r, st[k], ct[k], &mut d2, &mut alpha);
+            self.chain_at::<2>(k, &r, st[k], ct[k], &mut d2, &mut alpha);
+            self.chain_at::<3>(k, &r, st[k], ct[k], &mut d2, &mut alpha);
+        }
         // Every check at once, without branches; the exact error (the
         // first pose, in the order of `inverse`) only when one fails.
         let lim = self.limits();
@@ -139,20 +143,17 @@ impl<T: Real> Robot<T> {
     /// block; `I` is a constant so that the fork direction's quarter turn
     /// folds away and the loop vectorizes.
     #[inline(always)]
-    fn chain_block<const I: usize>(
+    fn chain_at<const I: usize>(
         &self,
-        xyzt: &[[T; BLOCK]; 4],
-        st: &[T; BLOCK],
-        ct: &[T; BLOCK],
-        d2: &mut [T; BLOCK],
-        alpha: &mut [T; BLOCK],
+        k: usize,
+        r: &Vector3<T>,
+        st: T,
+        ct: T,
+        d2: &mut [[T; BLOCK]; 4],
+        alpha: &mut [[T; BLOCK]; 4],
     ) {
-        let [x, y, z, _] = xyzt;
-        for k in 0..BLOCK {
-            let r = Vector3::new(x[k], y[k], z[k]);
-            let c = self.chain_closure(I, &r, st[k], ct[k]);
-            d2[k] = c.d2;
-            alpha[k] = atan2(c.rs, c.rc);
-        }
+        let c = self.chain_closure(I, r, st, ct);
+        d2[I][k] = c.d2;
+        alpha[I][k] = atan2(c.rs, c.rc);
     }
 }

@@ -352,21 +352,27 @@ impl<T: Real> GatePlan<T> {
         let gate = &self.legs.gate;
         for (t, poses) in t.chunks(BLOCK).zip(poses.chunks_mut(BLOCK)) {
             let n = t.len().min(poses.len());
-            poses.fill(gate.pick);
+            // The pose per coordinate over the block, from the pick pose,
+            // plus each leg's displacement in the order of `pose`.
+            let mut acc: [[T; BLOCK]; 4] = core::array::from_fn(|c| [gate.pick[c]; BLOCK]);
             let (mut local, mut s) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
             for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
                 for (local, &t) in local.iter_mut().zip(t) {
                     *local = t - start;
                 }
                 leg.profile.positions(&local[..n], &mut s[..n]);
-                for (pose, &s) in poses.iter_mut().zip(&s[..n]) {
-                    *pose += leg.direction * s;
+                for (acc, &d) in acc.iter_mut().zip(leg.direction.iter()) {
+                    for (a, &s) in acc.iter_mut().zip(&s) {
+                        *a += d * s;
+                    }
                 }
             }
-            for (pose, &t) in poses.iter_mut().zip(t) {
-                if t >= self.duration {
-                    *pose = gate.place;
-                }
+            for (k, (pose, &t)) in poses.iter_mut().zip(t).enumerate() {
+                *pose = if t >= self.duration {
+                    gate.place
+                } else {
+                    Vector4::new(acc[0][k], acc[1][k], acc[2][k], acc[3][k])
+                };
             }
         }
     }

@@ -409,25 +409,32 @@ impl<T: Real> Profile<T> {
     }
 
     /// [`Profile::position`] at every time of `t` (s) into `s` (m), which
-    /// must be as long: the same values, bit for bit. When every time
-    /// falls inside one polynomial segment (a block of a fixed-period
-    /// stream, mostly) the polynomial is evaluated for all of them side
-    /// by side.
+    /// must be as long: the same values, bit for bit. When every time is
+    /// before the start, after the end, or inside one polynomial segment (a
+    /// block of a fixed-period stream, mostly), the block is filled or the
+    /// polynomial evaluated for all times side by side.
     #[inline(always)]
     pub fn positions(&self, t: &[T], s: &mut [T]) {
+        let zero = T::zero();
+        // `position` rests at 0 for !(t > 0) (NaN included) and at the
+        // distance from the duration on.
+        let before = t.iter().fold(true, |all, &t| all & !(t > zero));
+        let after = t.iter().fold(true, |all, &t| all & (t >= self.duration));
+        if before || after {
+            s.fill(if before { zero } else { self.distance });
+            return;
+        }
         let segments = self.segments();
         let one_segment = t.first().and_then(|&t0| {
             let i = segments.iter().rposition(|seg| t0 >= seg.start)?;
-            let (seg, end) = (
-                &segments[i],
-                segments.get(i + 1).map_or(self.duration, |n| n.start),
-            );
+            let seg = &segments[i];
+            let end = segments.get(i + 1).map_or(self.duration, |n| n.start);
             // `position` takes this segment for t in [start, end) with
             // t > 0 and t < duration (false for NaN).
-            let inside = t.iter().fold(true, |ok, &t| {
-                ok & (t > T::zero() && t >= seg.start && t < end)
+            let inside = t.iter().fold(true, |all, &t| {
+                all & (t > zero && t >= seg.start && t < end)
             });
-            (inside && seg.harmonic.amplitude == T::zero()).then_some(seg)
+            (inside && seg.harmonic.amplitude == zero).then_some(seg)
         });
         match one_segment {
             Some(seg) => {

@@ -178,7 +178,10 @@ def main(argv=None) -> int:
     # Not the acceptance baseline: the same numpy IK called once per setpoint.
     t_loop = best(lambda: [ref.ik(pose[i : i + 1]) for i in range(len(pose))], 1)
     n = len(t)
-    print(f"python {platform.python_version()}, numpy {np.__version__}, rrss {rrss.__version__}, {platform.machine()}")
+    print(
+        f"python {platform.python_version()}, numpy {np.__version__}, rrss {rrss.__version__}, "
+        f"{platform.machine()}, rrss SIMD level {rrss.simd_level()}"
+    )
     print(f"rrss   plan.sample(dt, positions_only=True) {t_rrss * 1e3:8.3f} ms  ({t_rrss / n * 1e9:6.1f} ns/setpoint)")
     print(f"rrss   plan.sample(dt) (all 7 arrays)       {t_full * 1e3:8.3f} ms  ({t_full / n * 1e9:6.1f} ns/setpoint)")
     print(f"numpy  trajectory + IK (same outputs)       {t_numpy * 1e3:8.3f} ms  ({t_numpy / n * 1e9:6.1f} ns/setpoint)")

@@ -32,6 +32,7 @@ fn _rrss(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plan::PyArmPeaks>()?;
     m.add_class::<plan::PyFastest>()?;
     m.add_function(wrap_pyfunction!(gate::standard_move, m)?)?;
+    m.add_function(wrap_pyfunction!(sample::simd_level, m)?)?;
     m.add_function(wrap_pyfunction!(gate::plan_gate, m)?)?;
     m.add_function(wrap_pyfunction!(gate::sweep_kmix, m)?)?;
     m.add_function(wrap_pyfunction!(gate::fastest_feasible, m)?)?;

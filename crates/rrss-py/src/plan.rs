@@ -5,7 +5,7 @@ use crate::convert::{array, floats, sample_count, zeros};
 use crate::error::{Fail, Res};
 use crate::gate_args::{py_fail, sweep_dict};
 use crate::robot::PyRobot;
-use crate::sample;
+use crate::sample::{self, Simd};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrss_core::setpoint::Setpoints;
@@ -208,6 +208,7 @@ impl PyGatePlan {
         // The binding's own cap on the count (memory), before the core's stream.
         sample_count(dt, self.plan.duration(), "dt")?;
         let (robot, plan) = (self.robot.inner, self.plan);
+        let simd = Simd::current()?;
         let cols = py.detach(|| -> Res<Vec<(&'static str, Vec<f64>, usize)>> {
             let stream = Setpoints::new(&robot, &plan, dt)?;
             let n = stream.count_total() as usize;
@@ -215,7 +216,7 @@ impl PyGatePlan {
             let mut pose = zeros(4 * n, "pose")?;
             let mut q = zeros(4 * n, "q")?;
             if positions_only {
-                sample::positions(&stream, &mut t, &mut pose, &mut q)
+                sample::positions(simd, &stream, &mut t, &mut pose, &mut q)
                     .map_err(|(i, e)| at_time(e, stream.time(i)))?;
                 return Ok(vec![("t", t, 1), ("pose", pose, 4), ("q", q, 4)]);
             }

@@ -5,18 +5,91 @@
 //! The core is compiled for the baseline of the target (SSE2 on x86-64),
 //! which a wheel must assume. The same core code is instantiated here a
 //! second and a third time with AVX2 and AVX-512 enabled, and chosen at
-//! run time by what the CPU reports. Every instance performs the same
-//! IEEE operations (Rust never fuses a multiply and an add on its own),
-//! so the samples are bit for bit those of the core on any CPU.
+//! run time by what the CPU reports ([`Simd::current`]; the environment
+//! variable `RRSS_SIMD` lowers it, for tests and comparisons). Every
+//! instance performs the same IEEE operations (Rust never fuses a multiply
+//! and an add on its own), so the samples are bit for bit those of the
+//! core on any CPU.
 
+use crate::error::{Fail, Res};
 use nalgebra::Vector4;
+use pyo3::pyfunction;
 use rrss_core::setpoint::Setpoints;
 use rrss_core::{Error, GatePlan};
 
+/// An instruction-set level of the sampler, narrowest first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Simd {
+    /// The target's baseline (SSE2 on x86-64).
+    Baseline,
+    /// AVX2 (x86-64).
+    Avx2,
+    /// AVX-512F (x86-64).
+    Avx512,
+}
+
+/// The names of the levels, as `RRSS_SIMD` takes them.
+const NAMES: [(&str, Simd); 3] = [
+    ("baseline", Simd::Baseline),
+    ("avx2", Simd::Avx2),
+    ("avx512", Simd::Avx512),
+];
+
+impl Simd {
+    /// The level's name.
+    pub fn name(self) -> &'static str {
+        NAMES
+            .iter()
+            .find(|(_, s)| *s == self)
+            .map_or("baseline", |(n, _)| n)
+    }
+
+    /// The widest level this CPU supports.
+    fn supported() -> Simd {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if is_x86_feature_detected!("avx512f") {
+                return Simd::Avx512;
+            }
+            if is_x86_feature_detected!("avx2") {
+                return Simd::Avx2;
+            }
+        }
+        Simd::Baseline
+    }
+
+    /// The level in use: the widest supported, lowered to `RRSS_SIMD`
+    /// when that is set (`baseline`, `avx2` or `avx512`).
+    pub fn current() -> Res<Simd> {
+        let supported = Simd::supported();
+        let Some(asked) = std::env::var_os("RRSS_SIMD") else {
+            return Ok(supported);
+        };
+        let asked = asked.to_string_lossy();
+        match NAMES.iter().find(|(n, _)| *n == asked) {
+            Some(&(_, level)) => Ok(level.min(supported)),
+            None => Err(Fail::arg(format!(
+                "RRSS_SIMD must be one of baseline, avx2, avx512 (got {asked:?})"
+            ))),
+        }
+    }
+}
+
+/// The SIMD instruction set that :meth:`GatePlan.sample` uses for
+/// ``positions_only=True`` on this machine: ``"avx512"``, ``"avx2"`` or
+/// ``"baseline"`` (the widest the CPU supports; the environment variable
+/// ``RRSS_SIMD`` lowers it). Every level gives the same samples, bit for
+/// bit.
+#[pyfunction]
+pub fn simd_level() -> Res<&'static str> {
+    Ok(Simd::current()?.name())
+}
+
 /// Samples `t_i = i dt` of `stream` into `t` (s, n), `pose` (4 n, m and
-/// rad) and `q` (4 n, rad), n = `t.len()`, on the widest SIMD unit the
-/// CPU has; on error the index of the first setpoint that fails and why.
+/// rad) and `q` (4 n, rad), n = `t.len()`, at SIMD level `simd`; on error
+/// the index of the first setpoint that fails and why.
 pub fn positions(
+    simd: Simd,
     stream: &Setpoints<'_, f64, GatePlan<f64>>,
     t: &mut [f64],
     pose: &mut [f64],
@@ -25,16 +98,14 @@ pub fn positions(
     let pose: &mut [Vector4<f64>] = bytemuck::cast_slice_mut(pose);
     let q: &mut [Vector4<f64>] = bytemuck::cast_slice_mut(q);
     #[cfg(target_arch = "x86_64")]
-    {
-        if is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F, checked just above.
-            return unsafe { positions_avx512(stream, t, pose, q) };
-        }
-        if is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { positions_avx2(stream, t, pose, q) };
-        }
+    match simd {
+        // SAFETY: `Simd::current` only gives the levels the CPU supports.
+        Simd::Avx512 => return unsafe { positions_avx512(stream, t, pose, q) },
+        // SAFETY: as above.
+        Simd::Avx2 => return unsafe { positions_avx2(stream, t, pose, q) },
+        Simd::Baseline => {}
     }
+    let _ = simd;
     stream.positions_into(0, t, pose, q)
 }
 

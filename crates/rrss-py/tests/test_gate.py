@@ -86,6 +86,26 @@ def test_sample_columns(fixed, robot):
     np.testing.assert_array_equal(fast["q"], s["q"])
 
 
+SIMD_LEVELS = ["baseline", "avx2", "avx512"]
+
+
+def test_every_simd_level_samples_the_same_bits(fixed, monkeypatch):
+    native = rrss.simd_level()
+    assert native in SIMD_LEVELS
+    full = fixed.sample(1e-4)
+    for level in SIMD_LEVELS:
+        monkeypatch.setenv("RRSS_SIMD", level)
+        # Lowered to the level asked for, never raised above the CPU's.
+        assert SIMD_LEVELS.index(rrss.simd_level()) == min(SIMD_LEVELS.index(level), SIMD_LEVELS.index(native))
+        s = fixed.sample(1e-4, positions_only=True)
+        for key in ("t", "pose", "q"):
+            np.testing.assert_array_equal(s[key].view(np.uint64), full[key].view(np.uint64), err_msg=f"{level} {key}")
+    monkeypatch.setenv("RRSS_SIMD", "sse9")
+    for call in (rrss.simd_level, lambda: fixed.sample(1e-4, positions_only=True)):
+        with pytest.raises(rrss.PlanError, match=r'RRSS_SIMD must be one of baseline, avx2, avx512 \(got "sse9"\)'):
+            call()
+
+
 def test_entropy_rules_pick_extremes_of_the_sweep(standard):
     best = rrss.plan_gate(*standard, a_max=A_MAX, k_mix="entropy")
     literal = rrss.plan_gate(*standard, a_max=A_MAX, k_mix="entropy-literal")

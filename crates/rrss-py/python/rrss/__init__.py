@@ -21,6 +21,7 @@ from ._rrss import (
     __version__,
     fastest_feasible,
     plan_gate,
+    simd_level,
     standard_move,
     sweep_kmix,
 )
@@ -38,6 +39,7 @@ __all__ = [
     "__version__",
     "fastest_feasible",
     "plan_gate",
+    "simd_level",
     "standard_move",
     "sweep_kmix",
 ]

@@ -26,6 +26,7 @@ __all__ = [
     "__version__",
     "fastest_feasible",
     "plan_gate",
+    "simd_level",
     "standard_move",
     "sweep_kmix",
 ]
@@ -184,6 +185,7 @@ class Fastest:
     def plan(self) -> GatePlan: ...
 
 def standard_move(work_plane_z: float | None = None) -> tuple[_F64, _F64, float]: ...
+def simd_level() -> Literal["avx512", "avx2", "baseline"]: ...
 def plan_gate(
     pick: ArrayLike,
     place: ArrayLike,
