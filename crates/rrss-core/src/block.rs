@@ -5,12 +5,17 @@
 //! which leaves most of a wide SIMD unit idle and every pose waiting on
 //! the latency of its own square roots and divisions. Here poses are
 //! taken in blocks of [`BLOCK`], transposed into one array per
-//! coordinate, and every step of eq. (4) runs as a loop over the block
-//! for each chain; the checks come after, pose by pose, in the order of
-//! [`Robot::inverse`]. The arithmetic is the same, operation for
-//! operation (Rust never contracts `a * b + c` into a fused multiply-add),
-//! so the angles are bit for bit those of [`Robot::inverse`].
+//! coordinate ([`PoseBlock`]), and eq. (4) runs as one loop over the
+//! block with the four chains in its body, so that every SIMD lane holds
+//! another pose; the checks come after, without branches, and pose by
+//! pose in the order of [`Robot::inverse`] only when one fails. The
+//! arithmetic is the same, operation for operation (Rust never contracts
+//! `a * b + c` into a fused multiply-add), so the angles are bit for bit
+//! those of [`Robot::inverse`].
 //!
+//! The block functions are `#[inline(always)]`: a caller compiled for a
+//! wider SIMD unit than the target's baseline (the AVX2 and AVX-512
+//! instances of the Python module) then compiles the whole path for it.
 //! Working memory is on the stack: about `14 BLOCK` scalars.
 
 use crate::elementary::{atan2, sin_cos, sin_cos_kernel};
@@ -22,6 +27,17 @@ use nalgebra::{Vector3, Vector4};
 
 /// Poses solved together (a multiple of every SIMD width in use).
 pub const BLOCK: usize = 16;
+
+/// Up to [`BLOCK`] poses, one array per coordinate: x, y, z (m) and
+/// theta (rad), the layout in which blocks are computed
+/// ([`crate::setpoint::Trajectory::pose_block`]).
+pub type PoseBlock<T> = [[T; BLOCK]; 4];
+
+/// Pose `k` of a block.
+#[inline(always)]
+pub(crate) fn pose_of<T: Real>(block: &PoseBlock<T>, k: usize) -> Vector4<T> {
+    Vector4::new(block[0][k], block[1][k], block[2][k], block[3][k])
+}
 
 impl<T: Real> Robot<T> {
     /// Arm angles `q[k]` of every pose `poses[k]` (m, rad), eq. (1), (4):
@@ -55,32 +71,32 @@ impl<T: Real> Robot<T> {
             return Err((q.len(), Error::BufferTooSmall { needed }));
         }
         for (b, (x, q)) in poses.chunks(BLOCK).zip(q.chunks_mut(BLOCK)).enumerate() {
-            self.inverse_block(x, q)
+            // Transposed; lanes past the end keep zeros (solved and ignored).
+            let mut block = [[T::zero(); BLOCK]; 4];
+            for (k, x) in x.iter().enumerate() {
+                for (c, &v) in block.iter_mut().zip(x.iter()) {
+                    c[k] = v;
+                }
+            }
+            self.inverse_block(&block, &mut q[..x.len()])
                 .map_err(|(k, e)| (b * BLOCK + k, e))?;
         }
         Ok(())
     }
 
-    /// [`Robot::inverse_many`] of at most [`BLOCK`] poses.
+    /// Arm angles `q[k]` of the first `q.len()` (at most [`BLOCK`]) poses
+    /// of `block`; later lanes of `block` are solved and ignored.
     #[inline(always)]
     fn inverse_block(
         &self,
-        poses: &[Vector4<T>],
+        block: &PoseBlock<T>,
         q: &mut [Vector4<T>],
     ) -> Result<(), (usize, Error)> {
         let zero = T::zero();
-        // Transposed, one array per coordinate; lanes past the end keep
-        // zeros (solved and ignored).
-        let mut xyzt = [[zero; BLOCK]; 4];
-        for (k, x) in poses.iter().enumerate() {
-            for (c, &v) in xyzt.iter_mut().zip(x.iter()) {
-                c[k] = v;
-            }
-        }
         let (mut st, mut ct) = ([zero; BLOCK], [zero; BLOCK]);
         // Within +-pi/4 (the usual case) sin_cos is its kernel, which
         // vectorizes; the full function otherwise.
-        let theta = &xyzt[3];
+        let theta = &block[3];
         let small = theta
             .iter()
             .fold(true, |ok, &th| ok & (th.abs() <= T::frac_pi_4()));
@@ -92,7 +108,7 @@ impl<T: Real> Robot<T> {
             };
         }
         let (mut d2, mut alpha) = ([[zero; BLOCK]; 4], [[zero; BLOCK]; 4]);
-        let [x, y, z, _] = &xyzt;
+        let [x, y, z, _] = block;
         for k in 0..BLOCK {
             let r = Vector3::new(x[k], y[k], z[k]);
             self.chain_at::<0>(k, &r, st[k], ct[k], &mut d2, &mut alpha);
@@ -106,17 +122,17 @@ impl<T: Real> Robot<T> {
         let g = self.geometry();
         let margin = lim.min_transmission * (g.l1 + g.l1) * g.l2;
         let mut ok = true;
-        for (k, x) in poses.iter().enumerate() {
-            ok &= x.iter().fold(true, |f, v| f & v.is_finite());
+        for k in 0..q.len().min(BLOCK) {
+            ok &= block.iter().fold(true, |f, c| f & c[k].is_finite());
             for i in 0..4 {
                 let (d2, a) = (d2[i][k], alpha[i][k]);
                 ok &= d2 >= zero && d2 >= margin * margin;
                 ok &= a >= lim.alpha_min && a <= lim.alpha_max;
             }
         }
-        for (k, q) in q.iter_mut().take(poses.len()).enumerate() {
+        for (k, q) in q.iter_mut().take(BLOCK).enumerate() {
             if !ok {
-                self.check_pose_k(&poses[k], &d2, &alpha, k)
+                self.check_pose_k(&pose_of(block, k), &d2, &alpha, k)
                     .map_err(|e| (k, e))?;
             }
             *q = Vector4::new(alpha[0][k], alpha[1][k], alpha[2][k], alpha[3][k]);

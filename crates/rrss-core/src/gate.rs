@@ -20,7 +20,7 @@
 //! The descent must not start before the lift ends, `t32 >= T1`, so
 //! `k_mix >= 1 - T2 / (T1 + T3)` (eq. 19 for `T1 = T3`), and `k_mix >= 0`.
 
-use crate::block::BLOCK;
+use crate::block::{PoseBlock, BLOCK};
 use crate::law::Law;
 use crate::profile::Profile;
 use crate::real::{c, non_negative, positive, Real};
@@ -344,35 +344,35 @@ impl<T: Real> GatePlan<T> {
         pose
     }
 
-    /// [`GatePlan::pose`] at every time of `t` (s) into `poses`, which
-    /// must be as long: the same values, bit for bit, evaluated a block
-    /// of times at a time, leg by leg.
+    /// [`GatePlan::pose`] at each of up to [`BLOCK`] times `t` (s), into
+    /// the first lanes of `block`: the same values, bit for bit, evaluated
+    /// leg by leg for the whole block.
     #[inline(always)]
-    pub fn poses(&self, t: &[T], poses: &mut [Vector4<T>]) {
+    pub fn pose_block(&self, t: &[T], block: &mut PoseBlock<T>) {
         let gate = &self.legs.gate;
-        for (t, poses) in t.chunks(BLOCK).zip(poses.chunks_mut(BLOCK)) {
-            let n = t.len().min(poses.len());
-            // The pose per coordinate over the block, from the pick pose,
-            // plus each leg's displacement in the order of `pose`.
-            let mut acc: [[T; BLOCK]; 4] = core::array::from_fn(|c| [gate.pick[c]; BLOCK]);
-            let (mut local, mut s) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
-            for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
-                for (local, &t) in local.iter_mut().zip(t) {
-                    *local = t - start;
-                }
-                leg.profile.positions(&local[..n], &mut s[..n]);
-                for (acc, &d) in acc.iter_mut().zip(leg.direction.iter()) {
-                    for (a, &s) in acc.iter_mut().zip(&s) {
-                        *a += d * s;
-                    }
+        let t = &t[..t.len().min(BLOCK)];
+        // From the pick pose, plus each leg's displacement in the order
+        // of `pose`.
+        for (c, &v) in block.iter_mut().zip(gate.pick.iter()) {
+            *c = [v; BLOCK];
+        }
+        let (mut local, mut s) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
+        for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
+            for (local, &t) in local.iter_mut().zip(t) {
+                *local = t - start;
+            }
+            leg.profile.positions(&local[..t.len()], &mut s[..t.len()]);
+            for (c, &d) in block.iter_mut().zip(leg.direction.iter()) {
+                for (a, &s) in c.iter_mut().zip(&s) {
+                    *a += d * s;
                 }
             }
-            for (k, (pose, &t)) in poses.iter_mut().zip(t).enumerate() {
-                *pose = if t >= self.duration {
-                    gate.place
-                } else {
-                    Vector4::new(acc[0][k], acc[1][k], acc[2][k], acc[3][k])
-                };
+        }
+        for (k, &t) in t.iter().enumerate() {
+            if t >= self.duration {
+                for (c, &v) in block.iter_mut().zip(gate.place.iter()) {
+                    c[k] = v;
+                }
             }
         }
     }

@@ -1,5 +1,6 @@
 //! The fixed-period setpoint stream for the drives (paper section 5).
 
+use crate::block::{pose_of, PoseBlock, BLOCK};
 use crate::gate::{CartesianState, GateMove, GatePlan};
 use crate::geometry::Robot;
 use crate::kinematics::JointState;
@@ -17,11 +18,27 @@ pub trait Trajectory<T: Real> {
     fn pose(&self, t: T) -> Vector4<T> {
         self.state(t).pose
     }
+    /// [`Trajectory::pose`] at each of up to [`BLOCK`] times `t` (s),
+    /// into the first lanes of `block`; override where a block is cheaper
+    /// than one pose at a time.
+    fn pose_block(&self, t: &[T], block: &mut PoseBlock<T>) {
+        for (k, &t) in t.iter().take(BLOCK).enumerate() {
+            let pose = self.pose(t);
+            for (c, &v) in block.iter_mut().zip(pose.iter()) {
+                c[k] = v;
+            }
+        }
+    }
     /// [`Trajectory::pose`] at every time of `t` (s) into `poses` (as
-    /// long); override where a block is cheaper than one pose at a time.
+    /// long), a block at a time.
+    #[inline(always)]
     fn poses(&self, t: &[T], poses: &mut [Vector4<T>]) {
-        for (pose, &t) in poses.iter_mut().zip(t) {
-            *pose = self.pose(t);
+        for (t, poses) in t.chunks(BLOCK).zip(poses.chunks_mut(BLOCK)) {
+            let mut block = [[T::zero(); BLOCK]; 4];
+            self.pose_block(t, &mut block);
+            for (k, pose) in poses.iter_mut().take(t.len()).enumerate() {
+                *pose = pose_of(&block, k);
+            }
         }
     }
 }
@@ -37,8 +54,8 @@ impl<T: Real> Trajectory<T> for GatePlan<T> {
         GatePlan::pose(self, t)
     }
     #[inline(always)]
-    fn poses(&self, t: &[T], poses: &mut [Vector4<T>]) {
-        GatePlan::poses(self, t, poses)
+    fn pose_block(&self, t: &[T], block: &mut PoseBlock<T>) {
+        GatePlan::pose_block(self, t, block)
     }
 }
 
