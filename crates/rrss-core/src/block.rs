@@ -42,7 +42,8 @@ pub(crate) fn pose_of<T: Real>(block: &PoseBlock<T>, k: usize) -> Vector4<T> {
 impl<T: Real> Robot<T> {
     /// Arm angles `q[k]` of every pose `poses[k]` (m, rad), eq. (1), (4):
     /// the values and the errors of [`Robot::inverse`], pose by pose,
-    /// several times faster on long inputs.
+    /// faster on long inputs, the more so the wider the SIMD unit (see
+    /// the module docs).
     ///
     /// On error returns the index of the first pose that fails and why;
     /// `q` then holds the angles of every pose before it (later entries

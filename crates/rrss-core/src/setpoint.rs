@@ -161,7 +161,7 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
     /// Positions-only setpoints `first, first + 1, ..` into `t` (s),
     /// `poses` (m, rad) and `q` (arm angles, rad), as many as `t` is long
     /// (the other two at least as long): the values of
-    /// [`Setpoints::positions`], bit for bit, several times faster
+    /// [`Setpoints::positions`], bit for bit, and faster
     /// ([`Trajectory::poses`] and [`Robot::inverse_many`]).
     ///
     /// On error returns the index of the first setpoint that fails and
