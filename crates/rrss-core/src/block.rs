@@ -20,7 +20,7 @@
 
 use crate::elementary::{atan2, sin_cos, sin_cos_kernel};
 use crate::geometry::Robot;
-use crate::kinematics::check_pose;
+use crate::kinematics::{check_pose, PoseTerms};
 use crate::real::Real;
 use crate::Error;
 use nalgebra::{Vector3, Vector4};
@@ -111,29 +111,27 @@ impl<T: Real> Robot<T> {
         let (mut d2, mut alpha) = ([[zero; BLOCK]; 4], [[zero; BLOCK]; 4]);
         let [x, y, z, _] = block;
         for k in 0..BLOCK {
-            let r = Vector3::new(x[k], y[k], z[k]);
-            self.chain_at::<0>(k, &r, st[k], ct[k], &mut d2, &mut alpha);
-            self.chain_at::<1>(k, &r, st[k], ct[k], &mut d2, &mut alpha);
-            self.chain_at::<2>(k, &r, st[k], ct[k], &mut d2, &mut alpha);
-            self.chain_at::<3>(k, &r, st[k], ct[k], &mut d2, &mut alpha);
+            let terms = self.pose_terms(Vector3::new(x[k], y[k], z[k]), st[k], ct[k]);
+            self.chain_at::<0>(k, &terms, &mut d2, &mut alpha);
+            self.chain_at::<1>(k, &terms, &mut d2, &mut alpha);
+            self.chain_at::<2>(k, &terms, &mut d2, &mut alpha);
+            self.chain_at::<3>(k, &terms, &mut d2, &mut alpha);
         }
         // Every check at once, without branches; the exact error (the
         // first pose, in the order of `inverse`) only when one fails.
-        let lim = self.limits();
-        let g = self.geometry();
-        let margin = lim.min_transmission * (g.l1 + g.l1) * g.l2;
+        let (lim, margin2) = (self.limits(), self.reach_margin2());
         let mut ok = true;
         for k in 0..q.len().min(BLOCK) {
             ok &= block.iter().fold(true, |f, c| f & c[k].is_finite());
             for i in 0..4 {
                 let (d2, a) = (d2[i][k], alpha[i][k]);
-                ok &= d2 >= zero && d2 >= margin * margin;
+                ok &= d2 >= zero && d2 >= margin2;
                 ok &= a >= lim.alpha_min && a <= lim.alpha_max;
             }
         }
         for (k, q) in q.iter_mut().take(BLOCK).enumerate() {
             if !ok {
-                self.check_pose_k(&pose_of(block, k), &d2, &alpha, k)
+                self.check_pose_k(&pose_of(block, k), &d2, &alpha, k, margin2)
                     .map_err(|e| (k, e))?;
             }
             *q = Vector4::new(alpha[0][k], alpha[1][k], alpha[2][k], alpha[3][k]);
@@ -150,26 +148,25 @@ impl<T: Real> Robot<T> {
         d2: &[[T; BLOCK]; 4],
         alpha: &[[T; BLOCK]; 4],
         k: usize,
+        margin2: T,
     ) -> Result<(), Error> {
         check_pose(x, "pose")?;
-        (0..4).try_for_each(|i| self.check_reach(i, d2[i][k]))?;
+        (0..4).try_for_each(|i| self.check_reach(i, d2[i][k], margin2))?;
         (0..4).try_for_each(|i| self.check_angle(i, alpha[i][k]))
     }
 
-    /// `D^2` and the arm angle of chain `I` (0..3) at every pose of a
-    /// block; `I` is a constant so that the fork direction's quarter turn
-    /// folds away and the loop vectorizes.
+    /// `D^2` and the arm angle of chain `I` (0..3) at pose `k` of a block;
+    /// `I` is a constant so that the fork direction's quarter turn folds
+    /// away and the loop over `k` vectorizes.
     #[inline(always)]
     fn chain_at<const I: usize>(
         &self,
         k: usize,
-        r: &Vector3<T>,
-        st: T,
-        ct: T,
+        terms: &PoseTerms<T>,
         d2: &mut [[T; BLOCK]; 4],
         alpha: &mut [[T; BLOCK]; 4],
     ) {
-        let c = self.chain_closure(I, r, st, ct);
+        let c = self.chain_closure(I, terms);
         d2[I][k] = c.d2;
         alpha[I][k] = atan2(c.rs, c.rc);
     }

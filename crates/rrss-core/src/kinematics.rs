@@ -169,33 +169,64 @@ pub(crate) struct Closure<T> {
     pub(crate) rs: T,
 }
 
+/// The terms of eq. (4) that the four chains of one pose share.
+#[derive(Clone, Copy)]
+pub(crate) struct PoseTerms<T> {
+    /// Position r (m).
+    r: Vector3<T>,
+    /// sin and cos of the platform angle theta.
+    st: T,
+    ct: T,
+    /// 2 l1, and F = -2 l1 z (the same for every chain: the a_i and p_i
+    /// lie in their platforms' planes, so m_z = z).
+    two_l1: T,
+    f: T,
+    /// z^2 + l1^2 - l2^2, the part of C common to the chains.
+    cz: T,
+    /// Branch sign s: -1 elbow out, +1 elbow in.
+    sign: T,
+}
+
 impl<T: Real> Robot<T> {
-    /// Eq. (4) for chain `i` (0..3) at position `r` (m) with the platform
-    /// angle's sine and cosine. Scalar and branch-free, so that the
-    /// compiler evaluates many chains side by side: the four of one pose
-    /// in [`Robot::solve`], a block of poses in [`Robot::inverse_many`].
+    /// The shared terms of eq. (4) at position `r` (m) and platform angle
+    /// sine `st` and cosine `ct`.
     #[inline(always)]
-    pub(crate) fn chain_closure(&self, i: usize, r: &Vector3<T>, st: T, ct: T) -> Closure<T> {
+    pub(crate) fn pose_terms(&self, r: Vector3<T>, st: T, ct: T) -> PoseTerms<T> {
         let g = self.geometry();
         let two_l1 = g.l1 + g.l1;
+        PoseTerms {
+            r,
+            st,
+            ct,
+            two_l1,
+            f: -two_l1 * r.z,
+            cz: r.z * r.z + (g.l1 * g.l1 - g.l2 * g.l2),
+            sign: match self.limits().branch {
+                Branch::ElbowOut => -T::one(),
+                Branch::ElbowIn => T::one(),
+            },
+        }
+    }
+
+    /// Eq. (4) for chain `i` (0..3) at a pose. Scalar and branch-free, so
+    /// that the compiler evaluates many chains side by side: the four of
+    /// one pose in [`Robot::solve`], a block of poses in
+    /// [`Robot::inverse_many`].
+    #[inline(always)]
+    pub(crate) fn chain_closure(&self, i: usize, p: &PoseTerms<T>) -> Closure<T> {
+        let (st, ct, r, f) = (p.st, p.ct, &p.r, p.f);
         let (c, s) = fork_dir(i, st, ct);
-        // The a_i and p_i lie in their platforms' planes, so m_z = z for
-        // every chain and F is common.
         let px = ct * self.platform_x[i] - st * self.platform_y[i];
         let py = st * self.platform_x[i] + ct * self.platform_y[i];
         let mx = r.x + px - self.anchor_x[i];
         let my = r.y + py - self.anchor_y[i];
-        let e = two_l1 * (mx * c + my * s);
-        let f = -two_l1 * r.z;
-        let cc = mx * mx + my * my + (r.z * r.z + (g.l1 * g.l1 - g.l2 * g.l2));
+        let e = p.two_l1 * (mx * c + my * s);
+        let cc = mx * mx + my * my + p.cz;
         let r2 = e * e + f * f;
         let d2 = r2 - cc * cc;
         // R^2 (cos a, sin a): the solution of E cos + F sin = C on the
         // circle of radius R = sqrt(E^2 + F^2), taken with branch sign s.
-        let sign = match self.limits().branch {
-            Branch::ElbowOut => -T::one(),
-            Branch::ElbowIn => T::one(),
-        };
+        let sign = p.sign;
         let d = d2.sqrt();
         Closure {
             px,
@@ -209,17 +240,24 @@ impl<T: Real> Robot<T> {
         }
     }
 
-    /// The first failing check of chain `i` (0..3) before its angle:
-    /// out of reach, or transmission `D / (2 l1 l2)` below the margin
-    /// (compared squared).
+    /// The serial-singularity margin on `D^2`: transmission
+    /// `D / (2 l1 l2) >= min_transmission`, squared.
     #[inline(always)]
-    pub(crate) fn check_reach(&self, i: usize, d2: T) -> Result<(), Error> {
+    pub(crate) fn reach_margin2(&self) -> T {
         let g = self.geometry();
         let margin = self.limits().min_transmission * (g.l1 + g.l1) * g.l2;
+        margin * margin
+    }
+
+    /// The first failing check of chain `i` (0..3) before its angle, with
+    /// `margin2` of [`Robot::reach_margin2`]: out of reach, or too close
+    /// to a serial singularity.
+    #[inline(always)]
+    pub(crate) fn check_reach(&self, i: usize, d2: T, margin2: T) -> Result<(), Error> {
         let chain = (i + 1) as u8;
         if !(d2 >= T::zero()) {
             Err(Error::Unreachable { chain })
-        } else if d2 < margin * margin {
+        } else if d2 < margin2 {
             Err(Error::SerialSingularity { chain })
         } else {
             Ok(())
@@ -248,9 +286,11 @@ impl<T: Real> Robot<T> {
         check_pose(x, "pose")?;
         let (st, ct) = sin_cos(x.w);
         let r = x.xyz();
-        let k: [Closure<T>; 4] = lanes(|i| self.chain_closure(i, &r, st, ct));
+        let terms = self.pose_terms(r, st, ct);
+        let k: [Closure<T>; 4] = lanes(|i| self.chain_closure(i, &terms));
+        let margin2 = self.reach_margin2();
         for (i, k) in k.iter().enumerate() {
-            self.check_reach(i, k.d2)?;
+            self.check_reach(i, k.d2, margin2)?;
         }
         let alpha: [T; 4] = lanes(|i| atan2(k[i].rs, k[i].rc));
         for (i, &a) in alpha.iter().enumerate() {
