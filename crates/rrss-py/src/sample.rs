@@ -99,36 +99,35 @@ pub fn positions(
     let q: &mut [Vector4<f64>] = bytemuck::cast_slice_mut(q);
     #[cfg(target_arch = "x86_64")]
     match simd {
-        // SAFETY: `Simd::current` only gives the levels the CPU supports.
-        Simd::Avx512 => return unsafe { positions_avx512(stream, t, pose, q) },
-        // SAFETY: as above.
-        Simd::Avx2 => return unsafe { positions_avx2(stream, t, pose, q) },
-        Simd::Baseline => {}
+        // SAFETY (both): the CPU has the instruction set, checked in the
+        // same arm (`is_x86_feature_detected!` caches its answer).
+        Simd::Avx512 if is_x86_feature_detected!("avx512f") => {
+            return unsafe { positions_avx512(stream, t, pose, q) }
+        }
+        Simd::Avx2 if is_x86_feature_detected!("avx2") => {
+            return unsafe { positions_avx2(stream, t, pose, q) }
+        }
+        _ => {}
     }
     let _ = simd;
     stream.positions_into(0, t, pose, q)
 }
 
-/// [`positions`] compiled with AVX-512F.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn positions_avx512(
-    stream: &Setpoints<'_, f64, GatePlan<f64>>,
-    t: &mut [f64],
-    pose: &mut [Vector4<f64>],
-    q: &mut [Vector4<f64>],
-) -> Result<(), (u32, Error)> {
-    stream.positions_into(0, t, pose, q)
+/// `$name`: [`positions`] compiled with the instruction set `$feature`.
+macro_rules! simd_instance {
+    ($name:ident, $feature:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        fn $name(
+            stream: &Setpoints<'_, f64, GatePlan<f64>>,
+            t: &mut [f64],
+            pose: &mut [Vector4<f64>],
+            q: &mut [Vector4<f64>],
+        ) -> Result<(), (u32, Error)> {
+            stream.positions_into(0, t, pose, q)
+        }
+    };
 }
 
-/// [`positions`] compiled with AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn positions_avx2(
-    stream: &Setpoints<'_, f64, GatePlan<f64>>,
-    t: &mut [f64],
-    pose: &mut [Vector4<f64>],
-    q: &mut [Vector4<f64>],
-) -> Result<(), (u32, Error)> {
-    stream.positions_into(0, t, pose, q)
-}
+simd_instance!(positions_avx512, "avx512f");
+simd_instance!(positions_avx2, "avx2");
