@@ -14,6 +14,8 @@
 //! * [`gate`], [`kmix`], [`scaling`]: the gate (up/over/down) move with
 //!   interpolation superposition and the choice of the overlap `k_mix`.
 //! * [`setpoint`]: the fixed-period setpoint stream for the drives.
+//! * [`block`]: many poses or setpoints at once (analysis, tables), bit
+//!   for bit the values of the one-at-a-time functions.
 //!
 //! The crate is `no_std` without the `std` feature, allocates nothing,
 //! never panics on bad input (every fallible call returns [`Error`]), and
@@ -48,10 +50,10 @@ pub use kinematics::{Conditioning, JointState};
 pub mod gate;
 pub use gate::{CartesianState, GateLegs, GateMove, GatePlan, GateSpec, Leg, LegSpec};
 pub mod arm_peaks;
-pub mod block;
 pub use arm_peaks::{arm_peaks, ArmLimits, ArmPeaks};
 pub mod kmix;
 pub use kmix::{Clearance, Constraints, KMix, Selection, SweepRow};
+pub mod block;
 pub mod scaling;
 pub mod setpoint;
 pub use scaling::{fastest, Fastest};
