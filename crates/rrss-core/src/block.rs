@@ -119,14 +119,12 @@ impl<T: Real> Robot<T> {
         }
         // Every check at once, without branches; the exact error (the
         // first pose, in the order of `inverse`) only when one fails.
-        let (lim, margin2) = (self.limits(), self.reach_margin2());
+        let margin2 = self.reach_margin2();
         let mut ok = true;
         for k in 0..q.len().min(BLOCK) {
             ok &= block.iter().fold(true, |f, c| f & c[k].is_finite());
             for i in 0..4 {
-                let (d2, a) = (d2[i][k], alpha[i][k]);
-                ok &= d2 >= zero && d2 >= margin2;
-                ok &= a >= lim.alpha_min && a <= lim.alpha_max;
+                ok &= self.chain_passes(d2[i][k], alpha[i][k], margin2);
             }
         }
         for (k, q) in q.iter_mut().take(BLOCK).enumerate() {

@@ -68,19 +68,14 @@ pub struct Conditioning<T> {
     pub parallel: T,
 }
 
-/// The four chains solved at one pose, with the intermediate results of
-/// eq. (4) that the velocity level needs; arrays over the chains, so that
-/// the compiler can evaluate the chains side by side.
+/// The four chains solved at one pose, with the terms of eq. (4) that the
+/// velocity level needs.
 #[derive(Clone, Copy)]
 struct Solved<T> {
     alpha: [T; 4],
-    /// R^2 cos(alpha) and R^2 sin(alpha), and R^2.
-    rc: [T; 4],
-    rs: [T; 4],
-    r2: [T; 4],
-    dir: [(T, T); 4],
-    p: [Vector3<T>; 4],
-    m: [Vector3<T>; 4],
+    closures: [Closure<T>; 4],
+    /// Height z of the pose (m): m_z of every chain.
+    z: T,
 }
 
 /// One chain solved at one pose.
@@ -154,6 +149,8 @@ pub(crate) fn check_pose<T: Real>(x: &Vector4<T>, name: &'static str) -> Result<
 /// The terms of eq. (4), `E cos a + F sin a = C`, of one chain at one pose.
 #[derive(Clone, Copy)]
 pub(crate) struct Closure<T> {
+    /// Fork direction (c_i, s_i) of theta + gamma_i.
+    dir: (T, T),
     /// Platform point p_i, turned by theta (m).
     px: T,
     py: T,
@@ -229,6 +226,7 @@ impl<T: Real> Robot<T> {
         let sign = p.sign;
         let d = d2.sqrt();
         Closure {
+            dir: (c, s),
             px,
             py,
             mx,
@@ -262,6 +260,14 @@ impl<T: Real> Robot<T> {
         } else {
             Ok(())
         }
+    }
+
+    /// Whether [`Robot::check_reach`] and [`Robot::check_angle`] both pass
+    /// for a chain, without branches (the block solver's test).
+    #[inline(always)]
+    pub(crate) fn chain_passes(&self, d2: T, alpha: T, margin2: T) -> bool {
+        let lim = self.limits();
+        (d2 >= T::zero() && d2 >= margin2) & (alpha >= lim.alpha_min && alpha <= lim.alpha_max)
     }
 
     /// The joint-limit check of chain `i` (0..3) at angle `alpha` (rad).
@@ -298,12 +304,8 @@ impl<T: Real> Robot<T> {
         }
         Ok(Solved {
             alpha,
-            rc: k.map(|k| k.rc),
-            rs: k.map(|k| k.rs),
-            r2: k.map(|k| k.r2),
-            dir: lanes(|i| fork_dir(i, st, ct)),
-            p: k.map(|k| Vector3::new(k.px, k.py, T::zero())),
-            m: k.map(|k| Vector3::new(k.mx, k.my, r.z)),
+            closures: k,
+            z: r.z,
         })
     }
 
@@ -312,15 +314,16 @@ impl<T: Real> Robot<T> {
         let k = self.solve(x)?;
         let l1 = self.geometry().l1;
         Ok(lanes(|i| {
-            let (ca, sa) = (k.rc[i] / k.r2[i], k.rs[i] / k.r2[i]);
-            let u = Vector3::new(k.dir[i].0 * ca, k.dir[i].1 * ca, -sa);
+            let c = &k.closures[i];
+            let (ca, sa) = (c.rc / c.r2, c.rs / c.r2);
+            let u = Vector3::new(c.dir.0 * ca, c.dir.1 * ca, -sa);
             Chain {
                 alpha: k.alpha[i],
-                dir: k.dir[i],
+                dir: c.dir,
                 sa,
                 ca,
-                p: k.p[i],
-                q: k.m[i] - u * l1,
+                p: Vector3::new(c.px, c.py, T::zero()),
+                q: Vector3::new(c.mx, c.my, k.z) - u * l1,
             }
         }))
     }
