@@ -88,7 +88,7 @@ impl<T: Real> Robot<T> {
     /// Arm angles `q[k]` of the first `q.len()` (at most [`BLOCK`]) poses
     /// of `block`; later lanes of `block` are solved and ignored.
     #[inline(always)]
-    fn inverse_block(
+    pub(crate) fn inverse_block(
         &self,
         block: &PoseBlock<T>,
         q: &mut [Vector4<T>],
@@ -101,12 +101,15 @@ impl<T: Real> Robot<T> {
         let small = theta
             .iter()
             .fold(true, |ok, &th| ok & (th.abs() <= T::frac_pi_4()));
-        for k in 0..BLOCK {
-            (st[k], ct[k]) = if small {
-                sin_cos_kernel(theta[k])
-            } else {
-                sin_cos(theta[k])
-            };
+        // Two loops, not one test per pose: the kernel's loop vectorizes.
+        if small {
+            for k in 0..BLOCK {
+                (st[k], ct[k]) = sin_cos_kernel(theta[k]);
+            }
+        } else {
+            for k in 0..BLOCK {
+                (st[k], ct[k]) = sin_cos(theta[k]);
+            }
         }
         let (mut d2, mut alpha) = ([[zero; BLOCK]; 4], [[zero; BLOCK]; 4]);
         let [x, y, z, _] = block;

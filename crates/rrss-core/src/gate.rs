@@ -344,24 +344,21 @@ impl<T: Real> GatePlan<T> {
         pose
     }
 
-    /// [`GatePlan::pose`] at each of up to [`BLOCK`] times `t` (s), into
-    /// the first lanes of `block`: the same values, bit for bit, evaluated
-    /// leg by leg for the whole block.
+    /// [`GatePlan::pose`] at each of the [`BLOCK`] times `t` (s), into
+    /// `block`: the same values, bit for bit, evaluated leg by leg for the
+    /// whole block.
     #[inline(always)]
-    pub fn pose_block(&self, t: &[T], block: &mut PoseBlock<T>) {
+    pub fn pose_block(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
         let gate = &self.legs.gate;
-        let t = &t[..t.len().min(BLOCK)];
         // From the pick pose, plus each leg's displacement in the order
         // of `pose`.
         for (c, &v) in block.iter_mut().zip(gate.pick.iter()) {
             *c = [v; BLOCK];
         }
-        let (mut local, mut s) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
+        let mut s = [T::zero(); BLOCK];
         for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
-            for (local, &t) in local.iter_mut().zip(t) {
-                *local = t - start;
-            }
-            leg.profile.positions(&local[..t.len()], &mut s[..t.len()]);
+            let local = t.map(|t| t - start);
+            leg.profile.positions(&local, &mut s);
             for (c, &d) in block.iter_mut().zip(leg.direction.iter()) {
                 for (a, &s) in c.iter_mut().zip(&s) {
                     *a += d * s;

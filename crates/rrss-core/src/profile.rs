@@ -13,6 +13,7 @@
 //! state of the previous one, so s and v are continuous by construction
 //! (and a too, for the laws whose acceleration shapes meet).
 
+use crate::block::BLOCK;
 use crate::law::Law;
 use crate::real::{c, non_negative, positive, Real};
 use crate::Error;
@@ -432,14 +433,30 @@ impl<T: Real> Profile<T> {
             // `position` takes this segment for t in [start, end) with
             // t > 0 and t < duration (false for NaN).
             let inside = t.iter().fold(true, |all, &t| {
-                all & (t > zero && t >= seg.start && t < end)
+                all & (t > zero) & (t >= seg.start) & (t < end)
             });
             (inside && seg.harmonic.amplitude == zero).then_some(seg)
         });
         match one_segment {
             Some(seg) => {
-                for (s, &t) in s.iter_mut().zip(t) {
-                    *s = seg.polynomial(t - seg.start);
+                // Horner's scheme from the highest nonzero coefficient:
+                // the value of `polynomial`, bit for bit (for finite u,
+                // which `inside` guarantees, the zero terms above it sum
+                // to a signed zero that adding that coefficient removes),
+                // in fewer steps (degree 5 or 2 for the trapezoids).
+                let p = &seg.poly;
+                let top = p.iter().rposition(|&ck| ck != zero).unwrap_or(7);
+                let mut u = [zero; BLOCK];
+                for (s, t) in s.chunks_mut(BLOCK).zip(t.chunks(BLOCK)) {
+                    for (u, &t) in u.iter_mut().zip(t) {
+                        *u = t - seg.start;
+                    }
+                    s.fill(p[top]);
+                    for &ck in p[..top].iter().rev() {
+                        for (s, &u) in s.iter_mut().zip(&u) {
+                            *s = *s * u + ck;
+                        }
+                    }
                 }
             }
             None => {

@@ -18,11 +18,10 @@ pub trait Trajectory<T: Real> {
     fn pose(&self, t: T) -> Vector4<T> {
         self.state(t).pose
     }
-    /// [`Trajectory::pose`] at each of up to [`BLOCK`] times `t` (s),
-    /// into the first lanes of `block`; override where a block is cheaper
-    /// than one pose at a time.
-    fn pose_block(&self, t: &[T], block: &mut PoseBlock<T>) {
-        for (k, &t) in t.iter().take(BLOCK).enumerate() {
+    /// [`Trajectory::pose`] at each of the [`BLOCK`] times `t` (s), into
+    /// `block`; override where a block is cheaper than one pose at a time.
+    fn pose_block(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
+        for (k, &t) in t.iter().enumerate() {
             let pose = self.pose(t);
             for (c, &v) in block.iter_mut().zip(pose.iter()) {
                 c[k] = v;
@@ -35,12 +34,22 @@ pub trait Trajectory<T: Real> {
     fn poses(&self, t: &[T], poses: &mut [Vector4<T>]) {
         for (t, poses) in t.chunks(BLOCK).zip(poses.chunks_mut(BLOCK)) {
             let mut block = [[T::zero(); BLOCK]; 4];
-            self.pose_block(t, &mut block);
+            self.pose_block(&full_block(t), &mut block);
             for (k, pose) in poses.iter_mut().take(t.len()).enumerate() {
                 *pose = pose_of(&block, k);
             }
         }
     }
+}
+
+/// `t` (1 to [`BLOCK`] times) padded to a whole block by repeating its
+/// last time: every lane holds a time of the input, so that a block is
+/// always computed whole (fixed trip counts, full SIMD registers) and
+/// the extra lanes, solved and ignored, cannot fail on their own.
+#[inline(always)]
+pub(crate) fn full_block<T: Real>(t: &[T]) -> [T; BLOCK] {
+    let last = t.len().saturating_sub(1);
+    core::array::from_fn(|k| t.get(k.min(last)).copied().unwrap_or(T::zero()))
 }
 
 impl<T: Real> Trajectory<T> for GatePlan<T> {
@@ -54,7 +63,7 @@ impl<T: Real> Trajectory<T> for GatePlan<T> {
         GatePlan::pose(self, t)
     }
     #[inline(always)]
-    fn pose_block(&self, t: &[T], block: &mut PoseBlock<T>) {
+    fn pose_block(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
         GatePlan::pose_block(self, t, block)
     }
 }
@@ -161,8 +170,10 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
     /// Positions-only setpoints `first, first + 1, ..` into `t` (s),
     /// `poses` (m, rad) and `q` (arm angles, rad), as many as `t` is long
     /// (the other two at least as long): the values of
-    /// [`Setpoints::positions`], bit for bit, and faster
-    /// ([`Trajectory::poses`] and [`Robot::inverse_many`]).
+    /// [`Setpoints::positions`], bit for bit, and faster: a block of
+    /// [`BLOCK`] setpoints at a time, [`Trajectory::pose_block`] handing
+    /// its poses to the block solver of [`Robot::inverse_many`] in the
+    /// layout they are computed in.
     ///
     /// On error returns the index of the first setpoint that fails and
     /// why; the entries before it are filled. Asking past the end of the
@@ -183,13 +194,23 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
         if poses.len() < n || q.len() < n {
             return Err((first, Error::BufferTooSmall { needed: n }));
         }
-        for (k, t) in t.iter_mut().enumerate() {
-            *t = self.time(first + k as u32);
+        let (poses, q) = (&mut poses[..n], &mut q[..n]);
+        let blocks = t.chunks_mut(BLOCK).zip(poses.chunks_mut(BLOCK));
+        for (b, ((t, poses), q)) in blocks.zip(q.chunks_mut(BLOCK)).enumerate() {
+            let start = first + (b * BLOCK) as u32;
+            for (k, t) in t.iter_mut().enumerate() {
+                *t = self.time(start + k as u32);
+            }
+            let mut block = [[T::zero(); BLOCK]; 4];
+            self.path.pose_block(&full_block(t), &mut block);
+            for (k, pose) in poses.iter_mut().enumerate() {
+                *pose = pose_of(&block, k);
+            }
+            self.robot
+                .inverse_block(&block, q)
+                .map_err(|(k, e)| (start + k as u32, e))?;
         }
-        self.path.poses(t, &mut poses[..n]);
-        self.robot
-            .inverse_many(&poses[..n], q)
-            .map_err(|(k, e)| (first + k as u32, e))
+        Ok(())
     }
 }
 
