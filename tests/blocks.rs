@@ -6,6 +6,7 @@
 use nalgebra::Vector4;
 use rrss_core::block::BLOCK;
 use rrss_core::law::LAW_NAMES;
+use rrss_core::real::Fused;
 use rrss_core::setpoint::{Setpoints, Trajectory};
 use rrss_core::{Cycle, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Profile, Real, Robot};
 use rrss_tests::{cases, standard_legs, Rng};
@@ -269,4 +270,75 @@ fn positions_into_errors_name_the_first_failing_setpoint() {
         let (_, x, a) = stream.positions(k).unwrap();
         assert!(same(&poses[k as usize], &x) && same(&q[k as usize], &a));
     }
+}
+
+/// The largest difference between two vectors' components.
+fn largest_difference(a: &Vector4<f64>, b: &Vector4<f64>) -> f64 {
+    (a - b).amax()
+}
+
+#[test]
+fn fused_positions_are_the_stream_to_a_few_ulp() {
+    // `Fused` runs here through the C library's `fma`, correctly rounded:
+    // the bits of a hardware fused multiply-add.
+    let (robot, legs) = standard_legs();
+    let mut differs = false;
+    for k_mix in [0.0, 0.5, 0.73, 1.0] {
+        let plan = GatePlan::new(legs, k_mix).unwrap();
+        let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
+        let n = stream.count_total() as usize;
+        let (mut t, mut poses, mut q) = (
+            vec![0.0; n],
+            vec![Vector4::zeros(); n],
+            vec![Vector4::zeros(); n],
+        );
+        stream
+            .positions_into_with::<Fused>(0, &mut t, &mut poses, &mut q)
+            .unwrap();
+        let (mut pose_error, mut q_error, mut scale) = (0.0f64, 0.0f64, 0.0f64);
+        for (i, ((&t, x), a)) in t.iter().zip(&poses).zip(&q).enumerate() {
+            let (ti, xi, qi) = stream.positions(i as u32).unwrap();
+            assert_eq!(t.to_bits(), ti.to_bits(), "time {i}");
+            pose_error = pose_error.max(largest_difference(x, &xi));
+            q_error = q_error.max(largest_difference(a, &qi));
+            scale = scale.max(xi.amax());
+            differs |= !(same(x, &xi) && same(a, &qi));
+        }
+        // A few units in the last place of the coordinates (m) and of the
+        // arm angles (rad, up to pi).
+        assert!(
+            pose_error <= 4.0 * f64::EPSILON * scale,
+            "k_mix {k_mix}: pose {pose_error:e} m"
+        );
+        assert!(
+            q_error <= 8.0 * f64::EPSILON * std::f64::consts::PI,
+            "k_mix {k_mix}: q {q_error:e} rad"
+        );
+    }
+    assert!(
+        differs,
+        "Fused gave the bits of Separate everywhere: not fused?"
+    );
+    // The same first failing setpoint and error as the one-at-a-time stream.
+    let far = GateMove {
+        pick: Vector4::new(0.0, 0.0, -0.45, 0.0),
+        place: Vector4::new(0.7, 0.0, -0.45, 0.0),
+        lift: 0.025,
+    };
+    let legs = GateLegs::plan(&far, &GateSpec::uniform(Law::corrected345(), 25.0)).unwrap();
+    let plan = GatePlan::new(legs, 0.5).unwrap();
+    let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
+    let n = stream.count_total() as usize;
+    let first = (0..n as u32)
+        .find(|&i| stream.positions(i).is_err())
+        .unwrap();
+    let (mut t, mut poses, mut q) = (
+        vec![0.0; n],
+        vec![Vector4::zeros(); n],
+        vec![Vector4::zeros(); n],
+    );
+    let (i, e) = stream
+        .positions_into_with::<Fused>(0, &mut t, &mut poses, &mut q)
+        .unwrap_err();
+    assert_eq!((i, Err(e)), (first, stream.positions(first).map(|_| ())));
 }

@@ -21,7 +21,7 @@
 use crate::elementary::{atan2, sin_cos, sin_cos_kernel};
 use crate::geometry::Robot;
 use crate::kinematics::{check_pose, PoseTerms};
-use crate::real::Real;
+use crate::real::{MulAdd, Real, Separate};
 use crate::Error;
 use nalgebra::{Vector3, Vector4};
 
@@ -79,16 +79,17 @@ impl<T: Real> Robot<T> {
                     c[k] = v;
                 }
             }
-            self.inverse_block(&block, &mut q[..x.len()])
+            self.inverse_block::<Separate>(&block, &mut q[..x.len()])
                 .map_err(|(k, e)| (b * BLOCK + k, e))?;
         }
         Ok(())
     }
 
     /// Arm angles `q[k]` of the first `q.len()` (at most [`BLOCK`]) poses
-    /// of `block`; later lanes of `block` are solved and ignored.
+    /// of `block`; later lanes of `block` are solved and ignored. `M`
+    /// evaluates the multiply-adds of the polynomials.
     #[inline(always)]
-    pub(crate) fn inverse_block(
+    pub(crate) fn inverse_block<M: MulAdd>(
         &self,
         block: &PoseBlock<T>,
         q: &mut [Vector4<T>],
@@ -104,7 +105,7 @@ impl<T: Real> Robot<T> {
         // Two loops, not one test per pose: the kernel's loop vectorizes.
         if small {
             for k in 0..BLOCK {
-                (st[k], ct[k]) = sin_cos_kernel(theta[k]);
+                (st[k], ct[k]) = sin_cos_kernel::<T, M>(theta[k]);
             }
         } else {
             for k in 0..BLOCK {
@@ -115,10 +116,10 @@ impl<T: Real> Robot<T> {
         let [x, y, z, _] = block;
         for k in 0..BLOCK {
             let terms = self.pose_terms(Vector3::new(x[k], y[k], z[k]), st[k], ct[k]);
-            self.chain_at::<0>(k, &terms, &mut d2, &mut alpha);
-            self.chain_at::<1>(k, &terms, &mut d2, &mut alpha);
-            self.chain_at::<2>(k, &terms, &mut d2, &mut alpha);
-            self.chain_at::<3>(k, &terms, &mut d2, &mut alpha);
+            self.chain_at::<M, 0>(k, &terms, &mut d2, &mut alpha);
+            self.chain_at::<M, 1>(k, &terms, &mut d2, &mut alpha);
+            self.chain_at::<M, 2>(k, &terms, &mut d2, &mut alpha);
+            self.chain_at::<M, 3>(k, &terms, &mut d2, &mut alpha);
         }
         // Every check at once, without branches; the exact error (the
         // first pose, in the order of `inverse`) only when one fails.
@@ -160,7 +161,7 @@ impl<T: Real> Robot<T> {
     /// `I` is a constant so that the fork direction's quarter turn folds
     /// away and the loop over `k` vectorizes.
     #[inline(always)]
-    fn chain_at<const I: usize>(
+    fn chain_at<M: MulAdd, const I: usize>(
         &self,
         k: usize,
         terms: &PoseTerms<T>,
@@ -169,6 +170,6 @@ impl<T: Real> Robot<T> {
     ) {
         let c = self.chain_closure(I, terms);
         d2[I][k] = c.d2;
-        alpha[I][k] = atan2(c.rs, c.rc);
+        alpha[I][k] = atan2::<T, M>(c.rs, c.rc);
     }
 }

@@ -29,7 +29,7 @@
 // The coefficients are printed as in fdlibm, to more digits than f64 holds.
 #![allow(clippy::excessive_precision)]
 
-use crate::real::{c, Real};
+use crate::real::{c, MulAdd, Real, Separate};
 
 /// fdlibm's `aT[0..10]`: atan(b) = b - b z (aT0 + aT1 z + ... + aT10 z^10).
 const AT: [f64; 11] = [
@@ -62,8 +62,9 @@ const TAN_PI_8: f64 = 0.414_213_562_373_095_048_8;
 /// 0 for the origin. Branch-free: the compiler evaluates many calls side
 /// by side in SIMD registers (the four chains of one pose, or a block of
 /// poses).
+/// `M` evaluates the polynomial's multiply-adds.
 #[inline(always)]
-pub(crate) fn atan2<T: Real>(y: T, x: T) -> T {
+pub(crate) fn atan2<T: Real, M: MulAdd>(y: T, x: T) -> T {
     let zero = T::zero();
     let (ax, ay) = (x.abs(), y.abs());
     let steep = ay > ax;
@@ -99,7 +100,7 @@ pub(crate) fn atan2<T: Real>(y: T, x: T) -> T {
         (k, sb) = (-k, -sb);
     }
     // atan(b) = b - b z P(z), times the sign, plus the offset.
-    (k + sb) - sb * (z * polynomial(z, coefficients))
+    (k + sb) - sb * (z * polynomial::<T, M>(z, coefficients))
 }
 
 /// `sum_k coefficients[k] z^k`, as the even and odd halves in `z^2`
@@ -107,17 +108,17 @@ pub(crate) fn atan2<T: Real>(y: T, x: T) -> T {
 /// multiply-adds of Horner's scheme (the IK is latency-bound), with the
 /// same accuracy on these small arguments.
 #[inline(always)]
-fn polynomial<T: Real>(z: T, coefficients: &[f64]) -> T {
+fn polynomial<T: Real, M: MulAdd>(z: T, coefficients: &[f64]) -> T {
     let z2 = z * z;
     let (mut even, mut odd) = (T::zero(), T::zero());
     for (k, &ck) in coefficients.iter().enumerate().rev() {
         if k % 2 == 0 {
-            even = even * z2 + c(ck);
+            even = M::mul_add(even, z2, c(ck));
         } else {
-            odd = odd * z2 + c(ck);
+            odd = M::mul_add(odd, z2, c(ck));
         }
     }
-    even + z * odd
+    M::mul_add(z, odd, even)
 }
 
 /// fdlibm's `__kernel_sin` coefficients S1..S6 (`x + x^3 (S1 + ...)`).
@@ -177,7 +178,7 @@ pub(crate) fn sin_cos<T: Real>(theta: T) -> (T, T) {
         let k = (theta * c(core::f64::consts::FRAC_2_PI) + magic) - magic;
         (k, (theta - k * c(pio2_1)) - k * c(pio2_1t))
     };
-    let (sin, cos) = sin_cos_kernel(r);
+    let (sin, cos) = sin_cos_kernel::<T, Separate>(r);
     let quadrant = k.truncate_to_i32() & 3;
     match quadrant {
         0 => (sin, cos),
@@ -189,16 +190,20 @@ pub(crate) fn sin_cos<T: Real>(theta: T) -> (T, T) {
 
 /// `(sin(r), cos(r))` for `|r| <= pi/4` (rad), with no reduction: what
 /// [`sin_cos`] returns there, bit for bit, and branch-free, so that a
-/// block of angles is evaluated side by side.
+/// block of angles is evaluated side by side. `M` evaluates the
+/// polynomials' multiply-adds.
 #[inline(always)]
-pub(crate) fn sin_cos_kernel<T: Real>(r: T) -> (T, T) {
+pub(crate) fn sin_cos_kernel<T: Real, M: MulAdd>(r: T) -> (T, T) {
     let terms = if T::default_epsilon() > c(1e-10) {
         4
     } else {
         6
     };
     let z = r * r;
-    let (ps, pc) = (polynomial(z, &SIN[..terms]), polynomial(z, &COS[..terms]));
+    let (ps, pc) = (
+        polynomial::<T, M>(z, &SIN[..terms]),
+        polynomial::<T, M>(z, &COS[..terms]),
+    );
     let sin = r + r * z * ps;
     let cos = T::one() - z * c(0.5) + z * z * pc;
     (sin, cos)
@@ -206,11 +211,11 @@ pub(crate) fn sin_cos_kernel<T: Real>(r: T) -> (T, T) {
 
 #[cfg(test)]
 mod tests {
-    use super::atan2;
+    use super::{atan2, sin_cos, sin_cos_kernel};
+    use crate::real::{Fused, MulAdd, Separate};
 
     #[test]
     fn sin_cos_agrees_with_std() {
-        use super::sin_cos;
         let ulps = |a: f64, b: f64| (a - b).abs() / f64::EPSILON;
         for i in 0..200_001 {
             let theta = (i as f64 - 100_000.0) * 1e-4 * 7.3 + 1e-7;
@@ -234,7 +239,21 @@ mod tests {
     }
 
     #[test]
-    fn agrees_with_std_to_two_ulp() {
+    fn fused_sin_cos_kernel_agrees_with_std() {
+        let ulps = |a: f64, b: f64| (a - b).abs() / f64::EPSILON;
+        for i in 0..100_001 {
+            let r = (i as f64 / 50_000.0 - 1.0) * core::f64::consts::FRAC_PI_4;
+            let ((s, c), (rs, rc)) = (sin_cos_kernel::<_, Fused>(r), r.sin_cos());
+            assert!(ulps(s, rs) <= 2.0 && ulps(c, rc) <= 2.0, "r {r}");
+            let (s, c) = sin_cos_kernel::<_, Fused>(r as f32);
+            let (rs, rc) = (r as f32).sin_cos();
+            assert!((s - rs).abs() <= 2.0 * f32::EPSILON && (c - rc).abs() <= 2.0 * f32::EPSILON);
+        }
+    }
+
+    /// `atan2` with the multiply-adds of `M` against the C library's:
+    /// within 2 ulp, and exact on the axes and diagonals.
+    fn atan2_agrees_with_std<M: MulAdd>() {
         let mut worst = 0.0f64;
         let n = 2000;
         for i in 0..n {
@@ -242,12 +261,12 @@ mod tests {
                 let phi = -core::f64::consts::PI
                     + 2.0 * core::f64::consts::PI * (i as f64 + 0.5) / n as f64;
                 let (y, x) = (r * phi.sin(), r * phi.cos());
-                let (ours, reference) = (atan2(y, x), y.atan2(x));
+                let (ours, reference) = (atan2::<_, M>(y, x), y.atan2(x));
                 worst = worst.max(
                     (ours - reference).abs()
                         / (reference.abs() * f64::EPSILON).max(f64::MIN_POSITIVE),
                 );
-                let ours32 = atan2(y as f32, x as f32);
+                let ours32 = atan2::<_, M>(y as f32, x as f32);
                 assert!(
                     (ours32 - (y as f32).atan2(x as f32)).abs()
                         <= 2.0 * f32::EPSILON * ours32.abs().max(1e-30)
@@ -265,9 +284,15 @@ mod tests {
             (0.0, 0.0),
         ] {
             assert!(
-                (atan2(y, x) - f64::atan2(y, x)).abs() <= 4.0 * f64::EPSILON,
+                (atan2::<_, M>(y, x) - f64::atan2(y, x)).abs() <= 4.0 * f64::EPSILON,
                 "({y}, {x})"
             );
         }
+    }
+
+    #[test]
+    fn atan2_agrees_with_std_to_two_ulp() {
+        atan2_agrees_with_std::<Separate>();
+        atan2_agrees_with_std::<Fused>();
     }
 }

@@ -23,7 +23,7 @@
 use crate::block::{PoseBlock, BLOCK};
 use crate::law::Law;
 use crate::profile::Profile;
-use crate::real::{c, non_negative, positive, Real};
+use crate::real::{c, non_negative, positive, MulAdd, Real};
 use crate::Error;
 use nalgebra::Vector4;
 
@@ -346,9 +346,10 @@ impl<T: Real> GatePlan<T> {
 
     /// [`GatePlan::pose`] at each of the [`BLOCK`] times `t` (s), into
     /// `block`: the same values, bit for bit, evaluated leg by leg for the
-    /// whole block.
+    /// whole block (`M` evaluates the multiply-adds of the motion laws'
+    /// polynomials, see [`Profile::positions_with`]).
     #[inline(always)]
-    pub fn pose_block(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
+    pub fn pose_block<M: MulAdd>(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
         let gate = &self.legs.gate;
         // From the pick pose, plus each leg's displacement in the order
         // of `pose`.
@@ -358,7 +359,7 @@ impl<T: Real> GatePlan<T> {
         let mut s = [T::zero(); BLOCK];
         for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
             let local = t.map(|t| t - start);
-            leg.profile.positions(&local, &mut s);
+            leg.profile.positions_with::<M>(&local, &mut s);
             for (c, &d) in block.iter_mut().zip(leg.direction.iter()) {
                 for (a, &s) in c.iter_mut().zip(&s) {
                     *a += d * s;

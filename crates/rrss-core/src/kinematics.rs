@@ -40,7 +40,7 @@
 
 use crate::elementary::{atan2, sin_cos};
 use crate::geometry::{Branch, Robot};
-use crate::real::{c, lanes, Real};
+use crate::real::{c, lanes, Real, Separate};
 use crate::Error;
 use nalgebra::{Matrix4, RowVector4, Vector3, Vector4};
 
@@ -298,7 +298,7 @@ impl<T: Real> Robot<T> {
         for (i, k) in k.iter().enumerate() {
             self.check_reach(i, k.d2, margin2)?;
         }
-        let alpha: [T; 4] = lanes(|i| atan2(k[i].rs, k[i].rc));
+        let alpha: [T; 4] = lanes(|i| atan2::<T, Separate>(k[i].rs, k[i].rc));
         for (i, &a) in alpha.iter().enumerate() {
             self.check_angle(i, a)?;
         }

@@ -15,7 +15,7 @@
 
 use crate::block::BLOCK;
 use crate::law::Law;
-use crate::real::{c, non_negative, positive, Real};
+use crate::real::{c, non_negative, positive, MulAdd, Real, Separate};
 use crate::Error;
 
 /// Most segments any law needs (the 345-corrected trapezoid with cruise).
@@ -416,6 +416,14 @@ impl<T: Real> Profile<T> {
     /// polynomial evaluated for all times side by side.
     #[inline(always)]
     pub fn positions(&self, t: &[T], s: &mut [T]) {
+        self.positions_with::<Separate>(t, s)
+    }
+
+    /// [`Profile::positions`] with the multiply-adds of the one-segment
+    /// polynomial evaluated by `M` ([`crate::real::Fused`]: within a few
+    /// ulp of `position`, not bit for bit).
+    #[inline(always)]
+    pub fn positions_with<M: MulAdd>(&self, t: &[T], s: &mut [T]) {
         let zero = T::zero();
         // `position` rests at 0 for !(t > 0) (NaN included) and at the
         // distance from the duration on.
@@ -454,7 +462,7 @@ impl<T: Real> Profile<T> {
                     s.fill(p[top]);
                     for &ck in p[..top].iter().rev() {
                         for (s, &u) in s.iter_mut().zip(&u) {
-                            *s = *s * u + ck;
+                            *s = M::mul_add(*s, u, ck);
                         }
                     }
                 }

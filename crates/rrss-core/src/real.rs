@@ -67,3 +67,38 @@ pub(crate) fn non_negative<T: Real>(value: T, param: &'static str) -> Result<T, 
 pub(crate) fn lanes<V>(f: impl Fn(usize) -> V) -> [V; 4] {
     [f(0), f(1), f(2), f(3)]
 }
+
+/// How the polynomial kernels of the block paths (the arm angles' `atan2`,
+/// the platform angle's `sin_cos`, the motion laws' Horner scheme)
+/// evaluate `a * b + c`: [`Separate`] or [`Fused`].
+pub trait MulAdd {
+    /// `a * b + c`.
+    fn mul_add<T: Real>(a: T, b: T, c: T) -> T;
+}
+
+/// `a * b + c` rounded twice, as written: the same bits on every target
+/// (the default, and what the one-at-a-time functions do).
+#[derive(Clone, Copy, Debug)]
+pub struct Separate;
+
+impl MulAdd for Separate {
+    #[inline(always)]
+    fn mul_add<T: Real>(a: T, b: T, c: T) -> T {
+        a * b + c
+    }
+}
+
+/// `a * b + c` rounded once (a fused multiply-add): fewer instructions and
+/// at least as accurate, so the results differ from [`Separate`] in the
+/// last bits. One instruction only in code compiled for a CPU that has it
+/// (x86-64 with `#[target_feature(enable = "fma")]`, AArch64); elsewhere
+/// a software routine, correct but slow.
+#[derive(Clone, Copy, Debug)]
+pub struct Fused;
+
+impl MulAdd for Fused {
+    #[inline(always)]
+    fn mul_add<T: Real>(a: T, b: T, c: T) -> T {
+        a.mul_add(b, c)
+    }
+}

@@ -4,7 +4,7 @@ use crate::block::{pose_of, PoseBlock, BLOCK};
 use crate::gate::{CartesianState, GateMove, GatePlan};
 use crate::geometry::Robot;
 use crate::kinematics::JointState;
-use crate::real::{c, non_negative, positive, Real};
+use crate::real::{c, non_negative, positive, MulAdd, Real, Separate};
 use crate::Error;
 use nalgebra::Vector4;
 
@@ -20,7 +20,9 @@ pub trait Trajectory<T: Real> {
     }
     /// [`Trajectory::pose`] at each of the [`BLOCK`] times `t` (s), into
     /// `block`; override where a block is cheaper than one pose at a time.
-    fn pose_block(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
+    /// `M` evaluates the multiply-adds of polynomials where the override
+    /// has them ([`crate::real::Separate`]: bit for bit `pose`).
+    fn pose_block<M: MulAdd>(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
         for (k, &t) in t.iter().enumerate() {
             let pose = self.pose(t);
             for (c, &v) in block.iter_mut().zip(pose.iter()) {
@@ -34,7 +36,7 @@ pub trait Trajectory<T: Real> {
     fn poses(&self, t: &[T], poses: &mut [Vector4<T>]) {
         for (t, poses) in t.chunks(BLOCK).zip(poses.chunks_mut(BLOCK)) {
             let mut block = [[T::zero(); BLOCK]; 4];
-            self.pose_block(&full_block(t), &mut block);
+            self.pose_block::<Separate>(&full_block(t), &mut block);
             for (k, pose) in poses.iter_mut().take(t.len()).enumerate() {
                 *pose = pose_of(&block, k);
             }
@@ -63,8 +65,8 @@ impl<T: Real> Trajectory<T> for GatePlan<T> {
         GatePlan::pose(self, t)
     }
     #[inline(always)]
-    fn pose_block(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
-        GatePlan::pose_block(self, t, block)
+    fn pose_block<M: MulAdd>(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
+        GatePlan::pose_block::<M>(self, t, block)
     }
 }
 
@@ -186,6 +188,23 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
         poses: &mut [Vector4<T>],
         q: &mut [Vector4<T>],
     ) -> Result<(), (u32, Error)> {
+        self.positions_into_with::<Separate>(first, t, poses, q)
+    }
+
+    /// [`Setpoints::positions_into`] with the multiply-adds of the
+    /// polynomials (the motion laws' and those of `atan2` and `sin_cos`
+    /// in the IK) evaluated by `M`. With [`crate::real::Fused`], in code
+    /// compiled for a CPU with fused multiply-add, about a tenth faster
+    /// and within a few ulp of [`Setpoints::positions`] instead of equal
+    /// to it (the Python module's AVX2 and AVX-512 paths).
+    #[inline(always)]
+    pub fn positions_into_with<M: MulAdd>(
+        &self,
+        first: u32,
+        t: &mut [T],
+        poses: &mut [Vector4<T>],
+        q: &mut [Vector4<T>],
+    ) -> Result<(), (u32, Error)> {
         let n = t.len();
         if first as usize + n > self.count as usize {
             let why = "the stream has fewer setpoints";
@@ -202,12 +221,12 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
                 *t = self.time(start + k as u32);
             }
             let mut block = [[T::zero(); BLOCK]; 4];
-            self.path.pose_block(&full_block(t), &mut block);
+            self.path.pose_block::<M>(&full_block(t), &mut block);
             for (k, pose) in poses.iter_mut().enumerate() {
                 *pose = pose_of(&block, k);
             }
             self.robot
-                .inverse_block(&block, q)
+                .inverse_block::<M>(&block, q)
                 .map_err(|(k, e)| (start + k as u32, e))?;
         }
         Ok(())

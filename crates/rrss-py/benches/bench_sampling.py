@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import math
 import platform
+import statistics
 import sys
 import timeit
 
@@ -145,12 +146,25 @@ def best(f, repeat: int) -> float:
     return min(timer.repeat(repeat=repeat, number=number)) / number
 
 
+def interleaved(calls: dict, repeat: int) -> dict:
+    """Times of one call (s) of each of `calls`, one list per name: `repeat`
+    rounds, each timing every call in turn over a loop of about 0.2 s, so
+    that a slow spell of a shared machine falls on all of them alike."""
+    timers = {name: timeit.Timer(f) for name, f in calls.items()}
+    numbers = {name: t.autorange()[0] for name, t in timers.items()}
+    times = {name: [] for name in calls}
+    for _ in range(repeat):
+        for name, t in timers.items():
+            times[name].append(t.timeit(numbers[name]) / numbers[name])
+    return times
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--dt", type=float, default=1e-4, help="sampling period (s), default 1e-4")
     ap.add_argument("--k-mix", type=float, default=0.73, help="overlap ratio, default 0.73 (the paper's)")
     ap.add_argument("--a-max", type=float, default=25.0, help="peak acceleration (m/s^2), default 25")
-    ap.add_argument("--repeat", type=int, default=7, help="timing rounds, default 7")
+    ap.add_argument("--repeat", type=int, default=15, help="timing rounds, default 15")
     args = ap.parse_args(argv)
 
     pick, place, lift = rrss.standard_move()
@@ -171,10 +185,18 @@ def main(argv=None) -> int:
         return 1
 
     dt = args.dt
-    t_rrss = best(lambda: plan.sample(dt, positions_only=True), args.repeat)
-    t_full = best(lambda: plan.sample(dt), args.repeat)
-    t_numpy = best(lambda: ref.sample(dt), args.repeat)
-    t_np_ik = best(lambda: ref.ik(pose), args.repeat)
+    times = interleaved(
+        {
+            "rrss": lambda: plan.sample(dt, positions_only=True),
+            "full": lambda: plan.sample(dt),
+            "numpy": lambda: ref.sample(dt),
+            "np_ik": lambda: ref.ik(pose),
+        },
+        args.repeat,
+    )
+    t_rrss, t_full, t_numpy, t_np_ik = (min(times[k]) for k in ("rrss", "full", "numpy", "np_ik"))
+    # The ratio within each round (the same conditions for both sides).
+    round_ratios = sorted(a / b for a, b in zip(times["numpy"], times["rrss"]))
     # Not the acceptance baseline: the same numpy IK called once per setpoint.
     t_loop = best(lambda: [ref.ik(pose[i : i + 1]) for i in range(len(pose))], 1)
     n = len(t)
@@ -187,8 +209,12 @@ def main(argv=None) -> int:
     print(f"numpy  trajectory + IK (same outputs)       {t_numpy * 1e3:8.3f} ms  ({t_numpy / n * 1e9:6.1f} ns/setpoint)")
     print(f"numpy  IK alone on given poses              {t_np_ik * 1e3:8.3f} ms  ({t_np_ik / n * 1e9:6.1f} ns/setpoint)")
     print(f"numpy  IK in a Python loop per setpoint    {t_loop * 1e3:8.3f} ms  ({t_loop / n * 1e9:6.1f} ns/setpoint)")
-    ratio = t_numpy / t_rrss
-    print(f"ratio numpy / rrss (positions): {ratio:.2f}x; numpy IK alone / rrss: {t_np_ik / t_rrss:.2f}x;")
+    ratio = statistics.median(round_ratios)
+    print(
+        f"ratio numpy / rrss (positions): {ratio:.2f}x, the median over {args.repeat} rounds "
+        f"(range {round_ratios[0]:.2f}-{round_ratios[-1]:.2f}x; best times {t_numpy / t_rrss:.2f}x);"
+    )
+    print(f"numpy IK alone / rrss: {t_np_ik / t_rrss:.2f}x;")
     print(f"numpy positions / rrss full state: {t_numpy / t_full:.2f}x; per-setpoint numpy loop / rrss: {t_loop / t_rrss:.0f}x")
     print(f"issue 6 target (>= 20x): {'met' if ratio >= 20 else 'NOT met'}")
     return 0

@@ -4,16 +4,18 @@
 //!
 //! The core is compiled for the baseline of the target (SSE2 on x86-64),
 //! which a wheel must assume. The same core code is instantiated here a
-//! second and a third time with AVX2 and AVX-512 enabled, and chosen at
-//! run time by what the CPU reports ([`Simd::current`]; the environment
-//! variable `RRSS_SIMD` lowers it, for tests and comparisons). Every
-//! instance performs the same IEEE operations (Rust never fuses a multiply
-//! and an add on its own), so the samples are bit for bit those of the
-//! core on any CPU.
+//! second and a third time with AVX2 + FMA and AVX-512 (+ FMA) enabled,
+//! and chosen at run time by what the CPU reports ([`Simd::current`]; the
+//! environment variable `RRSS_SIMD` lowers it, for tests and
+//! comparisons). The baseline gives the core's values bit for bit; the
+//! two wider levels evaluate the polynomials with fused multiply-adds
+//! ([`Fused`]), which changes the last bits (the tests bound the
+//! difference) and gives the same bits on both.
 
 use crate::error::{Fail, Res};
 use nalgebra::Vector4;
 use pyo3::pyfunction;
+use rrss_core::real::Fused;
 use rrss_core::setpoint::Setpoints;
 use rrss_core::{Error, GatePlan};
 
@@ -22,9 +24,9 @@ use rrss_core::{Error, GatePlan};
 pub enum Simd {
     /// The target's baseline (SSE2 on x86-64).
     Baseline,
-    /// AVX2 (x86-64).
+    /// AVX2 and FMA (x86-64).
     Avx2,
-    /// AVX-512F (x86-64).
+    /// AVX-512F and FMA (x86-64).
     Avx512,
 }
 
@@ -48,6 +50,9 @@ impl Simd {
     fn supported() -> Simd {
         #[cfg(target_arch = "x86_64")]
         {
+            if !is_x86_feature_detected!("fma") {
+                return Simd::Baseline;
+            }
             if is_x86_feature_detected!("avx512f") {
                 return Simd::Avx512;
             }
@@ -78,8 +83,11 @@ impl Simd {
 /// The SIMD instruction set that :meth:`GatePlan.sample` uses for
 /// ``positions_only=True`` on this machine: ``"avx512"``, ``"avx2"`` or
 /// ``"baseline"`` (the widest the CPU supports; the environment variable
-/// ``RRSS_SIMD`` lowers it). Every level gives the same samples, bit for
-/// bit.
+/// ``RRSS_SIMD`` lowers it). ``"baseline"`` gives the values of the Rust
+/// core (and the ``rrss`` command) bit for bit; ``"avx2"`` and
+/// ``"avx512"`` use fused multiply-adds in the polynomials and agree with
+/// each other bit for bit and with ``"baseline"`` to within a few units
+/// in the last place.
 #[pyfunction]
 pub fn simd_level() -> Res<&'static str> {
     Ok(Simd::current()?.name())
@@ -99,12 +107,12 @@ pub fn positions(
     let q: &mut [Vector4<f64>] = bytemuck::cast_slice_mut(q);
     #[cfg(target_arch = "x86_64")]
     match simd {
-        // SAFETY (both): the CPU has the instruction set, checked in the
+        // SAFETY (both): the CPU has the instruction sets, checked in the
         // same arm (`is_x86_feature_detected!` caches its answer).
-        Simd::Avx512 if is_x86_feature_detected!("avx512f") => {
+        Simd::Avx512 if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("fma") => {
             return unsafe { positions_avx512(stream, t, pose, q) }
         }
-        Simd::Avx2 if is_x86_feature_detected!("avx2") => {
+        Simd::Avx2 if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") => {
             return unsafe { positions_avx2(stream, t, pose, q) }
         }
         _ => {}
@@ -113,7 +121,8 @@ pub fn positions(
     stream.positions_into(0, t, pose, q)
 }
 
-/// `$name`: [`positions`] compiled with the instruction set `$feature`.
+/// `$name`: [`positions`] compiled with the instruction sets `$feature`,
+/// the polynomials with fused multiply-adds.
 macro_rules! simd_instance {
     ($name:ident, $feature:literal) => {
         #[cfg(target_arch = "x86_64")]
@@ -124,10 +133,10 @@ macro_rules! simd_instance {
             pose: &mut [Vector4<f64>],
             q: &mut [Vector4<f64>],
         ) -> Result<(), (u32, Error)> {
-            stream.positions_into(0, t, pose, q)
+            stream.positions_into_with::<Fused>(0, t, pose, q)
         }
     };
 }
 
-simd_instance!(positions_avx512, "avx512f");
-simd_instance!(positions_avx2, "avx2");
+simd_instance!(positions_avx512, "avx512f,fma");
+simd_instance!(positions_avx2, "avx2,fma");

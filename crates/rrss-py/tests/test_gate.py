@@ -83,23 +83,42 @@ def test_sample_columns(fixed, robot):
     assert np.abs(s["qd"]).max() == pytest.approx(fixed.peaks.qd, rel=1e-4)
     fast = fixed.sample(dt, positions_only=True)
     assert set(fast) == {"t", "pose", "q"}
-    np.testing.assert_array_equal(fast["q"], s["q"])
+    # Bit for bit at the baseline level, to a few ulp at the fused ones
+    # (test_simd_levels_agree).
+    np.testing.assert_allclose(fast["q"], s["q"], rtol=0, atol=8 * np.finfo(np.float64).eps * np.pi)
 
 
 SIMD_LEVELS = ["baseline", "avx2", "avx512"]
 
 
-def test_every_simd_level_samples_the_same_bits(fixed, monkeypatch):
+def test_simd_levels_agree(fixed, monkeypatch):
     native = rrss.simd_level()
     assert native in SIMD_LEVELS
     full = fixed.sample(1e-4)
+    samples = {}
     for level in SIMD_LEVELS:
         monkeypatch.setenv("RRSS_SIMD", level)
         # Lowered to the level asked for, never raised above the CPU's.
         assert SIMD_LEVELS.index(rrss.simd_level()) == min(SIMD_LEVELS.index(level), SIMD_LEVELS.index(native))
-        s = fixed.sample(1e-4, positions_only=True)
+        samples[rrss.simd_level()] = fixed.sample(1e-4, positions_only=True)
+    bits = {level: {key: s[key].view(np.uint64) for key in ("t", "pose", "q")} for level, s in samples.items()}
+    # The baseline is the core's one-at-a-time stream, bit for bit.
+    for key in ("t", "pose", "q"):
+        np.testing.assert_array_equal(bits["baseline"][key], full[key].view(np.uint64), err_msg=key)
+    # The fused levels: the same times, poses and arm angles within a few
+    # units in the last place (of the coordinates, m, and of pi, rad), and
+    # the same bits as each other.
+    for level in ("avx2", "avx512"):
+        if level not in samples:
+            continue
+        s = samples[level]
+        np.testing.assert_array_equal(bits[level]["t"], bits["baseline"]["t"])
+        eps = np.finfo(np.float64).eps
+        assert np.abs(s["pose"] - full["pose"]).max() <= 4 * eps * np.abs(full["pose"]).max(), level
+        assert np.abs(s["q"] - full["q"]).max() <= 8 * eps * np.pi, level
+    if "avx2" in samples and "avx512" in samples:
         for key in ("t", "pose", "q"):
-            np.testing.assert_array_equal(s[key].view(np.uint64), full[key].view(np.uint64), err_msg=f"{level} {key}")
+            np.testing.assert_array_equal(bits["avx2"][key], bits["avx512"][key], err_msg=key)
     monkeypatch.setenv("RRSS_SIMD", "sse9")
     for call in (rrss.simd_level, lambda: fixed.sample(1e-4, positions_only=True)):
         with pytest.raises(rrss.PlanError, match=r'RRSS_SIMD must be one of baseline, avx2, avx512 \(got "sse9"\)'):
