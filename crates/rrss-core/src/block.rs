@@ -115,7 +115,7 @@ impl<T: Real> Robot<T> {
         let (mut d2, mut alpha) = ([[zero; BLOCK]; 4], [[zero; BLOCK]; 4]);
         let [x, y, z, _] = block;
         for k in 0..BLOCK {
-            let terms = self.pose_terms(Vector3::new(x[k], y[k], z[k]), st[k], ct[k]);
+            let terms = self.pose_terms::<M>(Vector3::new(x[k], y[k], z[k]), st[k], ct[k]);
             self.chain_at::<M, 0>(k, &terms, &mut d2, &mut alpha);
             self.chain_at::<M, 1>(k, &terms, &mut d2, &mut alpha);
             self.chain_at::<M, 2>(k, &terms, &mut d2, &mut alpha);
@@ -168,7 +168,7 @@ impl<T: Real> Robot<T> {
         d2: &mut [[T; BLOCK]; 4],
         alpha: &mut [[T; BLOCK]; 4],
     ) {
-        let c = self.chain_closure(I, terms);
+        let c = self.chain_closure::<M>(I, terms);
         d2[I][k] = c.d2;
         alpha[I][k] = atan2::<T, M>(c.rs, c.rc);
     }

@@ -100,7 +100,7 @@ pub(crate) fn atan2<T: Real, M: MulAdd>(y: T, x: T) -> T {
         (k, sb) = (-k, -sb);
     }
     // atan(b) = b - b z P(z), times the sign, plus the offset.
-    (k + sb) - sb * (z * polynomial::<T, M>(z, coefficients))
+    M::mul_add(-sb, z * polynomial::<T, M>(z, coefficients), k + sb)
 }
 
 /// `sum_k coefficients[k] z^k`, as the even and odd halves in `z^2`
@@ -204,8 +204,8 @@ pub(crate) fn sin_cos_kernel<T: Real, M: MulAdd>(r: T) -> (T, T) {
         polynomial::<T, M>(z, &SIN[..terms]),
         polynomial::<T, M>(z, &COS[..terms]),
     );
-    let sin = r + r * z * ps;
-    let cos = T::one() - z * c(0.5) + z * z * pc;
+    let sin = M::mul_add(r * z, ps, r);
+    let cos = M::mul_add(z * z, pc, M::mul_add(z, c(-0.5), T::one()));
     (sin, cos)
 }
 

@@ -362,7 +362,7 @@ impl<T: Real> GatePlan<T> {
             leg.profile.positions_with::<M>(&local, &mut s);
             for (c, &d) in block.iter_mut().zip(leg.direction.iter()) {
                 for (a, &s) in c.iter_mut().zip(&s) {
-                    *a += d * s;
+                    *a = M::mul_add(d, s, *a);
                 }
             }
         }

@@ -40,7 +40,7 @@
 
 use crate::elementary::{atan2, sin_cos};
 use crate::geometry::{Branch, Robot};
-use crate::real::{c, lanes, Real, Separate};
+use crate::real::{c, lanes, MulAdd, Real, Separate};
 use crate::Error;
 use nalgebra::{Matrix4, RowVector4, Vector3, Vector4};
 
@@ -186,9 +186,9 @@ pub(crate) struct PoseTerms<T> {
 
 impl<T: Real> Robot<T> {
     /// The shared terms of eq. (4) at position `r` (m) and platform angle
-    /// sine `st` and cosine `ct`.
+    /// sine `st` and cosine `ct`, the multiply-adds evaluated by `M`.
     #[inline(always)]
-    pub(crate) fn pose_terms(&self, r: Vector3<T>, st: T, ct: T) -> PoseTerms<T> {
+    pub(crate) fn pose_terms<M: MulAdd>(&self, r: Vector3<T>, st: T, ct: T) -> PoseTerms<T> {
         let g = self.geometry();
         let two_l1 = g.l1 + g.l1;
         PoseTerms {
@@ -197,7 +197,7 @@ impl<T: Real> Robot<T> {
             ct,
             two_l1,
             f: -two_l1 * r.z,
-            cz: r.z * r.z + (g.l1 * g.l1 - g.l2 * g.l2),
+            cz: M::mul_add(r.z, r.z, g.l1 * g.l1 - g.l2 * g.l2),
             sign: match self.limits().branch {
                 Branch::ElbowOut => -T::one(),
                 Branch::ElbowIn => T::one(),
@@ -208,19 +208,21 @@ impl<T: Real> Robot<T> {
     /// Eq. (4) for chain `i` (0..3) at a pose. Scalar and branch-free, so
     /// that the compiler evaluates many chains side by side: the four of
     /// one pose in [`Robot::solve`], a block of poses in
-    /// [`Robot::inverse_many`].
+    /// [`Robot::inverse_many`]. `M` evaluates the multiply-adds
+    /// ([`Separate`]: as written).
     #[inline(always)]
-    pub(crate) fn chain_closure(&self, i: usize, p: &PoseTerms<T>) -> Closure<T> {
+    pub(crate) fn chain_closure<M: MulAdd>(&self, i: usize, p: &PoseTerms<T>) -> Closure<T> {
         let (st, ct, r, f) = (p.st, p.ct, &p.r, p.f);
         let (c, s) = fork_dir(i, st, ct);
-        let px = ct * self.platform_x[i] - st * self.platform_y[i];
-        let py = st * self.platform_x[i] + ct * self.platform_y[i];
+        let (pxi, pyi) = (self.platform_x[i], self.platform_y[i]);
+        let px = M::mul_add(ct, pxi, -(st * pyi));
+        let py = M::mul_add(st, pxi, ct * pyi);
         let mx = r.x + px - self.anchor_x[i];
         let my = r.y + py - self.anchor_y[i];
-        let e = p.two_l1 * (mx * c + my * s);
-        let cc = mx * mx + my * my + p.cz;
-        let r2 = e * e + f * f;
-        let d2 = r2 - cc * cc;
+        let e = p.two_l1 * M::mul_add(mx, c, my * s);
+        let cc = M::mul_add(mx, mx, my * my) + p.cz;
+        let r2 = M::mul_add(e, e, f * f);
+        let d2 = M::mul_add(-cc, cc, r2);
         // R^2 (cos a, sin a): the solution of E cos + F sin = C on the
         // circle of radius R = sqrt(E^2 + F^2), taken with branch sign s.
         let sign = p.sign;
@@ -233,8 +235,8 @@ impl<T: Real> Robot<T> {
             my,
             r2,
             d2,
-            rc: e * cc - sign * f * d,
-            rs: f * cc + sign * e * d,
+            rc: M::mul_add(e, cc, -(sign * f * d)),
+            rs: M::mul_add(f, cc, sign * e * d),
         }
     }
 
@@ -292,8 +294,8 @@ impl<T: Real> Robot<T> {
         check_pose(x, "pose")?;
         let (st, ct) = sin_cos(x.w);
         let r = x.xyz();
-        let terms = self.pose_terms(r, st, ct);
-        let k: [Closure<T>; 4] = lanes(|i| self.chain_closure(i, &terms));
+        let terms = self.pose_terms::<Separate>(r, st, ct);
+        let k: [Closure<T>; 4] = lanes(|i| self.chain_closure::<Separate>(i, &terms));
         let margin2 = self.reach_margin2();
         for (i, k) in k.iter().enumerate() {
             self.check_reach(i, k.d2, margin2)?;

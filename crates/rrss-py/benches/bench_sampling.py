@@ -2,7 +2,7 @@
 a vectorized pure-numpy implementation of the same trajectory and the same
 inverse kinematics, in the same process.
 
-    python crates/rrss-py/benches/bench_sampling.py [--dt 1e-4] [--repeat 7]
+    python crates/rrss-py/benches/bench_sampling.py [--dt 1e-4] [--repeat 15]
 
 Both sides start from a planned move (planning is not timed) and produce
 the times, the poses and the arm angles of every setpoint, with the same
@@ -22,6 +22,7 @@ import platform
 import statistics
 import sys
 import timeit
+from typing import Callable
 
 import numpy as np
 
@@ -146,13 +147,13 @@ def best(f, repeat: int) -> float:
     return min(timer.repeat(repeat=repeat, number=number)) / number
 
 
-def interleaved(calls: dict, repeat: int) -> dict:
+def interleaved(calls: dict[str, Callable[[], object]], repeat: int) -> dict[str, list[float]]:
     """Times of one call (s) of each of `calls`, one list per name: `repeat`
     rounds, each timing every call in turn over a loop of about 0.2 s, so
     that a slow spell of a shared machine falls on all of them alike."""
     timers = {name: timeit.Timer(f) for name, f in calls.items()}
     numbers = {name: t.autorange()[0] for name, t in timers.items()}
-    times = {name: [] for name in calls}
+    times: dict[str, list[float]] = {name: [] for name in calls}
     for _ in range(repeat):
         for name, t in timers.items():
             times[name].append(t.timeit(numbers[name]) / numbers[name])
