@@ -100,7 +100,10 @@ pub(crate) fn atan2<T: Real, M: MulAdd>(y: T, x: T) -> T {
         (k, sb) = (-k, -sb);
     }
     // atan(b) = b - b z P(z), times the sign, plus the offset.
-    M::mul_add(-sb, z * polynomial::<T, M>(z, coefficients), k + sb)
+    // k + sb first: in this order the Cortex-M4F code is 2 instructions
+    // shorter per chain.
+    let k_sb = k + sb;
+    M::mul_sub(sb, z * polynomial::<T, M>(z, coefficients), k_sb)
 }
 
 /// `sum_k coefficients[k] z^k`, as the even and odd halves in `z^2`
@@ -205,7 +208,7 @@ pub(crate) fn sin_cos_kernel<T: Real, M: MulAdd>(r: T) -> (T, T) {
         polynomial::<T, M>(z, &COS[..terms]),
     );
     let sin = M::mul_add(r * z, ps, r);
-    let cos = M::mul_add(z * z, pc, M::mul_add(z, c(-0.5), T::one()));
+    let cos = M::mul_add(z * z, pc, M::mul_sub(z, c(0.5), T::one()));
     (sin, cos)
 }
 

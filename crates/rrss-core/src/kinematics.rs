@@ -215,14 +215,14 @@ impl<T: Real> Robot<T> {
         let (st, ct, r, f) = (p.st, p.ct, &p.r, p.f);
         let (c, s) = fork_dir(i, st, ct);
         let (pxi, pyi) = (self.platform_x[i], self.platform_y[i]);
-        let px = M::mul_add(ct, pxi, -(st * pyi));
+        let px = M::mul_sub(st, pyi, ct * pxi);
         let py = M::mul_add(st, pxi, ct * pyi);
         let mx = r.x + px - self.anchor_x[i];
         let my = r.y + py - self.anchor_y[i];
         let e = p.two_l1 * M::mul_add(mx, c, my * s);
         let cc = M::mul_add(mx, mx, my * my) + p.cz;
         let r2 = M::mul_add(e, e, f * f);
-        let d2 = M::mul_add(-cc, cc, r2);
+        let d2 = M::mul_sub(cc, cc, r2);
         // R^2 (cos a, sin a): the solution of E cos + F sin = C on the
         // circle of radius R = sqrt(E^2 + F^2), taken with branch sign s.
         let sign = p.sign;
@@ -235,7 +235,7 @@ impl<T: Real> Robot<T> {
             my,
             r2,
             d2,
-            rc: M::mul_add(e, cc, -(sign * f * d)),
+            rc: M::mul_sub(sign * f, d, e * cc),
             rs: M::mul_add(f, cc, sign * e * d),
         }
     }

@@ -74,6 +74,8 @@ pub(crate) fn lanes<V>(f: impl Fn(usize) -> V) -> [V; 4] {
 pub trait MulAdd {
     /// `a * b + c`.
     fn mul_add<T: Real>(a: T, b: T, c: T) -> T;
+    /// `c - a * b`.
+    fn mul_sub<T: Real>(a: T, b: T, c: T) -> T;
 }
 
 /// `a * b + c` rounded twice, as written: the same bits on every target
@@ -85,6 +87,10 @@ impl MulAdd for Separate {
     #[inline(always)]
     fn mul_add<T: Real>(a: T, b: T, c: T) -> T {
         a * b + c
+    }
+    #[inline(always)]
+    fn mul_sub<T: Real>(a: T, b: T, c: T) -> T {
+        c - a * b
     }
 }
 
@@ -100,5 +106,9 @@ impl MulAdd for Fused {
     #[inline(always)]
     fn mul_add<T: Real>(a: T, b: T, c: T) -> T {
         a.mul_add(b, c)
+    }
+    #[inline(always)]
+    fn mul_sub<T: Real>(a: T, b: T, c: T) -> T {
+        (-a).mul_add(b, c)
     }
 }

@@ -252,12 +252,10 @@ impl PyRobot {
         let shape = x.shape(&[4]);
         let out = py.detach(|| -> Res<Vec<f64>> {
             let mut out = zeros(x.rows.len() * 4, "the arm angles")?;
-            for (i, (row, dst)) in x.rows.iter().zip(out.chunks_exact_mut(4)).enumerate() {
-                let q = robot
-                    .inverse(row)
-                    .map_err(|e| row_fail(e, "pose", i, x.single))?;
-                dst.copy_from_slice(q.as_slice());
-            }
+            // The core's block solver: the values of `inverse`, pose by pose.
+            robot
+                .inverse_many(&x.rows, bytemuck::cast_slice_mut(&mut out))
+                .map_err(|(i, e)| row_fail(e, "pose", i, x.single))?;
             Ok(out)
         })?;
         array(py, out, &shape)
