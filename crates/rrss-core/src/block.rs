@@ -11,7 +11,10 @@
 //! pose in the order of [`Robot::inverse`] only when one fails. The
 //! arithmetic is the same, operation for operation (Rust never contracts
 //! `a * b + c` into a fused multiply-add), so the angles are bit for bit
-//! those of [`Robot::inverse`].
+//! those of [`Robot::inverse`]. The setpoint stream's block path
+//! ([`crate::setpoint::Setpoints::positions_into_with`]) solves its
+//! blocks here as they come from the motion laws, and can evaluate the
+//! multiply-adds fused instead ([`crate::real::MulAdd`]).
 //!
 //! The block functions are `#[inline(always)]`: a caller compiled for a
 //! wider SIMD unit than the target's baseline (the AVX2 and AVX-512

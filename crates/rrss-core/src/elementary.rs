@@ -25,6 +25,12 @@
 //! Microsystems, freely redistributable), accurate on `|b| < 7/16`.
 //! The octant is then restored: `pi/2 - a` if `|y| > |x|`, `pi - a` if
 //! `x < 0`, and the sign of `y`.
+//!
+//! ## Multiply-adds
+//! The polynomials' steps go through a [`MulAdd`]: [`Separate`] (as
+//! written, what every one-at-a-time function uses) or
+//! [`crate::real::Fused`] for the block paths compiled with FMA. Both are
+//! within 2 ulp of `std` (the tests check both).
 
 // The coefficients are printed as in fdlibm, to more digits than f64 holds.
 #![allow(clippy::excessive_precision)]

@@ -194,7 +194,7 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
     /// [`Setpoints::positions_into`] with the multiply-adds of the
     /// polynomials (the motion laws' and those of `atan2` and `sin_cos`
     /// in the IK) evaluated by `M`. With [`crate::real::Fused`], in code
-    /// compiled for a CPU with fused multiply-add, about a tenth faster
+    /// compiled for a CPU with fused multiply-add, about a sixth faster
     /// and within a few ulp of [`Setpoints::positions`] instead of equal
     /// to it (the Python module's AVX2 and AVX-512 paths).
     #[inline(always)]

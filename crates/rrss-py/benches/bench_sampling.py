@@ -12,6 +12,12 @@ within the joint limits). The numpy side is written here from the paper
 both agree, then times them. rrss also has a full-state sample (poses,
 velocities, accelerations, arm angles, angular velocities and
 accelerations: 7 arrays), timed for reference.
+
+The calls are timed in rounds, each round timing every call in turn, so
+that a slow spell of a shared machine falls on both sides alike; times
+are the best round, the ratio is the median of the per-round ratios.
+rrss runs at `rrss.simd_level()` (set RRSS_SIMD=avx2 or baseline to
+compare the narrower levels).
 """
 
 from __future__ import annotations
