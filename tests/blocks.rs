@@ -220,6 +220,17 @@ fn positions_into_is_the_stream_bit_for_bit() {
     assert_eq!(last.1[0], legs.gate.place);
 }
 
+/// A move that leaves the default robot's workspace partway.
+fn leaving_the_workspace() -> GatePlan<f64> {
+    let far = GateMove {
+        pick: Vector4::new(0.0, 0.0, -0.45, 0.0),
+        place: Vector4::new(0.7, 0.0, -0.45, 0.0),
+        lift: 0.025,
+    };
+    let legs = GateLegs::plan(&far, &GateSpec::uniform(Law::corrected345(), 25.0)).unwrap();
+    GatePlan::new(legs, 0.5).unwrap()
+}
+
 #[test]
 fn positions_into_errors_name_the_first_failing_setpoint() {
     let robot = Robot::<f64>::default();
@@ -243,13 +254,7 @@ fn positions_into_errors_name_the_first_failing_setpoint() {
     // A move that leaves the workspace partway: the index is the first
     // setpoint that `positions` refuses, with its error, and the entries
     // before it are filled.
-    let far = GateMove {
-        pick: Vector4::new(0.0, 0.0, -0.45, 0.0),
-        place: Vector4::new(0.7, 0.0, -0.45, 0.0),
-        lift: 0.025,
-    };
-    let legs = GateLegs::plan(&far, &GateSpec::uniform(Law::corrected345(), 25.0)).unwrap();
-    let plan = GatePlan::new(legs, 0.5).unwrap();
+    let plan = leaving_the_workspace();
     let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
     let n = stream.count_total() as usize;
     let first = (0..n as u32)
@@ -320,13 +325,7 @@ fn fused_positions_are_the_stream_to_a_few_ulp() {
         "Fused gave the bits of Separate everywhere: not fused?"
     );
     // The same first failing setpoint and error as the one-at-a-time stream.
-    let far = GateMove {
-        pick: Vector4::new(0.0, 0.0, -0.45, 0.0),
-        place: Vector4::new(0.7, 0.0, -0.45, 0.0),
-        lift: 0.025,
-    };
-    let legs = GateLegs::plan(&far, &GateSpec::uniform(Law::corrected345(), 25.0)).unwrap();
-    let plan = GatePlan::new(legs, 0.5).unwrap();
+    let plan = leaving_the_workspace();
     let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
     let n = stream.count_total() as usize;
     let first = (0..n as u32)

@@ -68,9 +68,10 @@ pub(crate) fn lanes<V>(f: impl Fn(usize) -> V) -> [V; 4] {
     [f(0), f(1), f(2), f(3)]
 }
 
-/// How the polynomial kernels of the block paths (the arm angles' `atan2`,
-/// the platform angle's `sin_cos`, the motion laws' Horner scheme)
-/// evaluate `a * b + c`: [`Separate`] or [`Fused`].
+/// How the block paths evaluate their multiply-adds `a * b + c` (the
+/// terms of eq. (4), the polynomials of the arm angles' `atan2` and the
+/// platform angle's `sin_cos`, the motion laws' Horner scheme, the sum of
+/// the gate legs): [`Separate`] or [`Fused`].
 pub trait MulAdd {
     /// `a * b + c`.
     fn mul_add<T: Real>(a: T, b: T, c: T) -> T;

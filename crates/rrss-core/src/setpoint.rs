@@ -196,7 +196,9 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
     /// in the IK) evaluated by `M`. With [`crate::real::Fused`], in code
     /// compiled for a CPU with fused multiply-add, about a sixth faster
     /// and within a few ulp of [`Setpoints::positions`] instead of equal
-    /// to it (the Python module's AVX2 and AVX-512 paths).
+    /// to it (the Python module's AVX2 and AVX-512 paths); a setpoint
+    /// within rounding of a reach or joint limit may then pass in one and
+    /// fail in the other.
     #[inline(always)]
     pub fn positions_into_with<M: MulAdd>(
         &self,
