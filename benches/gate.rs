@@ -1,10 +1,11 @@
 //! Building a gate plan with each k_mix rule, and the setpoint stream per
-//! setpoint (positions only and full state), for the standard move.
+//! setpoint and through the block paths (positions only and full state),
+//! for the standard move.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Vector4;
 use rrss_core::kmix::{self, Constraints, KMix, SweepRow, DEFAULT_DK};
-use rrss_core::setpoint::{positions_at, setpoint_at, Setpoints};
+use rrss_core::setpoint::{positions_at, setpoint_at, Setpoint, Setpoints};
 use rrss_core::{ArmLimits, GateLegs, GateMove, GatePlan, GateSpec, Law, Real, Robot};
 use std::hint::black_box;
 
@@ -63,6 +64,13 @@ fn bench_scalar<T: Real>(c: &mut Criterion, tag: &str) {
     group.throughput(Throughput::Elements(count as u64));
     group.bench_function("standard-move-0.1ms", |b| {
         b.iter(|| stream.positions_into(0, black_box(&mut t), &mut poses, &mut q))
+    });
+    group.finish();
+    let mut full = vec![Setpoint::default(); count];
+    let mut group = c.benchmark_group(format!("setpoint/full-block/{tag}"));
+    group.throughput(Throughput::Elements(count as u64));
+    group.bench_function("standard-move-0.1ms", |b| {
+        b.iter(|| stream.setpoints_into(0, black_box(&mut full)))
     });
     group.finish();
 }

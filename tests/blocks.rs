@@ -7,7 +7,7 @@ use nalgebra::Vector4;
 use rrss_core::block::BLOCK;
 use rrss_core::law::LAW_NAMES;
 use rrss_core::real::Fused;
-use rrss_core::setpoint::{Setpoints, Trajectory};
+use rrss_core::setpoint::{setpoint_at, Setpoint, Setpoints, Trajectory};
 use rrss_core::{Cycle, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Profile, Real, Robot};
 use rrss_tests::{cases, standard_legs, Rng};
 
@@ -340,4 +340,90 @@ fn fused_positions_are_the_stream_to_a_few_ulp() {
         .positions_into_with::<Fused>(0, &mut t, &mut poses, &mut q)
         .unwrap_err();
     assert_eq!((i, Err(e)), (first, stream.positions(first).map(|_| ())));
+}
+
+/// Every field of two setpoints, bit for bit.
+fn same_setpoint<T: Real + Into<f64>>(a: &Setpoint<T>, b: &Setpoint<T>) -> bool {
+    let (ca, cb) = (&a.cartesian, &b.cartesian);
+    let (ja, jb) = (&a.joints, &b.joints);
+    a.t.into().to_bits() == b.t.into().to_bits()
+        && same(&ca.pose, &cb.pose)
+        && same(&ca.velocity, &cb.velocity)
+        && same(&ca.acceleration, &cb.acceleration)
+        && same(&ja.q, &jb.q)
+        && same(&ja.qd, &jb.qd)
+        && same(&ja.qdd, &jb.qdd)
+}
+
+/// `setpoints_into` over ranges of the stream against the iterator's
+/// setpoints (`setpoint_at`).
+fn check_setpoints_into<T: Real + Into<f64>, P: Trajectory<T> + Clone>(
+    stream: &Setpoints<'_, T, P>,
+    rng: &mut Rng,
+) {
+    let n = stream.count_total();
+    let mut ranges = vec![(0, n), (n - 1, n), (0, 1), (n, n)];
+    for _ in 0..30 {
+        let a = (rng.unit() * n as f64) as u32;
+        ranges.push((a, (a + (rng.unit() * 100.0) as u32).min(n)));
+    }
+    let all: Vec<Setpoint<T>> = stream.clone().map(Result::unwrap).collect();
+    for (a, b) in ranges {
+        let mut out = vec![Setpoint::default(); (b - a) as usize];
+        stream.setpoints_into(a, &mut out).unwrap();
+        for (i, s) in (a..b).zip(&out) {
+            assert!(same_setpoint(s, &all[i as usize]), "setpoint {i}");
+        }
+    }
+}
+
+#[test]
+fn setpoints_into_is_the_stream_bit_for_bit() {
+    let (robot, legs) = standard_legs();
+    let mut rng = Rng::new(21);
+    for k_mix in [0.0, 0.73, 1.0] {
+        let plan = GatePlan::new(legs, k_mix).unwrap();
+        check_setpoints_into(&Setpoints::new(&robot, &plan, 1e-4).unwrap(), &mut rng);
+    }
+    // A turning move (every lane its own platform angle), in f32 too.
+    let turning = GateMove {
+        pick: Vector4::new(-0.15, 0.0, -0.45, -0.05),
+        place: Vector4::new(0.15, 0.0, -0.45, 0.1),
+        lift: 0.025,
+    };
+    let spec = GateSpec::uniform(Law::corrected345(), 25.0);
+    let plan = GatePlan::new(GateLegs::plan(&turning, &spec).unwrap(), 0.5).unwrap();
+    check_setpoints_into(&Setpoints::new(&robot, &plan, 1e-4).unwrap(), &mut rng);
+    let robot32 = Robot::<f32>::default();
+    let turning32 = GateMove {
+        pick: turning.pick.cast(),
+        place: turning.place.cast(),
+        lift: 0.025f32,
+    };
+    let spec32 = GateSpec::uniform(Law::corrected345(), 25.0f32);
+    let plan32 = GatePlan::new(GateLegs::plan(&turning32, &spec32).unwrap(), 0.5).unwrap();
+    check_setpoints_into(&Setpoints::new(&robot32, &plan32, 1e-4).unwrap(), &mut rng);
+}
+
+#[test]
+fn setpoints_into_errors_name_the_first_failing_setpoint() {
+    let robot = Robot::<f64>::default();
+    let plan = leaving_the_workspace();
+    let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
+    let n = stream.count_total();
+    let (first, error) = stream
+        .clone()
+        .enumerate()
+        .find_map(|(i, s)| s.err().map(|e| (i as u32, e)))
+        .unwrap();
+    let mut out = vec![Setpoint::default(); n as usize];
+    assert_eq!(stream.setpoints_into(0, &mut out), Err((first, error)));
+    for (i, s) in out.iter().enumerate().take(first as usize) {
+        let expected = setpoint_at(&robot, &plan, stream.time(i as u32)).unwrap();
+        assert!(same_setpoint(s, &expected), "setpoint {i}");
+    }
+    assert!(matches!(
+        stream.setpoints_into(n - 3, &mut out[..4]),
+        Err((_, Error::OutOfRange("first", _)))
+    ));
 }

@@ -23,10 +23,10 @@
 
 use crate::elementary::{atan2, sin_cos, sin_cos_kernel};
 use crate::geometry::Robot;
-use crate::kinematics::{check_pose, PoseTerms};
+use crate::kinematics::{check_pose, parallel_measure, JointState, PoseTerms};
 use crate::real::{MulAdd, Real, Separate};
 use crate::Error;
-use nalgebra::{Vector3, Vector4};
+use nalgebra::{Matrix4, Vector3, Vector4};
 
 /// Poses solved together (a multiple of every SIMD width in use).
 pub const BLOCK: usize = 16;
@@ -35,6 +35,41 @@ pub const BLOCK: usize = 16;
 /// theta (rad), the layout in which blocks are computed
 /// ([`crate::setpoint::Trajectory::pose_block`]).
 pub type PoseBlock<T> = [[T; BLOCK]; 4];
+
+/// The sines and cosines of a block of platform angles (rad). Within
+/// +-pi/4 (the usual case) `sin_cos` is its kernel, which vectorizes;
+/// the full function otherwise. Two loops, not one test per angle: the
+/// kernel's loop vectorizes.
+#[inline(always)]
+fn sin_cos_block<T: Real, M: MulAdd>(theta: &[T; BLOCK]) -> ([T; BLOCK], [T; BLOCK]) {
+    let (mut st, mut ct) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
+    let small = theta
+        .iter()
+        .fold(true, |ok, &th| ok & (th.abs() <= T::frac_pi_4()));
+    if small {
+        for k in 0..BLOCK {
+            (st[k], ct[k]) = sin_cos_kernel::<T, M>(theta[k]);
+        }
+    } else {
+        for k in 0..BLOCK {
+            (st[k], ct[k]) = sin_cos(theta[k]);
+        }
+    }
+    (st, ct)
+}
+
+/// The four chains of a block of poses at the velocity level, one array
+/// per quantity and chain: what [`Robot::joint_state`] computes.
+struct ChainRates<T> {
+    /// D^2 of eq. (4) (m^4).
+    d2: [[T; BLOCK]; 4],
+    /// alpha, alpha', alpha'' (rad, rad/s, rad/s^2).
+    q: [[T; BLOCK]; 4],
+    qd: [[T; BLOCK]; 4],
+    qdd: [[T; BLOCK]; 4],
+    /// The rows of J_x (`rows[chain][column]`).
+    rows: [[[T; BLOCK]; 4]; 4],
+}
 
 /// Pose `k` of a block.
 #[inline(always)]
@@ -98,23 +133,7 @@ impl<T: Real> Robot<T> {
         q: &mut [Vector4<T>],
     ) -> Result<(), (usize, Error)> {
         let zero = T::zero();
-        let (mut st, mut ct) = ([zero; BLOCK], [zero; BLOCK]);
-        // Within +-pi/4 (the usual case) sin_cos is its kernel, which
-        // vectorizes; the full function otherwise.
-        let theta = &block[3];
-        let small = theta
-            .iter()
-            .fold(true, |ok, &th| ok & (th.abs() <= T::frac_pi_4()));
-        // Two loops, not one test per pose: the kernel's loop vectorizes.
-        if small {
-            for k in 0..BLOCK {
-                (st[k], ct[k]) = sin_cos_kernel::<T, M>(theta[k]);
-            }
-        } else {
-            for k in 0..BLOCK {
-                (st[k], ct[k]) = sin_cos(theta[k]);
-            }
-        }
+        let (st, ct) = sin_cos_block::<T, M>(&block[3]);
         let (mut d2, mut alpha) = ([[zero; BLOCK]; 4], [[zero; BLOCK]; 4]);
         let [x, y, z, _] = block;
         for k in 0..BLOCK {
@@ -158,6 +177,93 @@ impl<T: Real> Robot<T> {
         check_pose(x, "pose")?;
         (0..4).try_for_each(|i| self.check_reach(i, d2[i][k], margin2))?;
         (0..4).try_for_each(|i| self.check_angle(i, alpha[i][k]))
+    }
+
+    /// [`Robot::joint_state`] of the first `out.len()` (at most
+    /// [`BLOCK`]) lanes of the poses `x`, velocities `xd` and
+    /// accelerations `xdd` (m, rad and their derivatives): the same
+    /// values, bit for bit, or the index and error of the first that
+    /// fails (`out` then holds the states before it). Every lane is
+    /// solved; those past `out` must hold copies of one before them.
+    #[inline(always)]
+    pub(crate) fn joint_state_block(
+        &self,
+        x: &PoseBlock<T>,
+        xd: &PoseBlock<T>,
+        xdd: &PoseBlock<T>,
+        out: &mut [JointState<T>],
+    ) -> Result<(), (usize, Error)> {
+        let (st, ct) = sin_cos_block::<T, Separate>(&x[3]);
+        let zero = [[T::zero(); BLOCK]; 4];
+        let mut r = ChainRates {
+            d2: zero,
+            q: zero,
+            qd: zero,
+            qdd: zero,
+            rows: [zero; 4],
+        };
+        for k in 0..BLOCK {
+            let terms =
+                self.pose_terms::<Separate>(Vector3::new(x[0][k], x[1][k], x[2][k]), st[k], ct[k]);
+            let (xd, xdd) = (pose_of(xd, k), pose_of(xdd, k));
+            self.chain_rates_at::<0>(k, &terms, x[2][k], &xd, &xdd, &mut r);
+            self.chain_rates_at::<1>(k, &terms, x[2][k], &xd, &xdd, &mut r);
+            self.chain_rates_at::<2>(k, &terms, x[2][k], &xd, &xdd, &mut r);
+            self.chain_rates_at::<3>(k, &terms, x[2][k], &xd, &xdd, &mut r);
+        }
+        // Every check at once, without branches; the exact error (the
+        // first setpoint, in the order of `joint_state`) only when one
+        // fails.
+        let (margin2, min_parallel) = (self.reach_margin2(), self.limits().min_parallel);
+        let mut ok = true;
+        for k in 0..BLOCK {
+            let jx = Matrix4::from_fn(|i, j| r.rows[i][j][k]);
+            ok &= parallel_measure(&jx) >= min_parallel;
+            for c in [x, xd, xdd] {
+                ok &= c.iter().fold(true, |f, c| f & c[k].is_finite());
+            }
+            for i in 0..4 {
+                ok &= self.chain_passes(r.d2[i][k], r.q[i][k], margin2);
+            }
+        }
+        if !ok {
+            // Cold: a failing block ends the stream.
+            for (k, out) in out.iter_mut().enumerate() {
+                *out = self
+                    .joint_state(&pose_of(x, k), &pose_of(xd, k), &pose_of(xdd, k))
+                    .map_err(|e| (k, e))?;
+            }
+            return Ok(());
+        }
+        for (k, out) in out.iter_mut().enumerate() {
+            *out = JointState {
+                q: Vector4::from_fn(|i, _| r.q[i][k]),
+                qd: Vector4::from_fn(|i, _| r.qd[i][k]),
+                qdd: Vector4::from_fn(|i, _| r.qdd[i][k]),
+            };
+        }
+        Ok(())
+    }
+
+    /// Chain `I` (0..3) at setpoint `k` of a block, at the velocity
+    /// level, into `r`; `z` is the pose's height (m).
+    #[inline(always)]
+    fn chain_rates_at<const I: usize>(
+        &self,
+        k: usize,
+        terms: &PoseTerms<T>,
+        z: T,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+        r: &mut ChainRates<T>,
+    ) {
+        let c = self.chain_closure::<Separate>(I, terms);
+        let alpha = atan2::<T, Separate>(c.rs, c.rc);
+        let (qd, qdd, row) = self.chain_rates(&self.chain(&c, alpha, z), xd, xdd);
+        (r.d2[I][k], r.q[I][k], r.qd[I][k], r.qdd[I][k]) = (c.d2, alpha, qd, qdd);
+        for (column, &v) in r.rows[I].iter_mut().zip(row.iter()) {
+            column[k] = v;
+        }
     }
 
     /// `D^2` and the arm angle of chain `I` (0..3) at pose `k` of a block;

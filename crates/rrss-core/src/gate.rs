@@ -245,6 +245,18 @@ pub struct CartesianState<T> {
     pub acceleration: Vector4<T>,
 }
 
+/// All zero (a buffer's initial value).
+impl<T: Real> Default for CartesianState<T> {
+    fn default() -> Self {
+        let z = Vector4::zeros();
+        CartesianState {
+            pose: z,
+            velocity: z,
+            acceleration: z,
+        }
+    }
+}
+
 /// A gate move with its legs overlapped by `k_mix` (eq. 20).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GatePlan<T> {
@@ -373,6 +385,41 @@ impl<T: Real> GatePlan<T> {
                 }
             }
         }
+    }
+
+    /// [`GatePlan::state`] at each of the [`BLOCK`] times `t` (s): pose,
+    /// velocity and acceleration, one block each, the same values bit for
+    /// bit, evaluated leg by leg for the whole block.
+    #[inline(always)]
+    pub fn state_block(&self, t: &[T; BLOCK]) -> [PoseBlock<T>; 3] {
+        let gate = &self.legs.gate;
+        let zero = [[T::zero(); BLOCK]; 4];
+        let pose = core::array::from_fn(|c| [gate.pick[c]; BLOCK]);
+        let mut out = [pose, zero, zero];
+        for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
+            let m = leg.profile.state_block(&t.map(|t| t - start));
+            // `state` adds direction * s, * v, * a in this order.
+            for (block, m) in out.iter_mut().zip(&m) {
+                for (c, &d) in block.iter_mut().zip(leg.direction.iter()) {
+                    for (a, &m) in c.iter_mut().zip(m) {
+                        *a += d * m;
+                    }
+                }
+            }
+        }
+        for (k, &t) in t.iter().enumerate() {
+            if t >= self.duration {
+                for (c, &v) in out[0].iter_mut().zip(gate.place.iter()) {
+                    c[k] = v;
+                }
+                for block in &mut out[1..] {
+                    for c in block.iter_mut() {
+                        c[k] = T::zero();
+                    }
+                }
+            }
+        }
+        out
     }
 
     /// Every time (s) at which some leg changes segment, starts or ends:

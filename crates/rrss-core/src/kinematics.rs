@@ -55,6 +55,18 @@ pub struct JointState<T> {
     pub qdd: Vector4<T>,
 }
 
+/// All zero (a buffer's initial value).
+impl<T: Real> Default for JointState<T> {
+    fn default() -> Self {
+        let z = Vector4::zeros();
+        JointState {
+            q: z,
+            qd: z,
+            qdd: z,
+        }
+    }
+}
+
 /// How far a pose is from singularities.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Conditioning<T> {
@@ -80,7 +92,7 @@ struct Solved<T> {
 
 /// One chain solved at one pose.
 #[derive(Clone, Copy)]
-struct Chain<T> {
+pub(crate) struct Chain<T> {
     alpha: T,
     /// Fork direction (c_i, s_i) of theta + gamma_i.
     dir: (T, T),
@@ -314,20 +326,52 @@ impl<T: Real> Robot<T> {
     /// The four chains with their direction vectors, for the velocity level.
     fn chains(&self, x: &Vector4<T>) -> Result<[Chain<T>; 4], Error> {
         let k = self.solve(x)?;
-        let l1 = self.geometry().l1;
-        Ok(lanes(|i| {
-            let c = &k.closures[i];
-            let (ca, sa) = (c.rc / c.r2, c.rs / c.r2);
-            let u = Vector3::new(c.dir.0 * ca, c.dir.1 * ca, -sa);
-            Chain {
-                alpha: k.alpha[i],
-                dir: c.dir,
-                sa,
-                ca,
-                p: Vector3::new(c.px, c.py, T::zero()),
-                q: Vector3::new(c.mx, c.my, k.z) - u * l1,
-            }
-        }))
+        Ok(lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z)))
+    }
+
+    /// A chain solved at arm angle `alpha` with the terms `c` of eq. (4)
+    /// at a pose of height `z` (m), with its direction vectors.
+    #[inline(always)]
+    pub(crate) fn chain(&self, c: &Closure<T>, alpha: T, z: T) -> Chain<T> {
+        let (ca, sa) = (c.rc / c.r2, c.rs / c.r2);
+        let u = Vector3::new(c.dir.0 * ca, c.dir.1 * ca, -sa);
+        Chain {
+            alpha,
+            dir: c.dir,
+            sa,
+            ca,
+            p: Vector3::new(c.px, c.py, T::zero()),
+            q: Vector3::new(c.mx, c.my, z) - u * self.geometry().l1,
+        }
+    }
+
+    /// Eq. (5) and (6) for one chain at pose velocity `xd` and
+    /// acceleration `xdd`: alpha' (rad/s), alpha'' (rad/s^2) and its row
+    /// of J_x (times l2, the rotation entry divided by r2).
+    #[inline(always)]
+    pub(crate) fn chain_rates(
+        &self,
+        k: &Chain<T>,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+    ) -> (T, T, RowVector4<T>) {
+        let (l1, r2) = (self.geometry().l1, self.geometry().r2);
+        let (rd, thd) = (xd.xyz(), xd.w);
+        let (rdd, thdd) = (xdd.xyz(), xdd.w);
+        let (qh, qv) = k.q_hv();
+        let (den, rot) = (k.den(l1), k.rot(l1));
+        let ad = (k.q.dot(&rd) + thd * rot) / den;
+        // q' = r' + theta' z x p - l1 u' with
+        // u' = theta' cos(alpha) v + alpha' v x u.
+        let qd = rd + zx(&k.p) * thd - (k.v() * (thd * k.ca) + k.v_cross_u() * ad) * l1;
+        // The velocity-product term f_i of eq. (6) (module docs), with
+        // q.(z x u') = -theta' cos(a) q_h - alpha' sin(a) q_v and
+        // q.(v' x u + v x u') = -theta' sin(a) q_v - alpha' q.u.
+        let q_u = k.ca * qh - k.sa * k.q.z;
+        let num = qd.norm_squared() - thd * thd * k.q.dot(&k.p)
+            + l1 * (thd * thd * k.ca * qh + (thd + thd) * ad * k.sa * qv + ad * ad * q_u);
+        let add = (k.q.dot(&rdd) + thdd * rot + num) / den;
+        (ad, add, k.jx_row(l1, r2))
     }
 
     /// Arm angles for pose `x = (x, y, z, theta)` (m, rad), eq. (1), (4).
@@ -368,32 +412,14 @@ impl<T: Real> Robot<T> {
         check_pose(xd, "velocity")?;
         check_pose(xdd, "acceleration")?;
         let ch = self.chains(x)?;
-        let (l1, r2) = (self.geometry().l1, self.geometry().r2);
-        let (rd, thd) = (xd.xyz(), xd.w);
-        let (rdd, thdd) = (xdd.xyz(), xdd.w);
-        let mut out = JointState {
-            q: Vector4::zeros(),
-            qd: Vector4::zeros(),
-            qdd: Vector4::zeros(),
-        };
+        let mut out = JointState::default();
         let mut jx = Matrix4::zeros();
         for (i, k) in ch.iter().enumerate() {
-            let (qh, qv) = k.q_hv();
-            let (den, rot) = (k.den(l1), k.rot(l1));
-            let ad = (k.q.dot(&rd) + thd * rot) / den;
-            // q' = r' + theta' z x p - l1 u' with
-            // u' = theta' cos(alpha) v + alpha' v x u.
-            let qd = rd + zx(&k.p) * thd - (k.v() * (thd * k.ca) + k.v_cross_u() * ad) * l1;
-            // The velocity-product term f_i of eq. (6) (module docs), with
-            // q.(z x u') = -theta' cos(a) q_h - alpha' sin(a) q_v and
-            // q.(v' x u + v x u') = -theta' sin(a) q_v - alpha' q.u.
-            let q_u = k.ca * qh - k.sa * k.q.z;
-            let num = qd.norm_squared() - thd * thd * k.q.dot(&k.p)
-                + l1 * (thd * thd * k.ca * qh + (thd + thd) * ad * k.sa * qv + ad * ad * q_u);
+            let (qd, qdd, row) = self.chain_rates(k, xd, xdd);
             out.q[i] = k.alpha;
-            out.qd[i] = ad;
-            out.qdd[i] = (k.q.dot(&rdd) + thdd * rot + num) / den;
-            jx.set_row(i, &k.jx_row(l1, r2));
+            out.qd[i] = qd;
+            out.qdd[i] = qdd;
+            jx.set_row(i, &row);
         }
         if parallel_measure(&jx) < self.limits().min_parallel {
             return Err(Error::ParallelSingularity);
@@ -442,7 +468,8 @@ impl<T: Real> Robot<T> {
 
 /// |det| of a matrix after scaling every row to unit length (Hadamard
 /// ratio, in [0, 1]).
-fn parallel_measure<T: Real>(m: &Matrix4<T>) -> T {
+#[inline(always)]
+pub(crate) fn parallel_measure<T: Real>(m: &Matrix4<T>) -> T {
     let mut norms = T::one();
     for i in 0..4 {
         norms *= m.row(i).norm();
@@ -456,6 +483,7 @@ fn parallel_measure<T: Real>(m: &Matrix4<T>) -> T {
 
 /// Determinant of a 4x4 matrix by Laplace expansion in the 2x2 minors of
 /// its top and bottom row pairs (a fifth of the work of an LU).
+#[inline(always)]
 fn determinant<T: Real>(m: &Matrix4<T>) -> T {
     let minor =
         |r: usize, a: usize, b: usize| m[(r, a)] * m[(r + 1, b)] - m[(r, b)] * m[(r + 1, a)];

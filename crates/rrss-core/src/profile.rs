@@ -433,19 +433,7 @@ impl<T: Real> Profile<T> {
             s.fill(if before { zero } else { self.distance });
             return;
         }
-        let segments = self.segments();
-        let one_segment = t.first().and_then(|&t0| {
-            let i = segments.iter().rposition(|seg| t0 >= seg.start)?;
-            let seg = &segments[i];
-            let end = segments.get(i + 1).map_or(self.duration, |n| n.start);
-            // `position` takes this segment for t in [start, end) with
-            // t > 0 and t < duration (false for NaN).
-            let inside = t.iter().fold(true, |all, &t| {
-                all & (t > zero) & (t >= seg.start) & (t < end)
-            });
-            (inside && seg.harmonic.amplitude == zero).then_some(seg)
-        });
-        match one_segment {
+        match self.polynomial_segment(t) {
             Some(seg) => {
                 // Horner's scheme from the highest nonzero coefficient:
                 // the value of `polynomial`, bit for bit (for finite u,
@@ -473,6 +461,67 @@ impl<T: Real> Profile<T> {
                 }
             }
         }
+    }
+
+    /// The segment that holds every time of `t` (s) if it has no
+    /// harmonic term: where `position` and `state` evaluate its
+    /// polynomial for each of them.
+    #[inline(always)]
+    fn polynomial_segment(&self, t: &[T]) -> Option<&Segment<T>> {
+        let zero = T::zero();
+        let segments = self.segments();
+        let &t0 = t.first()?;
+        let i = segments.iter().rposition(|seg| t0 >= seg.start)?;
+        let seg = &segments[i];
+        let end = segments.get(i + 1).map_or(self.duration, |n| n.start);
+        // `position` and `state` take this segment for t in [start, end)
+        // with t > 0 and t < duration (false for NaN).
+        let inside = t.iter().fold(true, |all, &t| {
+            all & (t > zero) & (t >= seg.start) & (t < end)
+        });
+        (inside && seg.harmonic.amplitude == zero).then_some(seg)
+    }
+
+    /// Position, velocity and acceleration of [`Profile::state`] at each
+    /// of the [`BLOCK`] times `t` (s): the same values, bit for bit,
+    /// evaluated side by side when the block lies in one polynomial
+    /// segment (Horner's scheme of [`Segment::state`], without the jerk,
+    /// which none of the three depends on).
+    #[inline(always)]
+    pub(crate) fn state_block(&self, t: &[T; BLOCK]) -> [[T; BLOCK]; 3] {
+        let zero = T::zero();
+        let mut out = [[zero; BLOCK]; 3];
+        // At rest before the start (NaN included) and after the end.
+        if t.iter().fold(true, |all, &t| all & !(t > zero)) {
+            return out;
+        }
+        if t.iter().fold(true, |all, &t| all & (t >= self.duration)) {
+            out[0] = [self.distance; BLOCK];
+            return out;
+        }
+        match self.polynomial_segment(t) {
+            Some(seg) => {
+                let p = &seg.poly;
+                let u = t.map(|t| t - seg.start);
+                let [s, v, a2] = &mut out;
+                *s = [p[7]; BLOCK];
+                for &ck in p[..7].iter().rev() {
+                    for k in 0..BLOCK {
+                        a2[k] = a2[k] * u[k] + v[k];
+                        v[k] = v[k] * u[k] + s[k];
+                        s[k] = s[k] * u[k] + ck;
+                    }
+                }
+                out[2] = out[2].map(|a2| a2 * c(2.0));
+            }
+            None => {
+                for (k, &t) in t.iter().enumerate() {
+                    let m = self.state(t);
+                    (out[0][k], out[1][k], out[2][k]) = (m.s, m.v, m.a);
+                }
+            }
+        }
+        out
     }
 
     /// Peak |v|, |a| and |j| over the move, found per segment by a scan

@@ -30,6 +30,21 @@ pub trait Trajectory<T: Real> {
             }
         }
     }
+    /// [`Trajectory::state`] at each of the [`BLOCK`] times `t` (s): the
+    /// pose, velocity and acceleration blocks; override where a block is
+    /// cheaper than one state at a time.
+    fn state_block(&self, t: &[T; BLOCK]) -> [PoseBlock<T>; 3] {
+        let mut out = [[[T::zero(); BLOCK]; 4]; 3];
+        for (k, &t) in t.iter().enumerate() {
+            let s = self.state(t);
+            for (block, part) in out.iter_mut().zip([s.pose, s.velocity, s.acceleration]) {
+                for (c, &v) in block.iter_mut().zip(part.iter()) {
+                    c[k] = v;
+                }
+            }
+        }
+        out
+    }
     /// [`Trajectory::pose`] at every time of `t` (s) into `poses` (as
     /// long), a block at a time.
     #[inline(always)]
@@ -68,6 +83,10 @@ impl<T: Real> Trajectory<T> for GatePlan<T> {
     fn pose_block<M: MulAdd>(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
         GatePlan::pose_block::<M>(self, t, block)
     }
+    #[inline(always)]
+    fn state_block(&self, t: &[T; BLOCK]) -> [PoseBlock<T>; 3] {
+        GatePlan::state_block(self, t)
+    }
 }
 
 /// One setpoint for the drives.
@@ -79,6 +98,17 @@ pub struct Setpoint<T> {
     pub cartesian: CartesianState<T>,
     /// Arm angles, angular velocities and accelerations.
     pub joints: JointState<T>,
+}
+
+/// All zero (a buffer's initial value).
+impl<T: Real> Default for Setpoint<T> {
+    fn default() -> Self {
+        Setpoint {
+            t: T::zero(),
+            cartesian: CartesianState::default(),
+            joints: JointState::default(),
+        }
+    }
 }
 
 /// Full-state setpoint of `path` at time `t` (s).
@@ -230,6 +260,51 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
             self.robot
                 .inverse_block::<M>(&block, q)
                 .map_err(|(k, e)| (start + k as u32, e))?;
+        }
+        Ok(())
+    }
+
+    /// Full-state setpoints `first, first + 1, ..` into `out`, as many as
+    /// it is long: the values of the iterator ([`setpoint_at`]), bit for
+    /// bit, and faster: the arm angles, velocities and accelerations of a
+    /// block of [`BLOCK`] setpoints at a time ([`Trajectory::state_block`]
+    /// and the joint states side by side, each SIMD lane another
+    /// setpoint).
+    ///
+    /// On error returns the index of the first setpoint that fails and
+    /// why; the entries before it are filled. Asking past the end of the
+    /// stream is [`Error::OutOfRange`] on `first`.
+    #[inline(always)]
+    pub fn setpoints_into(&self, first: u32, out: &mut [Setpoint<T>]) -> Result<(), (u32, Error)> {
+        if first as usize + out.len() > self.count as usize {
+            let why = "the stream has fewer setpoints";
+            return Err((first, Error::OutOfRange("first", why)));
+        }
+        for (b, out) in out.chunks_mut(BLOCK).enumerate() {
+            let start = first + (b * BLOCK) as u32;
+            let mut t = [T::zero(); BLOCK];
+            for (k, (t, out)) in t.iter_mut().zip(out.iter_mut()).enumerate() {
+                *t = self.time(start + k as u32);
+                out.t = *t;
+            }
+            let blocks = self.path.state_block(&full_block(&t[..out.len()]));
+            for (k, out) in out.iter_mut().enumerate() {
+                let [x, xd, xdd] = &blocks;
+                out.cartesian = CartesianState {
+                    pose: pose_of(x, k),
+                    velocity: pose_of(xd, k),
+                    acceleration: pose_of(xdd, k),
+                };
+            }
+            let mut joints = [JointState::default(); BLOCK];
+            let [x, xd, xdd] = &blocks;
+            let solved = self
+                .robot
+                .joint_state_block(x, xd, xdd, &mut joints[..out.len()]);
+            for (out, joints) in out.iter_mut().zip(&joints) {
+                out.joints = *joints;
+            }
+            solved.map_err(|(k, e)| (start + k as u32, e))?;
         }
         Ok(())
     }

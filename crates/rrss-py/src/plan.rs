@@ -8,8 +8,11 @@ use crate::robot::PyRobot;
 use crate::sample::{self, Simd};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rrss_core::setpoint::Setpoints;
+use rrss_core::setpoint::{Setpoint, Setpoints};
 use rrss_core::{ArmPeaks, GatePlan, GateSpec, SweepRow};
+
+/// Full-state setpoints sampled per call of the core (a 200 KiB buffer).
+const SAMPLE_CHUNK: usize = 1024;
 
 /// Peak active-arm angular velocity and acceleration over a plan, from the
 /// analytic kinematics (paper eq. 4-6).
@@ -224,26 +227,21 @@ impl PyGatePlan {
             let mut acc = zeros(4 * n, "acceleration")?;
             let mut qd = zeros(4 * n, "qd")?;
             let mut qdd = zeros(4 * n, "qdd")?;
-            let rows = t.iter_mut().zip(
-                pose.chunks_exact_mut(4).zip(vel.chunks_exact_mut(4)).zip(
-                    acc.chunks_exact_mut(4)
-                        .zip(q.chunks_exact_mut(4))
-                        .zip(qd.chunks_exact_mut(4).zip(qdd.chunks_exact_mut(4))),
-                ),
-            );
-            for (i, (sp, (t, ((pose, vel), ((acc, q), (qd, qdd)))))) in stream.zip(rows).enumerate()
-            {
-                match sp {
-                    Ok(sp) => {
-                        *t = sp.t;
-                        pose.copy_from_slice(sp.cartesian.pose.as_slice());
-                        vel.copy_from_slice(sp.cartesian.velocity.as_slice());
-                        acc.copy_from_slice(sp.cartesian.acceleration.as_slice());
-                        q.copy_from_slice(sp.joints.q.as_slice());
-                        qd.copy_from_slice(sp.joints.qd.as_slice());
-                        qdd.copy_from_slice(sp.joints.qdd.as_slice());
-                    }
-                    Err(e) => return Err(at_time(e, i as f64 * dt)),
+            // Through a buffer of setpoints, a chunk at a time.
+            let mut chunk = vec![Setpoint::default(); SAMPLE_CHUNK.min(n)];
+            for first in (0..n).step_by(SAMPLE_CHUNK) {
+                let chunk = &mut chunk[..SAMPLE_CHUNK.min(n - first)];
+                sample::setpoints(simd, &stream, first as u32, chunk)
+                    .map_err(|(i, e)| at_time(e, stream.time(i)))?;
+                for (k, sp) in chunk.iter().enumerate() {
+                    let (i, r) = (first + k, 4 * (first + k)..4 * (first + k + 1));
+                    t[i] = sp.t;
+                    pose[r.clone()].copy_from_slice(sp.cartesian.pose.as_slice());
+                    vel[r.clone()].copy_from_slice(sp.cartesian.velocity.as_slice());
+                    acc[r.clone()].copy_from_slice(sp.cartesian.acceleration.as_slice());
+                    q[r.clone()].copy_from_slice(sp.joints.q.as_slice());
+                    qd[r.clone()].copy_from_slice(sp.joints.qd.as_slice());
+                    qdd[r].copy_from_slice(sp.joints.qdd.as_slice());
                 }
             }
             Ok(vec![

@@ -16,7 +16,7 @@ use crate::error::{Fail, Res};
 use nalgebra::Vector4;
 use pyo3::pyfunction;
 use rrss_core::real::Fused;
-use rrss_core::setpoint::Setpoints;
+use rrss_core::setpoint::{Setpoint, Setpoints};
 use rrss_core::{Error, GatePlan};
 
 /// An instruction-set level of the sampler, narrowest first.
@@ -110,10 +110,10 @@ pub fn positions(
         // SAFETY (both): the CPU has the instruction sets, checked in the
         // same arm (`is_x86_feature_detected!` caches its answer).
         Simd::Avx512 if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("fma") => {
-            return unsafe { positions_avx512(stream, t, pose, q) }
+            return unsafe { avx512::positions(stream, t, pose, q) }
         }
         Simd::Avx2 if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") => {
-            return unsafe { positions_avx2(stream, t, pose, q) }
+            return unsafe { avx2::positions(stream, t, pose, q) }
         }
         _ => {}
     }
@@ -121,22 +121,60 @@ pub fn positions(
     stream.positions_into(0, t, pose, q)
 }
 
-/// `$name`: [`positions`] compiled with the instruction sets `$feature`,
-/// the polynomials with fused multiply-adds.
-macro_rules! simd_instance {
-    ($name:ident, $feature:literal) => {
+/// Full-state setpoints `first, first + 1, ..` of `stream` into `out` at
+/// SIMD level `simd` (the same values, bit for bit, at every level); on
+/// error the index of the first setpoint that fails and why.
+pub fn setpoints(
+    simd: Simd,
+    stream: &Setpoints<'_, f64, GatePlan<f64>>,
+    first: u32,
+    out: &mut [Setpoint<f64>],
+) -> Result<(), (u32, Error)> {
+    #[cfg(target_arch = "x86_64")]
+    match simd {
+        // SAFETY (both): as in `positions`.
+        Simd::Avx512 if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("fma") => {
+            return unsafe { avx512::setpoints(stream, first, out) }
+        }
+        Simd::Avx2 if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") => {
+            return unsafe { avx2::setpoints(stream, first, out) }
+        }
+        _ => {}
+    }
+    let _ = simd;
+    stream.setpoints_into(first, out)
+}
+
+/// `$level`: [`positions`] and [`setpoints`] compiled with the
+/// instruction sets `$feature`, the positions' polynomials with fused
+/// multiply-adds.
+macro_rules! simd_level {
+    ($level:ident, $feature:literal) => {
         #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $feature)]
-        fn $name(
-            stream: &Setpoints<'_, f64, GatePlan<f64>>,
-            t: &mut [f64],
-            pose: &mut [Vector4<f64>],
-            q: &mut [Vector4<f64>],
-        ) -> Result<(), (u32, Error)> {
-            stream.positions_into_with::<Fused>(0, t, pose, q)
+        mod $level {
+            use super::*;
+
+            #[target_feature(enable = $feature)]
+            pub(super) fn positions(
+                stream: &Setpoints<'_, f64, GatePlan<f64>>,
+                t: &mut [f64],
+                pose: &mut [Vector4<f64>],
+                q: &mut [Vector4<f64>],
+            ) -> Result<(), (u32, Error)> {
+                stream.positions_into_with::<Fused>(0, t, pose, q)
+            }
+
+            #[target_feature(enable = $feature)]
+            pub(super) fn setpoints(
+                stream: &Setpoints<'_, f64, GatePlan<f64>>,
+                first: u32,
+                out: &mut [Setpoint<f64>],
+            ) -> Result<(), (u32, Error)> {
+                stream.setpoints_into(first, out)
+            }
         }
     };
 }
 
-simd_instance!(positions_avx512, "avx512f,fma");
-simd_instance!(positions_avx2, "avx2,fma");
+simd_level!(avx512, "avx512f,fma");
+simd_level!(avx2, "avx2,fma");

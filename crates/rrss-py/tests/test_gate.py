@@ -101,6 +101,9 @@ def test_simd_levels_agree(fixed, monkeypatch):
         # Lowered to the level asked for, never raised above the CPU's.
         assert SIMD_LEVELS.index(rrss.simd_level()) == min(SIMD_LEVELS.index(level), SIMD_LEVELS.index(native))
         samples[rrss.simd_level()] = fixed.sample(1e-4, positions_only=True)
+        # The full state is the same bits at every level (nothing fused).
+        for key, column in fixed.sample(1e-4).items():
+            np.testing.assert_array_equal(column.view(np.uint64), full[key].view(np.uint64), err_msg=f"{level} {key}")
     bits = {level: {key: s[key].view(np.uint64) for key in ("t", "pose", "q")} for level, s in samples.items()}
     # The baseline is the core's one-at-a-time stream, bit for bit.
     for key in ("t", "pose", "q"):
