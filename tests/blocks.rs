@@ -275,6 +275,11 @@ fn positions_into_errors_name_the_first_failing_setpoint() {
         let (_, x, a) = stream.positions(k).unwrap();
         assert!(same(&poses[k as usize], &x) && same(&q[k as usize], &a));
     }
+    // Fused: the same first failing setpoint and error.
+    let (i, e) = stream
+        .positions_into_with::<Fused>(0, &mut t, &mut poses, &mut q)
+        .unwrap_err();
+    assert_eq!((i, Err(e)), (first, stream.positions(first).map(|_| ())));
 }
 
 /// The largest difference between two vectors' components.
@@ -324,22 +329,6 @@ fn fused_positions_are_the_stream_to_a_few_ulp() {
         differs,
         "Fused gave the bits of Separate everywhere: not fused?"
     );
-    // The same first failing setpoint and error as the one-at-a-time stream.
-    let plan = leaving_the_workspace();
-    let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
-    let n = stream.count_total() as usize;
-    let first = (0..n as u32)
-        .find(|&i| stream.positions(i).is_err())
-        .unwrap();
-    let (mut t, mut poses, mut q) = (
-        vec![0.0; n],
-        vec![Vector4::zeros(); n],
-        vec![Vector4::zeros(); n],
-    );
-    let (i, e) = stream
-        .positions_into_with::<Fused>(0, &mut t, &mut poses, &mut q)
-        .unwrap_err();
-    assert_eq!((i, Err(e)), (first, stream.positions(first).map(|_| ())));
 }
 
 /// Every field of two setpoints, bit for bit.

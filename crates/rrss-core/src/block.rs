@@ -14,7 +14,9 @@
 //! those of [`Robot::inverse`]. The setpoint stream's block path
 //! ([`crate::setpoint::Setpoints::positions_into_with`]) solves its
 //! blocks here as they come from the motion laws, and can evaluate the
-//! multiply-adds fused instead ([`crate::real::MulAdd`]).
+//! multiply-adds fused instead ([`crate::real::MulAdd`]); the full-state
+//! one ([`crate::setpoint::Setpoints::setpoints_into`]) adds the arm
+//! velocities and accelerations of [`Robot::joint_state`] the same way.
 //!
 //! The block functions are `#[inline(always)]`: a caller compiled for a
 //! wider SIMD unit than the target's baseline (the AVX2 and AVX-512
@@ -41,8 +43,7 @@ pub type PoseBlock<T> = [[T; BLOCK]; 4];
 /// the full function otherwise. Two loops, not one test per angle: the
 /// kernel's loop vectorizes.
 #[inline(always)]
-fn sin_cos_block<T: Real, M: MulAdd>(theta: &[T; BLOCK]) -> ([T; BLOCK], [T; BLOCK]) {
-    let (mut st, mut ct) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
+fn sin_cos_block<T: Real, M: MulAdd>(theta: &[T; BLOCK], st: &mut [T; BLOCK], ct: &mut [T; BLOCK]) {
     let small = theta
         .iter()
         .fold(true, |ok, &th| ok & (th.abs() <= T::frac_pi_4()));
@@ -55,7 +56,6 @@ fn sin_cos_block<T: Real, M: MulAdd>(theta: &[T; BLOCK]) -> ([T; BLOCK], [T; BLO
             (st[k], ct[k]) = sin_cos(theta[k]);
         }
     }
-    (st, ct)
 }
 
 /// The four chains of a block of poses at the velocity level, one array
@@ -133,7 +133,8 @@ impl<T: Real> Robot<T> {
         q: &mut [Vector4<T>],
     ) -> Result<(), (usize, Error)> {
         let zero = T::zero();
-        let (st, ct) = sin_cos_block::<T, M>(&block[3]);
+        let (mut st, mut ct) = ([zero; BLOCK], [zero; BLOCK]);
+        sin_cos_block::<T, M>(&block[3], &mut st, &mut ct);
         let (mut d2, mut alpha) = ([[zero; BLOCK]; 4], [[zero; BLOCK]; 4]);
         let [x, y, z, _] = block;
         for k in 0..BLOCK {
@@ -193,7 +194,8 @@ impl<T: Real> Robot<T> {
         xdd: &PoseBlock<T>,
         out: &mut [JointState<T>],
     ) -> Result<(), (usize, Error)> {
-        let (st, ct) = sin_cos_block::<T, Separate>(&x[3]);
+        let (mut st, mut ct) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
+        sin_cos_block::<T, Separate>(&x[3], &mut st, &mut ct);
         let zero = [[T::zero(); BLOCK]; 4];
         let mut r = ChainRates {
             d2: zero,
