@@ -287,9 +287,8 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
                 *t = self.time(start + k as u32);
                 out.t = *t;
             }
-            let blocks = self.path.state_block(&full_block(&t[..out.len()]));
+            let [x, xd, xdd] = &self.path.state_block(&full_block(&t[..out.len()]));
             for (k, out) in out.iter_mut().enumerate() {
-                let [x, xd, xdd] = &blocks;
                 out.cartesian = CartesianState {
                     pose: pose_of(x, k),
                     velocity: pose_of(xd, k),
@@ -297,7 +296,6 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
                 };
             }
             let mut joints = [JointState::default(); BLOCK];
-            let [x, xd, xdd] = &blocks;
             let solved = self
                 .robot
                 .joint_state_block(x, xd, xdd, &mut joints[..out.len()]);
