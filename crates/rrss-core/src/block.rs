@@ -25,7 +25,7 @@
 
 use crate::elementary::{atan2, sin_cos, sin_cos_kernel};
 use crate::geometry::Robot;
-use crate::kinematics::{check_pose, parallel_measure, JointState, PoseTerms};
+use crate::kinematics::{parallel_measure, JointState, PoseTerms};
 use crate::real::{MulAdd, Real, Separate};
 use crate::Error;
 use nalgebra::{Matrix4, Vector3, Vector4};
@@ -71,10 +71,17 @@ struct ChainRates<T> {
     rows: [[[T; BLOCK]; 4]; 4],
 }
 
-/// Pose `k` of a block.
+/// Lane `k` of four arrays (pose `k` of a block, or the four chains'
+/// values at pose `k`).
 #[inline(always)]
-pub(crate) fn pose_of<T: Real>(block: &PoseBlock<T>, k: usize) -> Vector4<T> {
-    Vector4::new(block[0][k], block[1][k], block[2][k], block[3][k])
+pub(crate) fn lane<T: Real>(arrays: &[[T; BLOCK]; 4], k: usize) -> Vector4<T> {
+    Vector4::new(arrays[0][k], arrays[1][k], arrays[2][k], arrays[3][k])
+}
+
+/// Whether lane `k` of four arrays is finite.
+#[inline(always)]
+fn finite_at<T: Real>(arrays: &[[T; BLOCK]; 4], k: usize) -> bool {
+    arrays.iter().fold(true, |f, c| f & c[k].is_finite())
 }
 
 impl<T: Real> Robot<T> {
@@ -149,35 +156,34 @@ impl<T: Real> Robot<T> {
         let margin2 = self.reach_margin2();
         let mut ok = true;
         for k in 0..q.len().min(BLOCK) {
-            ok &= block.iter().fold(true, |f, c| f & c[k].is_finite());
-            for i in 0..4 {
-                ok &= self.chain_passes(d2[i][k], alpha[i][k], margin2);
+            ok &= finite_at(block, k) & self.chains_pass(&d2, &alpha, k, margin2);
+        }
+        if !ok {
+            // Cold: pose by pose, the one-pose solver's values and errors.
+            for (k, q) in q.iter_mut().take(BLOCK).enumerate() {
+                *q = self.inverse(&lane(block, k)).map_err(|e| (k, e))?;
             }
+            return Ok(());
         }
         for (k, q) in q.iter_mut().take(BLOCK).enumerate() {
-            if !ok {
-                self.check_pose_k(&pose_of(block, k), &d2, &alpha, k, margin2)
-                    .map_err(|e| (k, e))?;
-            }
-            *q = Vector4::new(alpha[0][k], alpha[1][k], alpha[2][k], alpha[3][k]);
+            *q = lane(&alpha, k);
         }
         Ok(())
     }
 
-    /// The checks of [`Robot::inverse`] on pose `k` of a block, in its
-    /// order.
-    #[cold]
-    fn check_pose_k(
+    /// Whether every chain of pose `k` passes [`Robot::check_reach`] and
+    /// [`Robot::check_angle`], without branches.
+    #[inline(always)]
+    fn chains_pass(
         &self,
-        x: &Vector4<T>,
         d2: &[[T; BLOCK]; 4],
         alpha: &[[T; BLOCK]; 4],
         k: usize,
         margin2: T,
-    ) -> Result<(), Error> {
-        check_pose(x, "pose")?;
-        (0..4).try_for_each(|i| self.check_reach(i, d2[i][k], margin2))?;
-        (0..4).try_for_each(|i| self.check_angle(i, alpha[i][k]))
+    ) -> bool {
+        (0..4).fold(true, |ok, i| {
+            ok & self.chain_passes(d2[i][k], alpha[i][k], margin2)
+        })
     }
 
     /// [`Robot::joint_state`] of the first `out.len()` (at most
@@ -207,7 +213,7 @@ impl<T: Real> Robot<T> {
         for k in 0..BLOCK {
             let terms =
                 self.pose_terms::<Separate>(Vector3::new(x[0][k], x[1][k], x[2][k]), st[k], ct[k]);
-            let (xd, xdd) = (pose_of(xd, k), pose_of(xdd, k));
+            let (xd, xdd) = (lane(xd, k), lane(xdd, k));
             self.chain_rates_at::<0>(k, &terms, x[2][k], &xd, &xdd, &mut r);
             self.chain_rates_at::<1>(k, &terms, x[2][k], &xd, &xdd, &mut r);
             self.chain_rates_at::<2>(k, &terms, x[2][k], &xd, &xdd, &mut r);
@@ -221,27 +227,23 @@ impl<T: Real> Robot<T> {
         for k in 0..BLOCK {
             let jx = Matrix4::from_fn(|i, j| r.rows[i][j][k]);
             ok &= parallel_measure(&jx) >= min_parallel;
-            for c in [x, xd, xdd] {
-                ok &= c.iter().fold(true, |f, c| f & c[k].is_finite());
-            }
-            for i in 0..4 {
-                ok &= self.chain_passes(r.d2[i][k], r.q[i][k], margin2);
-            }
+            ok &= finite_at(x, k) & finite_at(xd, k) & finite_at(xdd, k);
+            ok &= self.chains_pass(&r.d2, &r.q, k, margin2);
         }
         if !ok {
             // Cold: a failing block ends the stream.
             for (k, out) in out.iter_mut().enumerate() {
                 *out = self
-                    .joint_state(&pose_of(x, k), &pose_of(xd, k), &pose_of(xdd, k))
+                    .joint_state(&lane(x, k), &lane(xd, k), &lane(xdd, k))
                     .map_err(|e| (k, e))?;
             }
             return Ok(());
         }
         for (k, out) in out.iter_mut().enumerate() {
             *out = JointState {
-                q: Vector4::from_fn(|i, _| r.q[i][k]),
-                qd: Vector4::from_fn(|i, _| r.qd[i][k]),
-                qdd: Vector4::from_fn(|i, _| r.qdd[i][k]),
+                q: lane(&r.q, k),
+                qd: lane(&r.qd, k),
+                qdd: lane(&r.qdd, k),
             };
         }
         Ok(())

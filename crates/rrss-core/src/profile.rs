@@ -74,22 +74,7 @@ impl<T: Real> Segment<T> {
     /// Exact state at local time `u` (s after the segment start).
     #[inline]
     pub fn state(&self, u: T) -> MotionState<T> {
-        // Horner's scheme for the value and first three derivatives:
-        // after the loop s, v, a2, j6 are p, p', p''/2, p'''/6.
-        let p = &self.poly;
-        let (mut s, mut v, mut a2, mut j6) = (p[7], T::zero(), T::zero(), T::zero());
-        for &ck in p[..7].iter().rev() {
-            j6 = j6 * u + a2;
-            a2 = a2 * u + v;
-            v = v * u + s;
-            s = s * u + ck;
-        }
-        let mut out = MotionState {
-            s,
-            v,
-            a: a2 * c(2.0),
-            j: j6 * c(6.0),
-        };
+        let mut out = self.polynomial_state(u);
         let h = &self.harmonic;
         if h.amplitude != T::zero() {
             let (sn, cs) = (h.omega * u + h.phase).sin_cos();
@@ -100,6 +85,28 @@ impl<T: Real> Segment<T> {
             out.j -= h.amplitude * w * w * w * cs;
         }
         out
+    }
+
+    /// The polynomial part of [`Segment::state`] at local time `u`:
+    /// branch-free, so that a block of times is evaluated side by side.
+    #[inline(always)]
+    fn polynomial_state(&self, u: T) -> MotionState<T> {
+        // Horner's scheme for the value and first three derivatives:
+        // after the loop s, v, a2, j6 are p, p', p''/2, p'''/6.
+        let p = &self.poly;
+        let (mut s, mut v, mut a2, mut j6) = (p[7], T::zero(), T::zero(), T::zero());
+        for &ck in p[..7].iter().rev() {
+            j6 = j6 * u + a2;
+            a2 = a2 * u + v;
+            v = v * u + s;
+            s = s * u + ck;
+        }
+        MotionState {
+            s,
+            v,
+            a: a2 * c(2.0),
+            j: j6 * c(6.0),
+        }
     }
 
     /// The position polynomial at local time `u` (Horner's scheme).
@@ -425,12 +432,8 @@ impl<T: Real> Profile<T> {
     #[inline(always)]
     pub fn positions_with<M: MulAdd>(&self, t: &[T], s: &mut [T]) {
         let zero = T::zero();
-        // `position` rests at 0 for !(t > 0) (NaN included) and at the
-        // distance from the duration on.
-        let before = t.iter().fold(true, |all, &t| all & !(t > zero));
-        let after = t.iter().fold(true, |all, &t| all & (t >= self.duration));
-        if before || after {
-            s.fill(if before { zero } else { self.distance });
+        if let Some(rest) = self.resting(t) {
+            s.fill(rest);
             return;
         }
         match self.polynomial_segment(t) {
@@ -463,6 +466,20 @@ impl<T: Real> Profile<T> {
         }
     }
 
+    /// The position (m) if every time of `t` (s) is one at rest: 0 for
+    /// `!(t > 0)` (NaN included), the distance from the duration on.
+    #[inline(always)]
+    fn resting(&self, t: &[T]) -> Option<T> {
+        let zero = T::zero();
+        if t.iter().fold(true, |all, &t| all & !(t > zero)) {
+            Some(zero)
+        } else if t.iter().fold(true, |all, &t| all & (t >= self.duration)) {
+            Some(self.distance)
+        } else {
+            None
+        }
+    }
+
     /// The segment that holds every time of `t` (s) if it has no
     /// harmonic term: where `position` and `state` evaluate its
     /// polynomial for each of them.
@@ -485,39 +502,28 @@ impl<T: Real> Profile<T> {
     /// Position, velocity and acceleration of [`Profile::state`] at each
     /// of the [`BLOCK`] times `t` (s): the same values, bit for bit,
     /// evaluated side by side when the block lies in one polynomial
-    /// segment (Horner's scheme of [`Segment::state`], without the jerk,
-    /// which none of the three depends on).
+    /// segment.
     #[inline(always)]
     pub(crate) fn state_block(&self, t: &[T; BLOCK]) -> [[T; BLOCK]; 3] {
-        let zero = T::zero();
-        let mut out = [[zero; BLOCK]; 3];
-        // At rest before the start (NaN included) and after the end.
-        if t.iter().fold(true, |all, &t| all & !(t > zero)) {
+        let mut out = [[T::zero(); BLOCK]; 3];
+        if let Some(rest) = self.resting(t) {
+            out[0] = [rest; BLOCK];
             return out;
         }
-        if t.iter().fold(true, |all, &t| all & (t >= self.duration)) {
-            out[0] = [self.distance; BLOCK];
-            return out;
-        }
+        // In one polynomial segment its polynomial side by side (the jerk,
+        // unused, folds away); else lane by lane.
+        let mut put = |k: usize, m: MotionState<T>| {
+            (out[0][k], out[1][k], out[2][k]) = (m.s, m.v, m.a);
+        };
         match self.polynomial_segment(t) {
             Some(seg) => {
-                let p = &seg.poly;
-                let u = t.map(|t| t - seg.start);
-                let [s, v, a2] = &mut out;
-                *s = [p[7]; BLOCK];
-                for &ck in p[..7].iter().rev() {
-                    for k in 0..BLOCK {
-                        a2[k] = a2[k] * u[k] + v[k];
-                        v[k] = v[k] * u[k] + s[k];
-                        s[k] = s[k] * u[k] + ck;
-                    }
+                for (k, &t) in t.iter().enumerate() {
+                    put(k, seg.polynomial_state(t - seg.start));
                 }
-                out[2] = out[2].map(|a2| a2 * c(2.0));
             }
             None => {
                 for (k, &t) in t.iter().enumerate() {
-                    let m = self.state(t);
-                    (out[0][k], out[1][k], out[2][k]) = (m.s, m.v, m.a);
+                    put(k, self.state(t));
                 }
             }
         }

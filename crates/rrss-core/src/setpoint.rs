@@ -1,6 +1,6 @@
 //! The fixed-period setpoint stream for the drives (paper section 5).
 
-use crate::block::{pose_of, PoseBlock, BLOCK};
+use crate::block::{lane, PoseBlock, BLOCK};
 use crate::gate::{CartesianState, GateMove, GatePlan};
 use crate::geometry::Robot;
 use crate::kinematics::JointState;
@@ -53,7 +53,7 @@ pub trait Trajectory<T: Real> {
             let mut block = [[T::zero(); BLOCK]; 4];
             self.pose_block::<Separate>(&full_block(t), &mut block);
             for (k, pose) in poses.iter_mut().take(t.len()).enumerate() {
-                *pose = pose_of(&block, k);
+                *pose = lane(&block, k);
             }
         }
     }
@@ -238,10 +238,7 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
         q: &mut [Vector4<T>],
     ) -> Result<(), (u32, Error)> {
         let n = t.len();
-        if first as usize + n > self.count as usize {
-            let why = "the stream has fewer setpoints";
-            return Err((first, Error::OutOfRange("first", why)));
-        }
+        self.check_range(first, n)?;
         if poses.len() < n || q.len() < n {
             return Err((first, Error::BufferTooSmall { needed: n }));
         }
@@ -255,11 +252,21 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
             let mut block = [[T::zero(); BLOCK]; 4];
             self.path.pose_block::<M>(&full_block(t), &mut block);
             for (k, pose) in poses.iter_mut().enumerate() {
-                *pose = pose_of(&block, k);
+                *pose = lane(&block, k);
             }
             self.robot
                 .inverse_block::<M>(&block, q)
                 .map_err(|(k, e)| (start + k as u32, e))?;
+        }
+        Ok(())
+    }
+
+    /// That the stream has setpoints `first .. first + n`
+    /// ([`Error::OutOfRange`] on `first` otherwise).
+    fn check_range(&self, first: u32, n: usize) -> Result<(), (u32, Error)> {
+        if first as usize + n > self.count as usize {
+            let why = "the stream has fewer setpoints";
+            return Err((first, Error::OutOfRange("first", why)));
         }
         Ok(())
     }
@@ -276,10 +283,7 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
     /// stream is [`Error::OutOfRange`] on `first`.
     #[inline(always)]
     pub fn setpoints_into(&self, first: u32, out: &mut [Setpoint<T>]) -> Result<(), (u32, Error)> {
-        if first as usize + out.len() > self.count as usize {
-            let why = "the stream has fewer setpoints";
-            return Err((first, Error::OutOfRange("first", why)));
-        }
+        self.check_range(first, out.len())?;
         for (b, out) in out.chunks_mut(BLOCK).enumerate() {
             let start = first + (b * BLOCK) as u32;
             let mut t = [T::zero(); BLOCK];
@@ -290,9 +294,9 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
             let [x, xd, xdd] = &self.path.state_block(&full_block(&t[..out.len()]));
             for (k, out) in out.iter_mut().enumerate() {
                 out.cartesian = CartesianState {
-                    pose: pose_of(x, k),
-                    velocity: pose_of(xd, k),
-                    acceleration: pose_of(xdd, k),
+                    pose: lane(x, k),
+                    velocity: lane(xd, k),
+                    acceleration: lane(xdd, k),
                 };
             }
             let mut joints = [JointState::default(); BLOCK];
