@@ -5,7 +5,7 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Vector4;
 use rrss_core::kmix::{self, Constraints, KMix, SweepRow, DEFAULT_DK};
-use rrss_core::setpoint::{positions_at, setpoint_at, Setpoint, Setpoints};
+use rrss_core::stream::setpoints::{positions_at, setpoint_at, Setpoint, Setpoints};
 use rrss_core::{ArmLimits, GateLegs, GateMove, GatePlan, GateSpec, Law, Real, Robot};
 use std::hint::black_box;
 

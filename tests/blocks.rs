@@ -4,11 +4,12 @@
 //! at the same index.
 
 use nalgebra::Vector4;
-use rrss_core::block::BLOCK;
-use rrss_core::law::LAW_NAMES;
-use rrss_core::real::Fused;
-use rrss_core::setpoint::{setpoint_at, Setpoint, Setpoints, Trajectory};
+use rrss_core::lanes::Fused;
+use rrss_core::lanes::BLOCK;
+use rrss_core::motion::law::LAW_NAMES;
+use rrss_core::stream::setpoints::setpoint_at;
 use rrss_core::{Cycle, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Profile, Real, Robot};
+use rrss_core::{Setpoint, Setpoints, Trajectory};
 use rrss_tests::{cases, standard_legs, Rng};
 
 /// Bitwise equality of two vectors (NaN equal to NaN of the same bits).

@@ -3,7 +3,7 @@
 //! standard case.
 
 use nalgebra::Vector4;
-use rrss_core::law::LAW_NAMES;
+use rrss_core::motion::law::LAW_NAMES;
 use rrss_core::{Error, GateLegs, GateMove, GatePlan, GateSpec, Law, LegSpec};
 use rrss_tests::{standard_legs, Rng};
 

@@ -1,7 +1,7 @@
 //! Motion laws against closed forms, textbook coefficients, finite
 //! differences and a seeded property sweep, in f32 and f64.
 
-use rrss_core::law::{fraction_from_lambda1, lambda1_from_fraction, LAW_NAMES};
+use rrss_core::motion::law::{fraction_from_lambda1, lambda1_from_fraction, LAW_NAMES};
 use rrss_core::{Error, Law, Profile, Real};
 use rrss_tests::{cases, Rng};
 use std::f64::consts::PI;
@@ -332,7 +332,7 @@ fn lambda2_boundary_of_eq_15_holds() {
         let f = fraction_from_lambda1(l1);
         // Shares of the distance: holds are 2 v1 D + a D^2 with D = (1-f)/2,
         // v1 = sqrt(3)/12 f (unit a and T_M), over K(f).
-        let k = rrss_core::law::unit_distance_corrected(f);
+        let k = rrss_core::motion::law::unit_distance_corrected(f);
         let d = (1.0 - f) / 2.0;
         let lambda2 = (2.0 * 3f64.sqrt() / 12.0 * f * d + d * d) / k;
         let eq15 = 1.0 + 0.443 * l1 - 0.481 * (0.686 * l1 * l1 + 8.313 * l1).sqrt();

@@ -1,7 +1,7 @@
 //! The setpoint stream and the pick-and-place cycle.
 
 use nalgebra::Vector4;
-use rrss_core::setpoint::{positions_at, setpoint_at};
+use rrss_core::stream::setpoints::{positions_at, setpoint_at};
 use rrss_core::{
     Cycle, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Robot, Setpoints, Trajectory,
 };

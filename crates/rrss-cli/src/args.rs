@@ -2,7 +2,7 @@
 //! says otherwise: m, rad, s, m/s, m/s^2, rad/s, rad/s^2.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use rrss_core::law::LAW_NAMES;
+use rrss_core::motion::law::LAW_NAMES;
 use std::path::PathBuf;
 
 /// Plans gate moves of 4-RR(SS)2 parallel pick-and-place robots and

@@ -11,7 +11,7 @@ use crate::output::print_report;
 use crate::setup::{build_law, pose_str, Ctx};
 use anyhow::{anyhow, Result};
 use nalgebra::Vector4;
-use rrss_core::law::LAW_NAMES;
+use rrss_core::motion::law::LAW_NAMES;
 use rrss_core::{arm_peaks, GateLegs, GateMove, GatePlan, GateSpec, Law, LegSpec, Profile};
 use serde::Serialize;
 

@@ -7,7 +7,7 @@ use crate::summary::{CycleSummary, MoveSummary, Output, Summary};
 use crate::table::Table;
 use anyhow::{anyhow, Result};
 use indicatif::ProgressBar;
-use rrss_core::setpoint::{Cycle, Setpoints, Trajectory};
+use rrss_core::{Cycle, Setpoints, Trajectory};
 use std::io::Write;
 
 /// Refuses `--json` unless the setpoints go to a file.

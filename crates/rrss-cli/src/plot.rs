@@ -10,7 +10,7 @@ use crate::output::write_text;
 use crate::setup::{Ctx, Explain, Job};
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
-use rrss_core::setpoint::{Cycle, Setpoints, Trajectory};
+use rrss_core::{Cycle, Setpoints, Trajectory};
 
 /// Colours of chains 1..4.
 const CHAIN_COLORS: [RGBColor; 4] = [

@@ -127,7 +127,7 @@ pub fn build_law(name: &str, lambda1: Option<f64>) -> Result<Law<f64>> {
     let law = Law::from_name(name).ok_or_else(|| {
         anyhow!(
             "--law: unknown law `{name}` (known: {})",
-            rrss_core::law::LAW_NAMES.join(", ")
+            rrss_core::motion::law::LAW_NAMES.join(", ")
         )
     })?;
     match (law, lambda1) {

@@ -9,8 +9,8 @@ use anyhow::{anyhow, Result};
 use indicatif::ProgressBar;
 use nalgebra::Vector4;
 use rrss_config::Drive;
-use rrss_core::setpoint::{Setpoints, Trajectory};
 use rrss_core::Robot;
+use rrss_core::{Setpoints, Trajectory};
 use std::io::Write;
 
 /// Column layout of a setpoint file.
@@ -140,8 +140,8 @@ impl Table {
                 }
                 StateCols::Full => {
                     let t = stream.time(i);
-                    let sp =
-                        rrss_core::setpoint::setpoint_at(robot, path, t).map_err(|e| at(i, e))?;
+                    let sp = rrss_core::stream::setpoints::setpoint_at(robot, path, t)
+                        .map_err(|e| at(i, e))?;
                     self.float(w, t)?;
                     for k in 0..4 {
                         self.float(w, sp.cartesian.pose[k])?;

@@ -29,13 +29,14 @@
 //! ## Multiply-adds
 //! The polynomials' steps go through a [`MulAdd`]: [`Separate`] (as
 //! written, what every one-at-a-time function uses) or
-//! [`crate::real::Fused`] for the block paths compiled with FMA. Both are
+//! [`crate::lanes::Fused`] for the block paths compiled with FMA. Both are
 //! within 2 ulp of `std` (the tests check both).
 
 // The coefficients are printed as in fdlibm, to more digits than f64 holds.
 #![allow(clippy::excessive_precision)]
 
-use crate::real::{c, MulAdd, Real, Separate};
+use crate::lanes::{MulAdd, Separate};
+use crate::real::{c, Real};
 
 /// fdlibm's `aT[0..10]`: atan(b) = b - b z (aT0 + aT1 z + ... + aT10 z^10).
 const AT: [f64; 11] = [
@@ -221,7 +222,7 @@ pub(crate) fn sin_cos_kernel<T: Real, M: MulAdd>(r: T) -> (T, T) {
 #[cfg(test)]
 mod tests {
     use super::{atan2, sin_cos, sin_cos_kernel};
-    use crate::real::{Fused, MulAdd, Separate};
+    use crate::lanes::{Fused, MulAdd, Separate};
 
     #[test]
     fn sin_cos_agrees_with_std() {

@@ -5,17 +5,24 @@
 //! about z), after Lai, Wang et al., "Trajectory planning of 4-RR(S)2
 //! parallel robot based on 345-corrected trapezoidal motion law" (2024).
 //!
-//! * [`law`] and [`profile`]: point-to-point motion laws in closed form
-//!   (3-4-5, 4-5-6-7, cycloidal, modified sine, modified trapezoid,
-//!   constant acceleration, the paper's 345-corrected trapezoid).
-//! * [`geometry`], [`kinematics`], [`forward`]: the robot model (inverse
-//!   and forward position kinematics, Jacobian, arm velocity and
-//!   acceleration).
-//! * [`gate`], [`kmix`], [`scaling`]: the gate (up/over/down) move with
-//!   interpolation superposition and the choice of the overlap `k_mix`.
-//! * [`setpoint`]: the fixed-period setpoint stream for the drives.
-//! * [`block`]: many poses or setpoints at once (analysis, tables), bit
-//!   for bit the values of the one-at-a-time functions.
+//! The modules follow the paper and depend on each other in one
+//! direction only (a test in `tests/architecture.rs` keeps it so):
+//!
+//! * [`motion`]: point-to-point motion laws in closed form (3-4-5,
+//!   4-5-6-7, cycloidal, modified sine, modified trapezoid, constant
+//!   acceleration, the paper's 345-corrected trapezoid). Knows nothing of
+//!   the robot.
+//! * [`robot`]: the robot model (inverse and forward position kinematics,
+//!   Jacobian, arm velocity and acceleration, many poses at once). Knows
+//!   nothing of motion laws.
+//! * [`plan`]: the gate (up/over/down) move with interpolation
+//!   superposition, the arms' peaks along it, the choice of the overlap
+//!   `k_mix` and the fastest feasible acceleration: motion laws and robot
+//!   together.
+//! * [`stream`]: the fixed-period setpoint stream for the drives and
+//!   whole cycles.
+//! * At the root: the scalar type ([`real`]), the block layout of the
+//!   side-by-side paths ([`lanes`]), the error ([`error`]).
 //!
 //! The crate is `no_std` without the `std` feature, allocates nothing,
 //! never panics on bad input (every fallible call returns [`Error`]), and
@@ -32,29 +39,21 @@ compile_error!("rrss-core needs the `std` feature or, on a microcontroller, the 
 
 mod elementary;
 pub mod error;
-pub mod law;
+pub mod lanes;
 mod maximize;
-pub mod profile;
+pub mod motion;
+pub mod plan;
 pub mod real;
+pub mod robot;
+pub mod stream;
 
 pub use error::{Error, Limit};
-pub use law::{Coefficients, Law};
-pub use profile::{MotionState, Profile};
+pub use motion::{Coefficients, Law, MotionState, Profile};
+pub use plan::kmix;
+pub use plan::{
+    arm_peaks, fastest, ArmLimits, ArmPeaks, CartesianState, Clearance, Constraints, Fastest,
+    GateLegs, GateMove, GatePlan, GateSpec, KMix, Leg, LegSpec, Selection, SweepRow,
+};
 pub use real::Real;
-pub mod forward;
-pub mod geometry;
-pub mod kinematics;
-pub use forward::ForwardOptions;
-pub use geometry::{Branch, Geometry, Robot, RobotLimits};
-pub use kinematics::{Conditioning, JointState};
-pub mod gate;
-pub use gate::{CartesianState, GateLegs, GateMove, GatePlan, GateSpec, Leg, LegSpec};
-pub mod arm_peaks;
-pub use arm_peaks::{arm_peaks, ArmLimits, ArmPeaks};
-pub mod kmix;
-pub use kmix::{Clearance, Constraints, KMix, Selection, SweepRow};
-pub mod block;
-pub mod scaling;
-pub mod setpoint;
-pub use scaling::{fastest, Fastest};
-pub use setpoint::{Cycle, Setpoint, Setpoints, Trajectory};
+pub use robot::{Branch, Conditioning, ForwardOptions, Geometry, JointState, Robot, RobotLimits};
+pub use stream::{Cycle, Setpoint, Setpoints, Trajectory};

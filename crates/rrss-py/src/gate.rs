@@ -11,7 +11,7 @@ use crate::robot::PyRobot;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use rrss_core::kmix::{self, DEFAULT_DK};
-use rrss_core::scaling::fastest;
+use rrss_core::plan::scaling::fastest;
 use rrss_core::{GateMove, KMix, Robot, SweepRow};
 
 /// The paper's standard cycle path, 25 mm up, 300 mm across, 25 mm down:

@@ -3,7 +3,7 @@
 use crate::convert::{floats, scalar_or_array, zeros};
 use crate::error::{Fail, Res};
 use pyo3::prelude::*;
-use rrss_core::law::LAW_NAMES;
+use rrss_core::motion::law::LAW_NAMES;
 use rrss_core::{Law, Profile};
 
 /// Four arrays (or floats) returned together.

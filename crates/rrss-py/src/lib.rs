@@ -23,7 +23,10 @@ fn _rrss(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("PlanError", py.get_type::<error::PlanError>())?;
-    m.add("LAW_NAMES", PyTuple::new(py, rrss_core::law::LAW_NAMES)?)?;
+    m.add(
+        "LAW_NAMES",
+        PyTuple::new(py, rrss_core::motion::law::LAW_NAMES)?,
+    )?;
     m.add_class::<robot::PyRobot>()?;
     m.add_class::<law::PyLaw>()?;
     m.add_class::<law::PyCoefficients>()?;

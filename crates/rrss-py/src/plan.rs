@@ -8,7 +8,7 @@ use crate::robot::PyRobot;
 use crate::sample::{self, Simd};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rrss_core::setpoint::{Setpoint, Setpoints};
+use rrss_core::stream::setpoints::{Setpoint, Setpoints};
 use rrss_core::{ArmPeaks, GatePlan, GateSpec, SweepRow};
 
 /// Full-state setpoints sampled per call of the core (a 200 KiB buffer).

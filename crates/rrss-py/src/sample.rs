@@ -15,8 +15,8 @@
 use crate::error::{Fail, Res};
 use nalgebra::Vector4;
 use pyo3::pyfunction;
-use rrss_core::real::Fused;
-use rrss_core::setpoint::{Setpoint, Setpoints};
+use rrss_core::lanes::Fused;
+use rrss_core::stream::setpoints::{Setpoint, Setpoints};
 use rrss_core::{Error, GatePlan};
 
 /// An instruction-set level of the sampler, narrowest first.

@@ -47,7 +47,7 @@ use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
 use nalgebra::Vector4;
 use plan::{plan_constrained, plan_fixed, plan_turning, report, stream, ReportError, TURN};
-use rrss_core::setpoint::setpoint_at;
+use rrss_core::stream::setpoints::setpoint_at;
 use rrss_core::{CartesianState, GatePlan, Real, Robot, Setpoint};
 
 // ---------------------------------------------------------------- output

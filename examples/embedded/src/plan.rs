@@ -13,7 +13,7 @@ use core::fmt::{self, LowerExp, Write};
 
 use nalgebra::Vector4;
 use rrss_core::kmix::{self, DEFAULT_DK};
-use rrss_core::setpoint::setpoint_at;
+use rrss_core::stream::setpoints::setpoint_at;
 use rrss_core::{
     ArmLimits, Constraints, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Real, Robot,
     Setpoints,

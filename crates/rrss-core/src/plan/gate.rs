@@ -20,10 +20,9 @@
 //! The descent must not start before the lift ends, `t32 >= T1`, so
 //! `k_mix >= 1 - T2 / (T1 + T3)` (eq. 19 for `T1 = T3`), and `k_mix >= 0`.
 
-use crate::block::{PoseBlock, BLOCK};
-use crate::law::Law;
-use crate::profile::Profile;
-use crate::real::{c, non_negative, positive, MulAdd, Real};
+use crate::lanes::{MulAdd, PoseBlock, BLOCK};
+use crate::motion::{Law, Profile};
+use crate::real::{c, finite_vector, non_negative, positive, Real};
 use crate::Error;
 use nalgebra::Vector4;
 
@@ -67,8 +66,8 @@ impl<T: Real> GateMove<T> {
 
     /// Checks the move.
     pub fn validate(&self) -> Result<(), Error> {
-        crate::kinematics::check_pose(&self.pick, "pick")?;
-        crate::kinematics::check_pose(&self.place, "place")?;
+        finite_vector(&self.pick, "pick")?;
+        finite_vector(&self.place, "place")?;
         non_negative(self.lift, "lift")?;
         if self.descent() < T::zero() {
             return Err(Error::OutOfRange(

@@ -1,9 +1,9 @@
 //! Forward position kinematics: Newton iteration on the four closure
 //! equations with their analytic Jacobian.
 
-use crate::geometry::Robot;
-use crate::kinematics::{check_pose, fork_dir};
-use crate::real::{c, non_negative, positive, Real};
+use super::inverse::fork_dir;
+use super::Robot;
+use crate::real::{c, finite_vector, non_negative, positive, Real};
 use crate::Error;
 use nalgebra::{Matrix4, RowVector4, Vector3, Vector4};
 
@@ -61,7 +61,7 @@ impl<T: Real> Robot<T> {
         alpha: &Vector4<T>,
         options: &ForwardOptions<T>,
     ) -> Result<Vector4<T>, Error> {
-        check_pose(alpha, "alpha")?;
+        finite_vector(alpha, "alpha")?;
         let tol = positive(options.tolerance, "tolerance")?;
         let arms = [
             alpha[0].sin_cos(),
@@ -70,7 +70,7 @@ impl<T: Real> Robot<T> {
             alpha[3].sin_cos(),
         ];
         if let Some(seed) = options.seed {
-            check_pose(&seed, "seed")?;
+            finite_vector(&seed, "seed")?;
             return self
                 .newton(&arms, seed, tol, options.max_iterations)
                 .and_then(|x| self.confirm(alpha, x, tol));

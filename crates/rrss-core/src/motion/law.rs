@@ -1,7 +1,7 @@
 //! Point-to-point motion laws (paper section 3) as closed-form shapes.
 //!
 //! Each law is an acceleration shape of peak value `a` on a time scale
-//! `t`; [`crate::Profile`] scales it to a distance and a peak
+//! `t`; [`super::Profile`] scales it to a distance and a peak
 //! acceleration or a duration. Dimensionless coefficients (for a move of
 //! length L and duration T): `Cv = v_peak T / L`, `Ca = a_peak T^2 / L`,
 //! `Cj = j_peak T^3 / L`.
@@ -17,9 +17,10 @@
 //! | 345-corrected trapezoid (default) | 80/(7 sqrt(3) + 5) = 4.6717 | 1.9266 | 97.1 |
 //!
 //! The coefficients reported by [`Law::coefficients`] are not typed in:
-//! they are measured on the law's own closed-form profile.
+//! they are measured on the law's own closed-form profile
+//! ([`Profile`](super::Profile)).
 
-use crate::profile::{Builder, Profile};
+use super::segment::Builder;
 use crate::real::{c, Real};
 use crate::Error;
 
@@ -63,18 +64,6 @@ pub const LAW_NAMES: [&str; 7] = [
     "constant-acceleration",
     "345-corrected",
 ];
-
-/// Dimensionless coefficients of a law, measured on its profile.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Coefficients<T> {
-    /// `Cv = v_peak T / L`.
-    pub cv: T,
-    /// `Ca = a_peak T^2 / L`.
-    pub ca: T,
-    /// `Cj = j_peak T^3 / L`; `None` when the acceleration jumps (the
-    /// jerk is then unbounded).
-    pub cj: Option<T>,
-}
 
 /// sqrt(3), written out once.
 const SQRT3: f64 = 1.732_050_807_568_877_2;
@@ -136,17 +125,6 @@ impl<T: Real> Law<T> {
     /// (the others are stretched in time instead).
     pub fn has_cruise(&self) -> bool {
         matches!(self, Law::ConstantAcceleration | Law::Corrected345 { .. })
-    }
-
-    /// Coefficients Cv, Ca, Cj, measured on the law's own profile.
-    pub fn coefficients(&self) -> Result<Coefficients<T>, Error> {
-        let unit = Profile::from_duration(*self, T::one(), T::one(), None)?;
-        let p = unit.peaks();
-        Ok(Coefficients {
-            cv: p.v,
-            ca: p.a,
-            cj: p.j,
-        })
     }
 
     /// Builds the shape with peak acceleration `a` on the time scale `t`

@@ -9,11 +9,11 @@
 //! `P_qdd`, the largest scale is
 //! `lambda = min(qdd_max / P_qdd, (qd_max / P_qd)^2)`, in closed form.
 
-use crate::arm_peaks::{arm_peaks, ArmLimits, ArmPeaks};
+use super::arm_peaks::{arm_peaks, ArmLimits, ArmPeaks};
+use super::gate::{GateLegs, GateMove, GatePlan, GateSpec};
 use crate::error::Limit;
-use crate::gate::{GateLegs, GateMove, GatePlan, GateSpec};
-use crate::geometry::Robot;
 use crate::real::Real;
+use crate::robot::Robot;
 use crate::Error;
 
 /// The result of [`fastest`].

@@ -1,28 +1,6 @@
-//! Inverse kinematics, Jacobian and the arm velocity and acceleration
-//! maps of the 4-RR(SS)2 robot (paper section 2, eq. 1-6), derived afresh.
-//!
-//! Pose, velocity and acceleration are `Vector4 = (x, y, z, theta)` and
-//! their derivatives (m, rad; the paper's `x = (r^T, theta)^T`); arm
-//! angles are `Vector4 = (alpha_1, .., alpha_4)` (rad, 0 horizontal,
-//! positive down).
-//!
-//! ## Closure (eq. 1)
-//! With `m_i = r + p_i - a_i` (from A'_i to P'_i) and the rod vector
-//! `q_i = l2 w_i = m_i - l1 u_i`, every chain satisfies `|q_i|^2 = l2^2`.
-//! The fork turns with the platform, so the arm direction is
-//! `u_i = (c_i cos a, s_i cos a, -sin a)` with `(c_i, s_i)` the direction
-//! of `theta + gamma_i`, and the arm axis is `v_i = (-s_i, c_i, 0)`;
-//! `du/dalpha = v x u`, `du/dtheta = z x u`.
-//!
-//! ## Position (eq. 4, corrected)
-//! Expanding the closure: `E cos a + F sin a = C` with
-//! `E = 2 l1 (m_x c_i + m_y s_i)`, `F = -2 l1 m_z`,
-//! `C = |m|^2 + l1^2 - l2^2`. With `R = sqrt(E^2 + F^2)`,
-//! `D = sqrt(R^2 - C^2)` and the branch sign `s` (-1 elbow out):
-//! `a = atan2(F C + s E D, E C - s F D)`, which is the half-angle form
-//! `tan(a/2) = (F - s D) / (E + C)`; the paper prints the denominator
-//! as `B^2 - C^2` (see docs/paper-errata.md). `D = 2 l1 l2 |w.(v x u)|`,
-//! so `D / (2 l1 l2)` is the transmission index of the chain.
+//! The Jacobian and the arm velocity and acceleration maps of the
+//! 4-RR(SS)2 robot (paper section 2, eq. 5 and 6), derived afresh from the
+//! closure of [`super::inverse`]: `q_i = m_i - l1 u_i`, `|q_i| = l2`.
 //!
 //! ## Velocity (eq. 5)
 //! Differentiating `q.q = l2^2`: `q . (m' - l1 u') = 0` with
@@ -38,9 +16,10 @@
 //! `f_i = (|q'|^2 - theta'^2 q.p - l1 theta' q.(z x u') - l1 alpha' q.(v' x u + v x u')) / (l1 q.(v x u))`,
 //! `v' = theta' z x v`, `q' = m' - l1 u'`.
 
-use crate::elementary::{atan2, sin_cos};
-use crate::geometry::{Branch, Robot};
-use crate::real::{c, lanes, MulAdd, Real, Separate};
+use super::inverse::Closure;
+use super::Robot;
+use crate::lanes::lanes;
+use crate::real::{c, finite_vector, Real};
 use crate::Error;
 use nalgebra::{Matrix4, RowVector4, Vector3, Vector4};
 
@@ -80,19 +59,9 @@ pub struct Conditioning<T> {
     pub parallel: T,
 }
 
-/// The four chains solved at one pose, with the terms of eq. (4) that the
-/// velocity level needs.
-#[derive(Clone, Copy)]
-struct Solved<T> {
-    alpha: [T; 4],
-    closures: [Closure<T>; 4],
-    /// Height z of the pose (m): m_z of every chain.
-    z: T,
-}
-
 /// One chain solved at one pose.
 #[derive(Clone, Copy)]
-pub(crate) struct Chain<T> {
+pub(super) struct Chain<T> {
     alpha: T,
     /// Fork direction (c_i, s_i) of theta + gamma_i.
     dir: (T, T),
@@ -139,190 +108,7 @@ fn zx<T: Real>(a: &Vector3<T>) -> Vector3<T> {
     Vector3::new(-a.y, a.x, T::zero())
 }
 
-/// Direction of theta + gamma_i, gamma_i = i pi/2 (i = 0..3): exact quarter turns.
-#[inline]
-pub(crate) fn fork_dir<T: Real>(i: usize, s: T, c: T) -> (T, T) {
-    match i {
-        0 => (c, s),
-        1 => (-s, c),
-        2 => (-c, -s),
-        _ => (s, -c),
-    }
-}
-
-pub(crate) fn check_pose<T: Real>(x: &Vector4<T>, name: &'static str) -> Result<(), Error> {
-    if x.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(Error::NonFinite(name))
-    }
-}
-
-/// The terms of eq. (4), `E cos a + F sin a = C`, of one chain at one pose.
-#[derive(Clone, Copy)]
-pub(crate) struct Closure<T> {
-    /// Fork direction (c_i, s_i) of theta + gamma_i.
-    dir: (T, T),
-    /// Platform point p_i, turned by theta (m).
-    px: T,
-    py: T,
-    /// m_i = r + p_i - a_i (m; m_z = z).
-    mx: T,
-    my: T,
-    /// R^2 = E^2 + F^2 and D^2 = R^2 - C^2.
-    r2: T,
-    pub(crate) d2: T,
-    /// R^2 cos(alpha) and R^2 sin(alpha) on the robot's branch (NaN when
-    /// `d2 < 0`).
-    pub(crate) rc: T,
-    pub(crate) rs: T,
-}
-
-/// The terms of eq. (4) that the four chains of one pose share.
-#[derive(Clone, Copy)]
-pub(crate) struct PoseTerms<T> {
-    /// Position r (m).
-    r: Vector3<T>,
-    /// sin and cos of the platform angle theta.
-    st: T,
-    ct: T,
-    /// 2 l1, and F = -2 l1 z (the same for every chain: the a_i and p_i
-    /// lie in their platforms' planes, so m_z = z).
-    two_l1: T,
-    f: T,
-    /// z^2 + l1^2 - l2^2, the part of C common to the chains.
-    cz: T,
-    /// Branch sign s: -1 elbow out, +1 elbow in.
-    sign: T,
-}
-
 impl<T: Real> Robot<T> {
-    /// The shared terms of eq. (4) at position `r` (m) and platform angle
-    /// sine `st` and cosine `ct`, the multiply-adds evaluated by `M`.
-    #[inline(always)]
-    pub(crate) fn pose_terms<M: MulAdd>(&self, r: Vector3<T>, st: T, ct: T) -> PoseTerms<T> {
-        let g = self.geometry();
-        let two_l1 = g.l1 + g.l1;
-        PoseTerms {
-            r,
-            st,
-            ct,
-            two_l1,
-            f: -two_l1 * r.z,
-            cz: M::mul_add(r.z, r.z, g.l1 * g.l1 - g.l2 * g.l2),
-            sign: match self.limits().branch {
-                Branch::ElbowOut => -T::one(),
-                Branch::ElbowIn => T::one(),
-            },
-        }
-    }
-
-    /// Eq. (4) for chain `i` (0..3) at a pose. Scalar and branch-free, so
-    /// that the compiler evaluates many chains side by side: the four of
-    /// one pose in [`Robot::solve`], a block of poses in
-    /// [`Robot::inverse_many`]. `M` evaluates the multiply-adds
-    /// ([`Separate`]: as written).
-    #[inline(always)]
-    pub(crate) fn chain_closure<M: MulAdd>(&self, i: usize, p: &PoseTerms<T>) -> Closure<T> {
-        let (st, ct, r, f) = (p.st, p.ct, &p.r, p.f);
-        let (c, s) = fork_dir(i, st, ct);
-        let (pxi, pyi) = (self.platform_x[i], self.platform_y[i]);
-        let px = M::mul_sub(st, pyi, ct * pxi);
-        let py = M::mul_add(st, pxi, ct * pyi);
-        let mx = r.x + px - self.anchor_x[i];
-        let my = r.y + py - self.anchor_y[i];
-        let e = p.two_l1 * M::mul_add(mx, c, my * s);
-        let cc = M::mul_add(mx, mx, my * my) + p.cz;
-        let r2 = M::mul_add(e, e, f * f);
-        let d2 = M::mul_sub(cc, cc, r2);
-        // R^2 (cos a, sin a): the solution of E cos + F sin = C on the
-        // circle of radius R = sqrt(E^2 + F^2), taken with branch sign s.
-        let sign = p.sign;
-        let d = d2.sqrt();
-        Closure {
-            dir: (c, s),
-            px,
-            py,
-            mx,
-            my,
-            r2,
-            d2,
-            rc: M::mul_sub(sign * f, d, e * cc),
-            rs: M::mul_add(f, cc, sign * e * d),
-        }
-    }
-
-    /// The serial-singularity margin on `D^2`: transmission
-    /// `D / (2 l1 l2) >= min_transmission`, squared.
-    #[inline(always)]
-    pub(crate) fn reach_margin2(&self) -> T {
-        let g = self.geometry();
-        let margin = self.limits().min_transmission * (g.l1 + g.l1) * g.l2;
-        margin * margin
-    }
-
-    /// The first failing check of chain `i` (0..3) before its angle, with
-    /// `margin2` of [`Robot::reach_margin2`]: out of reach, or too close
-    /// to a serial singularity.
-    #[inline(always)]
-    pub(crate) fn check_reach(&self, i: usize, d2: T, margin2: T) -> Result<(), Error> {
-        let chain = (i + 1) as u8;
-        if !(d2 >= T::zero()) {
-            Err(Error::Unreachable { chain })
-        } else if d2 < margin2 {
-            Err(Error::SerialSingularity { chain })
-        } else {
-            Ok(())
-        }
-    }
-
-    /// Whether [`Robot::check_reach`] and [`Robot::check_angle`] both pass
-    /// for a chain, without branches (the block solver's test).
-    #[inline(always)]
-    pub(crate) fn chain_passes(&self, d2: T, alpha: T, margin2: T) -> bool {
-        let lim = self.limits();
-        (d2 >= T::zero() && d2 >= margin2) & (alpha >= lim.alpha_min && alpha <= lim.alpha_max)
-    }
-
-    /// The joint-limit check of chain `i` (0..3) at angle `alpha` (rad).
-    #[inline(always)]
-    pub(crate) fn check_angle(&self, i: usize, alpha: T) -> Result<(), Error> {
-        let lim = self.limits();
-        if alpha >= lim.alpha_min && alpha <= lim.alpha_max {
-            Ok(())
-        } else {
-            Err(Error::JointLimit {
-                chain: (i + 1) as u8,
-            })
-        }
-    }
-
-    /// Solves the arm angles of the four chains at pose `x`; everything
-    /// the velocity level needs is kept. Errors name the first chain that
-    /// is out of reach or too close to a serial singularity, then the
-    /// first outside its joint limits.
-    #[inline(always)]
-    fn solve(&self, x: &Vector4<T>) -> Result<Solved<T>, Error> {
-        check_pose(x, "pose")?;
-        let (st, ct) = sin_cos(x.w);
-        let r = x.xyz();
-        let terms = self.pose_terms::<Separate>(r, st, ct);
-        let k: [Closure<T>; 4] = lanes(|i| self.chain_closure::<Separate>(i, &terms));
-        let margin2 = self.reach_margin2();
-        for (i, k) in k.iter().enumerate() {
-            self.check_reach(i, k.d2, margin2)?;
-        }
-        let alpha: [T; 4] = lanes(|i| atan2::<T, Separate>(k[i].rs, k[i].rc));
-        for (i, &a) in alpha.iter().enumerate() {
-            self.check_angle(i, a)?;
-        }
-        Ok(Solved {
-            alpha,
-            closures: k,
-            z: r.z,
-        })
-    }
-
     /// The four chains with their direction vectors, for the velocity level.
     fn chains(&self, x: &Vector4<T>) -> Result<[Chain<T>; 4], Error> {
         let k = self.solve(x)?;
@@ -332,7 +118,7 @@ impl<T: Real> Robot<T> {
     /// A chain solved at arm angle `alpha` with the terms `c` of eq. (4)
     /// at a pose of height `z` (m), with its direction vectors.
     #[inline(always)]
-    pub(crate) fn chain(&self, c: &Closure<T>, alpha: T, z: T) -> Chain<T> {
+    pub(super) fn chain(&self, c: &Closure<T>, alpha: T, z: T) -> Chain<T> {
         let (ca, sa) = (c.rc / c.r2, c.rs / c.r2);
         let u = Vector3::new(c.dir.0 * ca, c.dir.1 * ca, -sa);
         Chain {
@@ -349,7 +135,7 @@ impl<T: Real> Robot<T> {
     /// acceleration `xdd`: alpha' (rad/s), alpha'' (rad/s^2) and its row
     /// of J_x (times l2, the rotation entry divided by r2).
     #[inline(always)]
-    pub(crate) fn chain_rates(
+    pub(super) fn chain_rates(
         &self,
         k: &Chain<T>,
         xd: &Vector4<T>,
@@ -374,26 +160,6 @@ impl<T: Real> Robot<T> {
         (ad, add, k.jx_row(l1, r2))
     }
 
-    /// Arm angles for pose `x = (x, y, z, theta)` (m, rad), eq. (1), (4).
-    ///
-    /// Errors name the chain: out of reach, too close to a serial
-    /// singularity (transmission below `min_transmission`), or outside
-    /// the joint limits. Parallel singularities are not checked here (this
-    /// is the hot path of the setpoint stream) but by
-    /// [`Robot::inverse_checked`], [`Robot::joint_state`] and therefore by
-    /// every k_mix selection, which samples the whole path.
-    ///
-    /// ```
-    /// use rrss_core::geometry::Robot;
-    /// use nalgebra::Vector4;
-    /// let robot = Robot::<f64>::default();
-    /// let q = robot.inverse(&Vector4::new(0.0, 0.0, -0.45, 0.0)).unwrap();
-    /// assert!(q.iter().all(|a| a.cos() > 0.0));
-    /// ```
-    pub fn inverse(&self, x: &Vector4<T>) -> Result<Vector4<T>, Error> {
-        Ok(Vector4::from(self.solve(x)?.alpha))
-    }
-
     /// Arm angles for pose `x` with every check, the parallel-singularity
     /// margin included: the robot's reachability test.
     pub fn inverse_checked(&self, x: &Vector4<T>) -> Result<Vector4<T>, Error> {
@@ -409,8 +175,8 @@ impl<T: Real> Robot<T> {
         xd: &Vector4<T>,
         xdd: &Vector4<T>,
     ) -> Result<JointState<T>, Error> {
-        check_pose(xd, "velocity")?;
-        check_pose(xdd, "acceleration")?;
+        finite_vector(xd, "velocity")?;
+        finite_vector(xdd, "acceleration")?;
         let ch = self.chains(x)?;
         let mut out = JointState::default();
         let mut jx = Matrix4::zeros();
@@ -469,7 +235,7 @@ impl<T: Real> Robot<T> {
 /// |det| of a matrix after scaling every row to unit length (Hadamard
 /// ratio, in [0, 1]).
 #[inline(always)]
-pub(crate) fn parallel_measure<T: Real>(m: &Matrix4<T>) -> T {
+pub(super) fn parallel_measure<T: Real>(m: &Matrix4<T>) -> T {
     let mut norms = T::one();
     for i in 0..4 {
         norms *= m.row(i).norm();

@@ -12,10 +12,10 @@
 //! arithmetic is the same, operation for operation (Rust never contracts
 //! `a * b + c` into a fused multiply-add), so the angles are bit for bit
 //! those of [`Robot::inverse`]. The setpoint stream's block path
-//! ([`crate::setpoint::Setpoints::positions_into_with`]) solves its
+//! ([`crate::stream::Setpoints::positions_into_with`]) solves its
 //! blocks here as they come from the motion laws, and can evaluate the
-//! multiply-adds fused instead ([`crate::real::MulAdd`]); the full-state
-//! one ([`crate::setpoint::Setpoints::setpoints_into`]) adds the arm
+//! multiply-adds fused instead ([`crate::lanes::MulAdd`]); the full-state
+//! one ([`crate::stream::Setpoints::setpoints_into`]) adds the arm
 //! velocities and accelerations of [`Robot::joint_state`] the same way.
 //!
 //! The block functions are `#[inline(always)]`: a caller compiled for a
@@ -23,20 +23,14 @@
 //! instances of the Python module) then compiles the whole path for it.
 //! Working memory is on the stack: about `14 BLOCK` scalars.
 
+use super::inverse::PoseTerms;
+use super::jacobian::{parallel_measure, JointState};
+use super::Robot;
 use crate::elementary::{atan2, sin_cos, sin_cos_kernel};
-use crate::geometry::Robot;
-use crate::kinematics::{parallel_measure, JointState, PoseTerms};
-use crate::real::{MulAdd, Real, Separate};
+use crate::lanes::{lane, MulAdd, PoseBlock, Separate, BLOCK};
+use crate::real::Real;
 use crate::Error;
 use nalgebra::{Matrix4, Vector3, Vector4};
-
-/// Poses solved together (a multiple of every SIMD width in use).
-pub const BLOCK: usize = 16;
-
-/// Up to [`BLOCK`] poses, one array per coordinate: x, y, z (m) and
-/// theta (rad), the layout in which blocks are computed
-/// ([`crate::setpoint::Trajectory::pose_block`]).
-pub type PoseBlock<T> = [[T; BLOCK]; 4];
 
 /// The sines and cosines of a block of platform angles (rad). Within
 /// +-pi/4 (the usual case) `sin_cos` is its kernel, which vectorizes;
@@ -71,13 +65,6 @@ struct ChainRates<T> {
     rows: [[[T; BLOCK]; 4]; 4],
 }
 
-/// Lane `k` of four arrays (pose `k` of a block, or the four chains'
-/// values at pose `k`).
-#[inline(always)]
-pub(crate) fn lane<T: Real>(arrays: &[[T; BLOCK]; 4], k: usize) -> Vector4<T> {
-    Vector4::new(arrays[0][k], arrays[1][k], arrays[2][k], arrays[3][k])
-}
-
 /// Whether lane `k` of four arrays is finite.
 #[inline(always)]
 fn finite_at<T: Real>(arrays: &[[T; BLOCK]; 4], k: usize) -> bool {
@@ -96,7 +83,7 @@ impl<T: Real> Robot<T> {
     /// ([`Error::BufferTooSmall`] at index `q.len()` otherwise).
     ///
     /// ```
-    /// use rrss_core::geometry::Robot;
+    /// use rrss_core::Robot;
     /// use nalgebra::Vector4;
     /// let robot = Robot::<f64>::default();
     /// let poses: Vec<_> = (0..100)

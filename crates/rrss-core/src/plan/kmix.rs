@@ -16,11 +16,11 @@
 //!   compromise; kept to reproduce the paper (docs/paper-errata.md).
 //! * [`KMix::Fixed`]: a given value.
 
-use crate::arm_peaks::{arm_maxima, arm_peaks, scan, violation, ArmLimits, ArmPeaks, Scan};
+use super::arm_peaks::{arm_maxima, arm_peaks, scan, violation, ArmLimits, ArmPeaks, Scan};
+use super::gate::{GateLegs, GatePlan};
 use crate::error::Limit;
-use crate::gate::{GateLegs, GatePlan};
-use crate::geometry::Robot;
 use crate::real::{c, finite, positive, Real};
+use crate::robot::Robot;
 use crate::Error;
 
 /// The paper's grid step, 0.01.

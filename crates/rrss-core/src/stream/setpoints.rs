@@ -1,93 +1,12 @@
 //! The fixed-period setpoint stream for the drives (paper section 5).
 
-use crate::block::{lane, PoseBlock, BLOCK};
-use crate::gate::{CartesianState, GateMove, GatePlan};
-use crate::geometry::Robot;
-use crate::kinematics::JointState;
-use crate::real::{c, non_negative, positive, MulAdd, Real, Separate};
+use super::Trajectory;
+use crate::lanes::{full_block, lane, MulAdd, Separate, BLOCK};
+use crate::plan::CartesianState;
+use crate::real::{c, positive, Real};
+use crate::robot::{JointState, Robot};
 use crate::Error;
 use nalgebra::Vector4;
-
-/// A trajectory in Cartesian space that setpoints can be drawn from.
-pub trait Trajectory<T: Real> {
-    /// Duration (s).
-    fn duration(&self) -> T;
-    /// Pose, velocity and acceleration at `t` (s), at rest outside `[0, duration]`.
-    fn state(&self, t: T) -> CartesianState<T>;
-    /// Pose only at `t` (s); override where it is cheaper than `state`.
-    fn pose(&self, t: T) -> Vector4<T> {
-        self.state(t).pose
-    }
-    /// [`Trajectory::pose`] at each of the [`BLOCK`] times `t` (s), into
-    /// `block`; override where a block is cheaper than one pose at a time.
-    /// `M` evaluates the multiply-adds of polynomials where the override
-    /// has them ([`crate::real::Separate`]: bit for bit `pose`).
-    fn pose_block<M: MulAdd>(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
-        for (k, &t) in t.iter().enumerate() {
-            let pose = self.pose(t);
-            for (c, &v) in block.iter_mut().zip(pose.iter()) {
-                c[k] = v;
-            }
-        }
-    }
-    /// [`Trajectory::state`] at each of the [`BLOCK`] times `t` (s): the
-    /// pose, velocity and acceleration blocks; override where a block is
-    /// cheaper than one state at a time.
-    fn state_block(&self, t: &[T; BLOCK]) -> [PoseBlock<T>; 3] {
-        let mut out = [[[T::zero(); BLOCK]; 4]; 3];
-        for (k, &t) in t.iter().enumerate() {
-            let s = self.state(t);
-            for (block, part) in out.iter_mut().zip([s.pose, s.velocity, s.acceleration]) {
-                for (c, &v) in block.iter_mut().zip(part.iter()) {
-                    c[k] = v;
-                }
-            }
-        }
-        out
-    }
-    /// [`Trajectory::pose`] at every time of `t` (s) into `poses` (as
-    /// long), a block at a time.
-    #[inline(always)]
-    fn poses(&self, t: &[T], poses: &mut [Vector4<T>]) {
-        for (t, poses) in t.chunks(BLOCK).zip(poses.chunks_mut(BLOCK)) {
-            let mut block = [[T::zero(); BLOCK]; 4];
-            self.pose_block::<Separate>(&full_block(t), &mut block);
-            for (k, pose) in poses.iter_mut().take(t.len()).enumerate() {
-                *pose = lane(&block, k);
-            }
-        }
-    }
-}
-
-/// `t` (1 to [`BLOCK`] times) padded to a whole block by repeating its
-/// last time: every lane holds a time of the input, so that a block is
-/// always computed whole (fixed trip counts, full SIMD registers) and
-/// the extra lanes, solved and ignored, cannot fail on their own.
-#[inline(always)]
-pub(crate) fn full_block<T: Real>(t: &[T]) -> [T; BLOCK] {
-    let last = t.len().saturating_sub(1);
-    core::array::from_fn(|k| t.get(k.min(last)).copied().unwrap_or(T::zero()))
-}
-
-impl<T: Real> Trajectory<T> for GatePlan<T> {
-    fn duration(&self) -> T {
-        GatePlan::duration(self)
-    }
-    fn state(&self, t: T) -> CartesianState<T> {
-        GatePlan::state(self, t)
-    }
-    fn pose(&self, t: T) -> Vector4<T> {
-        GatePlan::pose(self, t)
-    }
-    #[inline(always)]
-    fn pose_block<M: MulAdd>(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
-        GatePlan::pose_block::<M>(self, t, block)
-    }
-    #[inline(always)]
-    fn state_block(&self, t: &[T; BLOCK]) -> [PoseBlock<T>; 3] {
-        GatePlan::state_block(self, t)
-    }
-}
 
 /// One setpoint for the drives.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -223,7 +142,7 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
 
     /// [`Setpoints::positions_into`] with the multiply-adds of the
     /// polynomials (the motion laws' and those of `atan2` and `sin_cos`
-    /// in the IK) evaluated by `M`. With [`crate::real::Fused`], in code
+    /// in the IK) evaluated by `M`. With [`crate::lanes::Fused`], in code
     /// compiled for a CPU with fused multiply-add, about a sixth faster
     /// and within a few ulp of [`Setpoints::positions`] instead of equal
     /// to it (the Python module's AVX2 and AVX-512 paths); a setpoint
@@ -336,67 +255,3 @@ impl<T: Real, P: Trajectory<T>> Iterator for Setpoints<'_, T, P> {
 }
 
 impl<T: Real, P: Trajectory<T>> ExactSizeIterator for Setpoints<'_, T, P> {}
-
-/// A pick-and-place cycle: pick to place, dwell, place to pick, dwell.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Cycle<T> {
-    /// Pick to place.
-    pub forward: GatePlan<T>,
-    /// Place back to pick.
-    pub back: GatePlan<T>,
-    /// Rest at each end (s).
-    pub dwell: T,
-}
-
-impl<T: Real> Cycle<T> {
-    /// A cycle of two plans and a dwell (s, >= 0). The back plan must
-    /// start where the forward plan ends.
-    pub fn try_new(forward: GatePlan<T>, back: GatePlan<T>, dwell: T) -> Result<Self, Error> {
-        let dwell = non_negative(dwell, "dwell")?;
-        let (f, b): (&GateMove<T>, &GateMove<T>) = (&forward.legs().gate, &back.legs().gate);
-        if f.place != b.pick || f.pick != b.place {
-            return Err(Error::OutOfRange(
-                "back",
-                "must run from the forward move's place back to its pick",
-            ));
-        }
-        Ok(Cycle {
-            forward,
-            back,
-            dwell,
-        })
-    }
-
-    /// The move running at cycle time `t` (s), with the time into it; the
-    /// dwell at the place belongs to the forward move (at rest there).
-    fn move_at(&self, t: T) -> (&GatePlan<T>, T) {
-        let t_back = self.forward.duration() + self.dwell;
-        if t < t_back {
-            (&self.forward, t)
-        } else {
-            (&self.back, t - t_back)
-        }
-    }
-
-    /// Cycles per minute, 60 / cycle time.
-    pub fn cycles_per_minute(&self) -> T {
-        c::<T>(60.0) / Trajectory::duration(self)
-    }
-}
-
-impl<T: Real> Trajectory<T> for Cycle<T> {
-    /// Cycle time: both moves and two dwells (s).
-    fn duration(&self) -> T {
-        self.forward.duration() + self.back.duration() + self.dwell + self.dwell
-    }
-
-    fn state(&self, t: T) -> CartesianState<T> {
-        let (plan, local) = self.move_at(t);
-        plan.state(local)
-    }
-
-    fn pose(&self, t: T) -> Vector4<T> {
-        let (plan, local) = self.move_at(t);
-        plan.pose(local)
-    }
-}

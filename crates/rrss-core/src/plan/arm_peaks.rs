@@ -8,18 +8,18 @@
 //! largest is refined by golden-section search. The tests compare the
 //! result with a ten times finer uniform sampling.
 
+use super::gate::GatePlan;
 use crate::error::Limit;
-use crate::gate::GatePlan;
-use crate::geometry::Robot;
 use crate::maximize::golden;
 use crate::real::{c, Real};
+use crate::robot::Robot;
 use crate::Error;
 use core::cell::Cell;
 
 /// Uniform sampling intervals per plan.
 pub const GRID: usize = 64;
 /// Most breakpoints of a plan: 3 legs of up to 7 segments, plus leg ends.
-const MAX_BREAKS: usize = 3 * (crate::profile::MAX_SEGMENTS + 1);
+const MAX_BREAKS: usize = 3 * (crate::motion::segment::MAX_SEGMENTS + 1);
 const MAX_SAMPLES: usize = GRID + 1 + MAX_BREAKS;
 /// Golden-section steps per refined peak (brackets shrink to 0.618^12 =
 /// 0.3 % of two sample intervals).

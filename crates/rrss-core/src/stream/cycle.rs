@@ -1,0 +1,71 @@
+//! Whole pick-and-place cycles: a move, a dwell, the way back, a dwell.
+
+use super::Trajectory;
+use crate::plan::{CartesianState, GateMove, GatePlan};
+use crate::real::{c, non_negative, Real};
+use crate::Error;
+use nalgebra::Vector4;
+
+/// A pick-and-place cycle: pick to place, dwell, place to pick, dwell.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cycle<T> {
+    /// Pick to place.
+    pub forward: GatePlan<T>,
+    /// Place back to pick.
+    pub back: GatePlan<T>,
+    /// Rest at each end (s).
+    pub dwell: T,
+}
+
+impl<T: Real> Cycle<T> {
+    /// A cycle of two plans and a dwell (s, >= 0). The back plan must
+    /// start where the forward plan ends.
+    pub fn try_new(forward: GatePlan<T>, back: GatePlan<T>, dwell: T) -> Result<Self, Error> {
+        let dwell = non_negative(dwell, "dwell")?;
+        let (f, b): (&GateMove<T>, &GateMove<T>) = (&forward.legs().gate, &back.legs().gate);
+        if f.place != b.pick || f.pick != b.place {
+            return Err(Error::OutOfRange(
+                "back",
+                "must run from the forward move's place back to its pick",
+            ));
+        }
+        Ok(Cycle {
+            forward,
+            back,
+            dwell,
+        })
+    }
+
+    /// The move running at cycle time `t` (s), with the time into it; the
+    /// dwell at the place belongs to the forward move (at rest there).
+    fn move_at(&self, t: T) -> (&GatePlan<T>, T) {
+        let t_back = self.forward.duration() + self.dwell;
+        if t < t_back {
+            (&self.forward, t)
+        } else {
+            (&self.back, t - t_back)
+        }
+    }
+
+    /// Cycles per minute, 60 / cycle time.
+    pub fn cycles_per_minute(&self) -> T {
+        c::<T>(60.0) / Trajectory::duration(self)
+    }
+}
+
+impl<T: Real> Trajectory<T> for Cycle<T> {
+    /// Cycle time: both moves and two dwells (s).
+    fn duration(&self) -> T {
+        self.forward.duration() + self.back.duration() + self.dwell + self.dwell
+    }
+
+    fn state(&self, t: T) -> CartesianState<T> {
+        let (plan, local) = self.move_at(t);
+        plan.state(local)
+    }
+
+    fn pose(&self, t: T) -> Vector4<T> {
+        let (plan, local) = self.move_at(t);
+        plan.pose(local)
+    }
+}
