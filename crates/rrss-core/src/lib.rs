@@ -55,5 +55,8 @@ pub use plan::{
     GateLegs, GateMove, GatePlan, GateSpec, KMix, Leg, LegSpec, Selection, SweepRow,
 };
 pub use real::Real;
-pub use robot::{Branch, Conditioning, ForwardOptions, Geometry, JointState, Robot, RobotLimits};
+pub use robot::{
+    Bodies, Branch, Conditioning, Dynamics, ForwardOptions, Geometry, JointState, Motor, Robot,
+    RobotLimits, Torques,
+};
 pub use stream::{Cycle, Setpoint, Setpoints, Trajectory};

@@ -1,5 +1,6 @@
 //! The robot's dimensions and limits (paper section 2, Fig. 2).
 
+use super::dynamics::Dynamics;
 use crate::real::{c, finite, positive, Real};
 use crate::Error;
 use nalgebra::Vector3;
@@ -91,11 +92,13 @@ impl<T: Real> Geometry<T> {
 }
 
 /// Validated robot: geometry, assembly branch, joint limits and
-/// singularity margins, with the constant vectors of eq. (1) cached.
+/// singularity margins, its dynamic model, with the constant vectors of
+/// eq. (1) cached.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Robot<T> {
     geometry: Geometry<T>,
     limits: RobotLimits<T>,
+    dynamics: Dynamics<T>,
     /// x and y of a_i, O to A'_i (m; z is 0), one entry per chain.
     pub(crate) anchor_x: [T; 4],
     pub(crate) anchor_y: [T; 4],
@@ -180,7 +183,9 @@ impl<T: Real> Default for Robot<T> {
 }
 
 impl<T: Real> Robot<T> {
-    /// Validates geometry and limits and caches the constant vectors.
+    /// Validates geometry and limits and caches the constant vectors; the
+    /// dynamic model is the illustrative [`Dynamics::default`] (see
+    /// [`Robot::with_dynamics`]).
     pub fn try_new(geometry: Geometry<T>, limits: RobotLimits<T>) -> Result<Self, Error> {
         geometry.validate()?;
         limits.validate()?;
@@ -205,6 +210,7 @@ impl<T: Real> Robot<T> {
         Robot {
             geometry: g,
             limits,
+            dynamics: Dynamics::default(),
             anchor_x,
             anchor_y,
             platform_x,
@@ -231,5 +237,17 @@ impl<T: Real> Robot<T> {
     /// The robot's limits and branch.
     pub fn limits(&self) -> &RobotLimits<T> {
         &self.limits
+    }
+
+    /// The robot's masses, inertias and motors.
+    pub fn dynamics(&self) -> &Dynamics<T> {
+        &self.dynamics
+    }
+
+    /// The same robot with the dynamic model `dynamics`, once validated.
+    pub fn with_dynamics(mut self, dynamics: Dynamics<T>) -> Result<Self, Error> {
+        dynamics.validate()?;
+        self.dynamics = dynamics;
+        Ok(self)
     }
 }

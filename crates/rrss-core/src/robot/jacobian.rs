@@ -59,6 +59,23 @@ pub struct Conditioning<T> {
     pub parallel: T,
 }
 
+/// The joint state of a pose with the terms of its chains that the
+/// inverse dynamics needs.
+#[derive(Clone, Copy)]
+pub(super) struct JointLevel<T> {
+    pub(super) state: JointState<T>,
+    /// The rows of J_x times l2, their rotation entries divided by r2
+    /// (m, m, m, m).
+    pub(super) jx: Matrix4<T>,
+    /// `l1 q.(v x u)` of each chain (m^2): `J = diag(1/den) J_x`.
+    pub(super) den: [T; 4],
+    /// sin and cos of each arm angle.
+    pub(super) sin_alpha: [T; 4],
+    pub(super) cos_alpha: [T; 4],
+    /// x and y of each platform point p_i, turned by theta (m).
+    pub(super) p: [(T, T); 4],
+}
+
 /// One chain solved at one pose.
 #[derive(Clone, Copy)]
 pub(super) struct Chain<T> {
@@ -175,19 +192,40 @@ impl<T: Real> Robot<T> {
         xd: &Vector4<T>,
         xdd: &Vector4<T>,
     ) -> Result<JointState<T>, Error> {
+        Ok(self.joint_level(x, xd, xdd)?.state)
+    }
+
+    /// [`Robot::joint_state`] with what the dynamics needs of each chain.
+    pub(super) fn joint_level(
+        &self,
+        x: &Vector4<T>,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+    ) -> Result<JointLevel<T>, Error> {
         finite_vector(xd, "velocity")?;
         finite_vector(xdd, "acceleration")?;
         let ch = self.chains(x)?;
-        let mut out = JointState::default();
-        let mut jx = Matrix4::zeros();
+        let z = [T::zero(); 4];
+        let mut out = JointLevel {
+            state: JointState::default(),
+            jx: Matrix4::zeros(),
+            den: z,
+            sin_alpha: z,
+            cos_alpha: z,
+            p: [(T::zero(), T::zero()); 4],
+        };
+        let l1 = self.geometry().l1;
         for (i, k) in ch.iter().enumerate() {
             let (qd, qdd, row) = self.chain_rates(k, xd, xdd);
-            out.q[i] = k.alpha;
-            out.qd[i] = qd;
-            out.qdd[i] = qdd;
-            jx.set_row(i, &row);
+            out.state.q[i] = k.alpha;
+            out.state.qd[i] = qd;
+            out.state.qdd[i] = qdd;
+            out.jx.set_row(i, &row);
+            out.den[i] = k.den(l1);
+            (out.sin_alpha[i], out.cos_alpha[i]) = (k.sa, k.ca);
+            out.p[i] = (k.p.x, k.p.y);
         }
-        if parallel_measure(&jx) < self.limits().min_parallel {
+        if parallel_measure(&out.jx) < self.limits().min_parallel {
             return Err(Error::ParallelSingularity);
         }
         Ok(out)

@@ -1,18 +1,20 @@
 //! The 4-RR(SS)2 robot (paper section 2): its dimensions and limits
 //! ([`geometry`]), the inverse position kinematics ([`inverse`]), the
 //! Jacobian and the arm velocity and acceleration maps ([`jacobian`]),
-//! the forward kinematics ([`forward`]) and many poses at once
-//! ([`block`]).
+//! the forward kinematics ([`forward`]), the inverse dynamics
+//! ([`dynamics`]) and many poses at once ([`block`]).
 //!
 //! This side knows nothing of motion laws or plans: it maps poses and
 //! their derivatives to arm angles and theirs.
 
 pub mod block;
+pub mod dynamics;
 pub mod forward;
 pub mod geometry;
 pub mod inverse;
 pub mod jacobian;
 
+pub use dynamics::{Bodies, Dynamics, Motor, Torques};
 pub use forward::ForwardOptions;
 pub use geometry::{Branch, Geometry, Robot, RobotLimits};
 pub use jacobian::{Conditioning, JointState};

@@ -1,0 +1,364 @@
+//! Inverse dynamics of the 4-RR(SS)2 robot: the lumped-mass model used
+//! for Delta-type robots, by virtual work (not in the paper, which reports
+//! only peak torques, Table 2).
+//!
+//! ## The model and its assumptions
+//! Gravity `g` acts along -z (z points up; the work plane is below the
+//! static platform). Every chain i has
+//! * a **fork** turning about the vertical through A'_i with the platform
+//!   (its direction is `theta + gamma_i`, see [`super::inverse`]): kinetic
+//!   energy `I_f theta'^2 / 2`, no potential energy (its centre is on its
+//!   axis). `I_f` includes whatever the fork carries round the vertical
+//!   (the motor's stator, and its rotor about that axis);
+//! * an **arm** of mass `m_a`, centre of mass at `c_a` along the arm
+//!   (`a_i + c_a u_i`), inertia `I_a` about its axis through A'_i, taken as
+//!   a slender body: the same `I_a` about every axis through A'_i normal to
+//!   the arm, none about the arm's own line. Its angular velocity is
+//!   `theta' z + alpha' v`, whose part normal to `u` has the squared norm
+//!   `alpha'^2 + theta'^2 cos^2 alpha` (z is normal to v, and
+//!   `z.u = -sin alpha`);
+//! * a **rod pair** of mass `m_r`, lumped into two points: `(1 - s) m_r` at
+//!   the elbow B_i (`a_i + l1 u_i`, velocity `l1 u'`,
+//!   `|u'|^2 = alpha'^2 + theta'^2 cos^2 alpha`) and `s m_r` at the
+//!   platform point P'_i, with the share `s` (default 1/2); the rods' own
+//!   rotation is neglected;
+//! * a **motor** behind a gear of ratio `G` (motor turns per arm turn,
+//!   efficiency 1) whose rotor, of inertia `I_r` about its axis, spins at
+//!   `G alpha'` relative to the fork: energy `I_r (G alpha')^2 / 2`;
+//!   optional viscous (`b`) and Coulomb (`tau_c`) friction at the motor.
+//!
+//! The **platform** carries mass `m_p` plus the payload `m_L` at its centre
+//! O' (inertia `I_p` about z through O'), and the four lumped rod points.
+//!
+//! ## Virtual work
+//! Take the pose `x = (r, theta)` as generalized coordinates; `alpha(x)`
+//! by the inverse kinematics, `alpha' = J x'`. For the chain bodies, in
+//! their own coordinates `(alpha_i, theta)`, the Lagrangian
+//! `L_i = I_e (alpha'^2 + theta'^2 cos^2 alpha) / 2 + I_f theta'^2 / 2 + g M sin alpha`
+//! with `I_e = I_a + (1 - s) m_r l1^2` and the gravity moment
+//! `M = m_a c_a + (1 - s) m_r l1` gives the generalized forces
+//!
+//! ```text
+//! Q_alpha,i = I_e (alpha'' + theta'^2 sin a cos a) - g M cos a
+//! Q_theta,i = I_e (theta'' cos^2 a - 2 theta' alpha' sin a cos a) + I_f theta''
+//! ```
+//!
+//! The platform's demand on `x`: with `a_i = r'' + theta'' z x p_i -
+//! theta'^2 p_i` the acceleration of P'_i (p_i is horizontal),
+//! `F = (m_p + m_L) (r'' + g z) + sum_i s m_r (a_i + g z)` and
+//! `M_z = I_p theta'' + sum_i s m_r ((z x p_i).r'' + |p_i|^2 theta'')`.
+//! Virtual power, `tau . alpha' = Q_alpha . alpha' + (F, M_z + sum_i
+//! Q_theta,i) . x'` for every `x'`, with `alpha' = J x'`, gives the arm
+//! torques
+//!
+//! ```text
+//! tau = Q_alpha + J^-T (F, M_z + sum_i Q_theta,i)
+//! ```
+//!
+//! and at the motor shaft, at speed `omega = G alpha'`,
+//! `tau_m = tau / G + I_r G alpha'' + b omega + tau_c sign(omega)`.
+//! `J^-T` is solved through `J = diag(1/den) J_x` (module
+//! [`super::jacobian`]): `J_x^T w = (F, M_z)`, `tau - Q_alpha = diag(den) w`.
+//!
+//! The tests check this against the model's energy, written from the
+//! bodies' velocities and heights alone: the motor power `sum tau_m omega`
+//! equals the rate of change of kinetic plus potential energy (plus the
+//! friction power), and at rest the torques balance gravity by virtual
+//! work.
+
+use super::Robot;
+use crate::real::{c, finite, non_negative, positive, Real};
+use crate::Error;
+use nalgebra::{Matrix4, Vector4};
+
+/// Masses and inertias of the moving bodies (kg, kg m^2, m, m/s^2).
+///
+/// [`Bodies::default`] is illustrative, plausible for the default robot's
+/// size; the prototype's masses are not published.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bodies<T> {
+    /// Moving platform, without the payload (kg).
+    pub platform_mass: T,
+    /// Moving platform's inertia about the vertical through its centre O'
+    /// (kg m^2).
+    pub platform_inertia: T,
+    /// Payload, a point mass at the platform's centre (kg).
+    pub payload_mass: T,
+    /// One active arm (kg).
+    pub arm_mass: T,
+    /// Distance of the arm's centre of mass from its axis, along the arm
+    /// (m).
+    pub arm_com: T,
+    /// One arm's inertia about its axis (kg m^2), also taken about every
+    /// other axis through A'_i normal to the arm (a slender arm).
+    pub arm_inertia: T,
+    /// One fork's inertia about its vertical axis, with what it carries
+    /// round that axis (kg m^2).
+    pub fork_inertia: T,
+    /// The rod pair (parallelogram) of one chain (kg).
+    pub rod_mass: T,
+    /// Share of the rod mass lumped at the platform; the rest is at the
+    /// elbow (in [0, 1]).
+    pub rod_platform_share: T,
+    /// Gravitational acceleration, along -z (m/s^2).
+    pub gravity: T,
+}
+
+impl<T: Real> Default for Bodies<T> {
+    /// Platform 0.25 kg and 4.5e-4 kg m^2, payload 0.1 kg, arm 0.3 kg with
+    /// its centre at l1/2 = 0.1 m and 5e-3 kg m^2, fork 2e-3 kg m^2, rod
+    /// pair 0.08 kg shared half and half, g = 9.80665 m/s^2 (illustrative).
+    fn default() -> Self {
+        Bodies {
+            platform_mass: c(0.25),
+            platform_inertia: c(4.5e-4),
+            payload_mass: c(0.1),
+            arm_mass: c(0.3),
+            arm_com: c(0.1),
+            arm_inertia: c(5e-3),
+            fork_inertia: c(2e-3),
+            rod_mass: c(0.08),
+            rod_platform_share: c(0.5),
+            gravity: c(9.80665),
+        }
+    }
+}
+
+impl<T: Real> Bodies<T> {
+    /// Checks the parameters: masses and inertias finite and >= 0, the
+    /// share in [0, 1], the centre of mass and gravity finite.
+    pub fn validate(&self) -> Result<(), Error> {
+        for (v, name) in [
+            (self.platform_mass, "platform_mass"),
+            (self.platform_inertia, "platform_inertia"),
+            (self.payload_mass, "payload_mass"),
+            (self.arm_mass, "arm_mass"),
+            (self.arm_inertia, "arm_inertia"),
+            (self.fork_inertia, "fork_inertia"),
+            (self.rod_mass, "rod_mass"),
+        ] {
+            non_negative(v, name)?;
+        }
+        finite(self.arm_com, "arm_com")?;
+        finite(self.gravity, "gravity")?;
+        let s = finite(self.rod_platform_share, "rod_platform_share")?;
+        if !(s >= T::zero() && s <= T::one()) {
+            return Err(Error::OutOfRange(
+                "rod_platform_share",
+                "must lie in [0, 1]",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A servo motor behind a gear, one per arm (SI: N m, rad/s, kg m^2).
+///
+/// [`Motor::default`] is an illustrative 400 W class servo.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Motor<T> {
+    /// Motor turns per arm turn (> 0).
+    pub gear_ratio: T,
+    /// Rotor inertia about its axis (kg m^2).
+    pub rotor_inertia: T,
+    /// Rated (continuous) torque at the motor shaft (N m, > 0): the
+    /// reference of RMS use and of the drives' per-mille torque units.
+    pub rated_torque: T,
+    /// Peak torque at the motor shaft (N m, >= rated).
+    pub peak_torque: T,
+    /// Highest motor speed (rad/s, > 0).
+    pub max_speed: T,
+    /// Viscous friction at the motor shaft (N m s/rad, >= 0).
+    pub viscous: T,
+    /// Coulomb friction at the motor shaft (N m, >= 0).
+    pub coulomb: T,
+}
+
+impl<T: Real> Default for Motor<T> {
+    /// Gear 10, rotor 3e-5 kg m^2, 1.27 N m rated, 3.8 N m peak, 3000 rpm,
+    /// no friction (a 400 W class servo; illustrative).
+    fn default() -> Self {
+        Motor {
+            gear_ratio: c(10.0),
+            rotor_inertia: c(3e-5),
+            rated_torque: c(1.27),
+            peak_torque: c(3.8),
+            max_speed: c(3000.0 * core::f64::consts::TAU / 60.0),
+            viscous: T::zero(),
+            coulomb: T::zero(),
+        }
+    }
+}
+
+impl<T: Real> Motor<T> {
+    /// Checks the parameters.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive(self.gear_ratio, "gear_ratio")?;
+        non_negative(self.rotor_inertia, "rotor_inertia")?;
+        positive(self.rated_torque, "rated_torque")?;
+        positive(self.peak_torque, "peak_torque")?;
+        if self.peak_torque < self.rated_torque {
+            return Err(Error::OutOfRange(
+                "peak_torque",
+                "must not be below rated_torque",
+            ));
+        }
+        positive(self.max_speed, "max_speed")?;
+        non_negative(self.viscous, "viscous")?;
+        non_negative(self.coulomb, "coulomb")?;
+        Ok(())
+    }
+}
+
+/// The dynamic model of a robot: its bodies and its motors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dynamics<T> {
+    /// Masses and inertias.
+    pub bodies: Bodies<T>,
+    /// The four (identical) motors.
+    pub motor: Motor<T>,
+}
+
+impl<T: Real> Default for Dynamics<T> {
+    /// [`Bodies::default`] and [`Motor::default`] (illustrative).
+    fn default() -> Self {
+        Dynamics {
+            bodies: Bodies::default(),
+            motor: Motor::default(),
+        }
+    }
+}
+
+impl<T: Real> Dynamics<T> {
+    /// Checks both parts.
+    pub fn validate(&self) -> Result<(), Error> {
+        self.bodies.validate()?;
+        self.motor.validate()
+    }
+}
+
+/// Torques and motor speeds of the four chains at one state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Torques<T> {
+    /// Torque each arm needs at its joint (N m; positive drives alpha up,
+    /// i.e. the arm down).
+    pub arm: Vector4<T>,
+    /// Torque at each motor shaft (N m): the arm's through the gear, plus
+    /// the rotor's inertia and the friction.
+    pub motor: Vector4<T>,
+    /// Speed of each motor, `G alpha'` (rad/s).
+    pub motor_speed: Vector4<T>,
+}
+
+/// All zero (a buffer's initial value).
+impl<T: Real> Default for Torques<T> {
+    fn default() -> Self {
+        let z = Vector4::zeros();
+        Torques {
+            arm: z,
+            motor: z,
+            motor_speed: z,
+        }
+    }
+}
+
+impl<T: Real> Robot<T> {
+    /// Arm and motor torques for a pose `x`, velocity `xd` and
+    /// acceleration `xdd` (m, rad and their derivatives; see the module
+    /// docs for the model), with the robot's [`Robot::dynamics`].
+    ///
+    /// Fails like [`Robot::joint_state`] where the pose is not reachable.
+    ///
+    /// ```
+    /// use rrss_core::Robot;
+    /// use nalgebra::Vector4;
+    /// let robot = Robot::<f64>::default();
+    /// let x = Vector4::new(0.0, 0.0, -0.45, 0.0);
+    /// let t = robot.inverse_dynamics(&x, &Vector4::zeros(), &Vector4::zeros()).unwrap();
+    /// // At rest the arms hold the platform up: J^T tau is an upward force.
+    /// let wrench = robot.jacobian(&x).unwrap().transpose() * t.arm;
+    /// assert!(wrench.z > 0.0);
+    /// // and the motors see the arm torques through the gear.
+    /// assert!((t.motor * 10.0 - t.arm).amax() < 1e-12);
+    /// ```
+    pub fn inverse_dynamics(
+        &self,
+        x: &Vector4<T>,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+    ) -> Result<Torques<T>, Error> {
+        let level = self.joint_level(x, xd, xdd)?;
+        self.torques(&level, xd, xdd)
+    }
+
+    /// The torques of the module docs from a solved joint level.
+    pub(super) fn torques(
+        &self,
+        k: &super::jacobian::JointLevel<T>,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+    ) -> Result<Torques<T>, Error> {
+        let (b, m) = (&self.dynamics().bodies, &self.dynamics().motor);
+        let (l1, r2) = (self.geometry().l1, self.geometry().r2);
+        let (thd, thdd) = (xd.w, xdd.w);
+        let elbow = (T::one() - b.rod_platform_share) * b.rod_mass;
+        let at_platform = b.rod_platform_share * b.rod_mass;
+        let inertia = b.arm_inertia + elbow * l1 * l1;
+        let moment = b.arm_mass * b.arm_com + elbow * l1;
+        let g = b.gravity;
+        // The platform's demand (F, M_z) plus the chains' theta demand.
+        let rdd = xdd.xyz();
+        let weight = rdd + nalgebra::Vector3::z() * g;
+        let mut force = weight * (b.platform_mass + b.payload_mass);
+        let mut moment_z = b.platform_inertia * thdd;
+        let mut q_alpha = Vector4::zeros();
+        for i in 0..4 {
+            let (px, py) = k.p[i];
+            let (sa, ca) = (k.sin_alpha[i], k.cos_alpha[i]);
+            let (ad, add) = (k.state.qd[i], k.state.qdd[i]);
+            // P'_i: a = r'' + theta'' z x p - theta'^2 p (p horizontal).
+            let zxp = nalgebra::Vector3::new(-py, px, T::zero());
+            let p = nalgebra::Vector3::new(px, py, T::zero());
+            force += (weight + zxp * thdd - p * (thd * thd)) * at_platform;
+            moment_z += at_platform * (zxp.dot(&rdd) + (px * px + py * py) * thdd);
+            q_alpha[i] = inertia * (add + thd * thd * sa * ca) - g * moment * ca;
+            moment_z +=
+                inertia * (thdd * ca * ca - (thd + thd) * ad * sa * ca) + b.fork_inertia * thdd;
+        }
+        // J_x^T w = (F, M_z) with J_x's rotation column divided by r2.
+        let demand = Vector4::new(force.x, force.y, force.z, moment_z / r2);
+        let w = solve_transposed(&k.jx, &demand).ok_or(Error::ParallelSingularity)?;
+        let mut out = Torques::default();
+        let gear = m.gear_ratio;
+        for i in 0..4 {
+            let tau = q_alpha[i] + k.den[i] * w[i];
+            let speed = gear * k.state.qd[i];
+            let coulomb = if speed > T::zero() {
+                m.coulomb
+            } else if speed < T::zero() {
+                -m.coulomb
+            } else {
+                T::zero()
+            };
+            out.arm[i] = tau;
+            out.motor_speed[i] = speed;
+            out.motor[i] =
+                tau / gear + m.rotor_inertia * gear * k.state.qdd[i] + m.viscous * speed + coulomb;
+        }
+        if out
+            .motor
+            .iter()
+            .chain(out.arm.iter())
+            .all(|v| v.is_finite())
+        {
+            Ok(out)
+        } else {
+            Err(Error::ParallelSingularity)
+        }
+    }
+}
+
+/// `w` with `a^T w = y`, `None` when `a` is singular.
+fn solve_transposed<T: Real>(a: &Matrix4<T>, y: &Vector4<T>) -> Option<Vector4<T>> {
+    a.transpose().lu().solve(y)
+}

@@ -1,0 +1,393 @@
+//! Inverse dynamics against the model's energy, written here from the
+//! bodies' velocities and heights alone (not from the torque code), and
+//! against statics by virtual work.
+
+use nalgebra::{Vector3, Vector4};
+use rrss_core::motion::law::LAW_NAMES;
+use rrss_core::{Bodies, Dynamics, GateLegs, GateMove, GatePlan, GateSpec, Law, Motor, Robot};
+use rrss_tests::{cases, Rng};
+
+/// The arm direction u_i and its first two time derivatives, from the
+/// fork angle phi = theta + i pi/2 and the arm angle alpha by the chain
+/// rule (u = (cos phi cos a, sin phi cos a, -sin a)).
+fn arm_direction(phi: [f64; 3], alpha: [f64; 3]) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    let ([f, fd, fdd], [a, ad, add]) = (phi, alpha);
+    let (sf, cf, sa, ca) = (f.sin(), f.cos(), a.sin(), a.cos());
+    let u = Vector3::new(cf * ca, sf * ca, -sa);
+    let u_f = Vector3::new(-sf * ca, cf * ca, 0.0);
+    let u_a = Vector3::new(-cf * sa, -sf * sa, -ca);
+    let u_ff = Vector3::new(-cf * ca, -sf * ca, 0.0);
+    let u_fa = Vector3::new(sf * sa, -cf * sa, 0.0);
+    let u_aa = -u;
+    let ud = u_f * fd + u_a * ad;
+    let udd = u_ff * (fd * fd) + u_fa * (2.0 * fd * ad) + u_aa * (ad * ad) + u_f * fdd + u_a * add;
+    (u, ud, udd)
+}
+
+/// Platform point p_i at platform angle theta (m), from the paper's
+/// definitions (beta_i of Fig. 2).
+fn platform_point(robot: &Robot<f64>, i: usize, theta: f64) -> Vector3<f64> {
+    let g = robot.geometry();
+    let eps = (i % 2) as f64;
+    let beta = (i as f64 - eps) * std::f64::consts::FRAC_PI_2 + eps * g.zeta1 + g.zeta2 + theta;
+    Vector3::new(beta.cos(), beta.sin(), 0.0) * g.r2
+}
+
+/// Kinetic plus potential energy (J) and its rate (W) at a state, with
+/// the arm angles and rates from the kinematics.
+fn energy_and_rate(
+    robot: &Robot<f64>,
+    x: &Vector4<f64>,
+    xd: &Vector4<f64>,
+    xdd: &Vector4<f64>,
+) -> (f64, f64) {
+    let j = robot.joint_state(x, xd, xdd).unwrap();
+    let Dynamics {
+        bodies: b,
+        motor: m,
+    } = *robot.dynamics();
+    let l1 = robot.geometry().l1;
+    let (r, rd, rdd) = (x.xyz(), xd.xyz(), xdd.xyz());
+    let (th, thd, thdd) = (x.w, xd.w, xdd.w);
+    let g = b.gravity;
+    let at_platform = b.rod_platform_share * b.rod_mass;
+    let at_elbow = b.rod_mass - at_platform;
+    // Platform with payload: translation and rotation about z.
+    let m_p = b.platform_mass + b.payload_mass;
+    let mut e =
+        0.5 * m_p * rd.norm_squared() + 0.5 * b.platform_inertia * thd * thd + m_p * g * r.z;
+    let mut rate = m_p * rd.dot(&rdd) + b.platform_inertia * thd * thdd + m_p * g * rd.z;
+    for i in 0..4 {
+        // Rod points on the platform: v = r' + theta' z x p, a = r'' +
+        // theta'' z x p - theta'^2 p.
+        let p = platform_point(robot, i, th);
+        let zxp = Vector3::z().cross(&p);
+        let v = rd + zxp * thd;
+        let a = rdd + zxp * thdd - p * (thd * thd);
+        e += 0.5 * at_platform * v.norm_squared() + at_platform * g * r.z;
+        rate += at_platform * v.dot(&a) + at_platform * g * v.z;
+        // Arm (slender: a point at distance rho moves at rho u'), the
+        // elbow's rod point at l1, the fork and the rotor.
+        let phi = th + i as f64 * std::f64::consts::FRAC_PI_2;
+        let (u, ud, udd) = arm_direction([phi, thd, thdd], [j.q[i], j.qd[i], j.qdd[i]]);
+        let inertia = b.arm_inertia + at_elbow * l1 * l1;
+        let moment = b.arm_mass * b.arm_com + at_elbow * l1;
+        e += 0.5 * inertia * ud.norm_squared() + g * moment * u.z;
+        rate += inertia * ud.dot(&udd) + g * moment * ud.z;
+        e += 0.5 * b.fork_inertia * thd * thd;
+        rate += b.fork_inertia * thd * thdd;
+        let w = m.gear_ratio * j.qd[i];
+        e += 0.5 * m.rotor_inertia * w * w;
+        rate += m.rotor_inertia * w * m.gear_ratio * j.qdd[i];
+    }
+    (e, rate)
+}
+
+/// A random gate plan on the default workspace that the robot can follow,
+/// with a random law, acceleration and k_mix.
+fn random_plan(rng: &mut Rng, robot: &Robot<f64>) -> GatePlan<f64> {
+    loop {
+        let z = robot.limits().work_plane_z + rng.range(-0.05, 0.05);
+        let pick = Vector4::new(
+            rng.range(-0.15, 0.15),
+            rng.range(-0.15, 0.15),
+            z,
+            rng.range(-0.1, 0.1),
+        );
+        let place = Vector4::new(
+            rng.range(-0.15, 0.15),
+            rng.range(-0.15, 0.15),
+            z,
+            rng.range(-0.1, 0.1),
+        );
+        let gate = GateMove {
+            pick,
+            place,
+            lift: rng.range(0.0, 0.05),
+        };
+        let law = Law::from_name(LAW_NAMES[(rng.unit() * 7.0) as usize]).unwrap();
+        let Ok(legs) = GateLegs::plan(&gate, &GateSpec::uniform(law, rng.range(5.0, 40.0))) else {
+            continue;
+        };
+        let k = rng.range(legs.k_mix_min(), 1.0);
+        let plan = GatePlan::new(legs, k).unwrap();
+        let ok = (0..=200).all(|i| {
+            let s = plan.state(plan.duration() * i as f64 / 200.0);
+            robot
+                .joint_state(&s.pose, &s.velocity, &s.acceleration)
+                .is_ok()
+        });
+        if ok {
+            return plan;
+        }
+    }
+}
+
+/// The default robot with the bodies and motor scaled at random, friction
+/// as given.
+fn random_robot(rng: &mut Rng, viscous: f64, coulomb: f64) -> Robot<f64> {
+    let d = Dynamics::<f64>::default();
+    let mut k = || rng.range(0.3, 3.0);
+    let bodies = Bodies {
+        platform_mass: d.bodies.platform_mass * k(),
+        platform_inertia: d.bodies.platform_inertia * k(),
+        payload_mass: d.bodies.payload_mass * k(),
+        arm_mass: d.bodies.arm_mass * k(),
+        arm_com: d.bodies.arm_com * k(),
+        arm_inertia: d.bodies.arm_inertia * k(),
+        fork_inertia: d.bodies.fork_inertia * k(),
+        rod_mass: d.bodies.rod_mass * k(),
+        rod_platform_share: (0.5 * k()).min(1.0),
+        gravity: 9.80665,
+    };
+    let motor = Motor {
+        gear_ratio: d.motor.gear_ratio * k(),
+        rotor_inertia: d.motor.rotor_inertia * k(),
+        viscous,
+        coulomb,
+        ..d.motor
+    };
+    Robot::default()
+        .with_dynamics(Dynamics { bodies, motor })
+        .unwrap()
+}
+
+/// Times inside the plan away from every breakpoint (where the jerk jumps).
+fn smooth_times(rng: &mut Rng, plan: &GatePlan<f64>, n: usize) -> Vec<f64> {
+    let mut breaks = vec![0.0, plan.duration()];
+    plan.for_each_breakpoint(|t| breaks.push(t));
+    let mut out = Vec::new();
+    while out.len() < n {
+        let t = rng.range(0.0, plan.duration());
+        if breaks.iter().all(|b| (t - b).abs() > 1e-3) {
+            out.push(t);
+        }
+    }
+    out
+}
+
+#[test]
+fn motor_power_is_the_rate_of_change_of_energy() {
+    let mut rng = Rng::new(41);
+    for case in 0..cases(100_000) / 2000 {
+        let robot = random_robot(&mut rng, 0.0, 0.0);
+        let plan = random_plan(&mut rng, &robot);
+        // The scale: the largest motor power along the move.
+        let power = |t: f64| {
+            let s = plan.state(t);
+            let tau = robot
+                .inverse_dynamics(&s.pose, &s.velocity, &s.acceleration)
+                .unwrap();
+            (tau.motor.component_mul(&tau.motor_speed).sum(), tau)
+        };
+        let scale = (0..=100)
+            .map(|i| {
+                let (_, tau) = power(plan.duration() * i as f64 / 100.0);
+                tau.motor.component_mul(&tau.motor_speed).abs().sum()
+            })
+            .fold(0.0f64, f64::max);
+        for t in smooth_times(&mut rng, &plan, 20) {
+            let s = plan.state(t);
+            let (p, _) = power(t);
+            let (_, rate) = energy_and_rate(&robot, &s.pose, &s.velocity, &s.acceleration);
+            assert!(
+                (p - rate).abs() <= 1e-9 * scale,
+                "case {case}, t = {t}: motor power {p} W, energy rate {rate} W (scale {scale} W)"
+            );
+        }
+    }
+}
+
+/// The test's own energy rate checked against differences of its energy
+/// along the plan (Richardson-extrapolated central differences), so that
+/// the power balance above compares with a true derivative.
+#[test]
+fn energy_rate_is_the_derivative_of_energy() {
+    let mut rng = Rng::new(43);
+    let robot = random_robot(&mut rng, 0.0, 0.0);
+    for _ in 0..10 {
+        let plan = random_plan(&mut rng, &robot);
+        let energy = |t: f64| {
+            let s = plan.state(t);
+            energy_and_rate(&robot, &s.pose, &s.velocity, &s.acceleration).0
+        };
+        for t in smooth_times(&mut rng, &plan, 10) {
+            let s = plan.state(t);
+            let (_, rate) = energy_and_rate(&robot, &s.pose, &s.velocity, &s.acceleration);
+            let d = |h: f64| (energy(t + h) - energy(t - h)) / (2.0 * h);
+            let h = 5e-5;
+            let richardson = (4.0 * d(h / 2.0) - d(h)) / 3.0;
+            assert!(
+                (richardson - rate).abs() <= 1e-6 * (1.0 + rate.abs()),
+                "t = {t}: differences {richardson} W, rate {rate} W"
+            );
+        }
+    }
+}
+
+#[test]
+fn friction_power_is_the_difference() {
+    let mut rng = Rng::new(47);
+    for _ in 0..cases(100_000) / 5000 {
+        let (b, tc) = (rng.range(0.0, 1e-3), rng.range(0.0, 0.05));
+        let robot = random_robot(&mut rng, b, tc);
+        let plan = random_plan(&mut rng, &robot);
+        for t in smooth_times(&mut rng, &plan, 10) {
+            let s = plan.state(t);
+            let tau = robot
+                .inverse_dynamics(&s.pose, &s.velocity, &s.acceleration)
+                .unwrap();
+            let p = tau.motor.component_mul(&tau.motor_speed).sum();
+            let (_, rate) = energy_and_rate(&robot, &s.pose, &s.velocity, &s.acceleration);
+            let friction: f64 = tau
+                .motor_speed
+                .iter()
+                .map(|w| b * w * w + tc * w.abs())
+                .sum();
+            let scale = tau.motor.component_mul(&tau.motor_speed).abs().sum() + friction;
+            assert!(
+                (p - rate - friction).abs() <= 1e-9 * scale,
+                "t = {t}: {p} - {rate} != friction {friction}"
+            );
+        }
+    }
+}
+
+/// A random pose the robot reaches with every check.
+fn random_pose(rng: &mut Rng, robot: &Robot<f64>) -> Vector4<f64> {
+    loop {
+        let x = Vector4::new(
+            rng.range(-0.2, 0.2),
+            rng.range(-0.2, 0.2),
+            rng.range(-0.6, -0.35),
+            rng.range(-0.15, 0.15),
+        );
+        if robot.inverse_checked(&x).is_ok() {
+            return x;
+        }
+    }
+}
+
+/// Total potential energy at pose `x` (J), the arm angles by the inverse
+/// kinematics.
+fn potential(robot: &Robot<f64>, x: &Vector4<f64>) -> f64 {
+    let b = robot.dynamics().bodies;
+    let q = robot.inverse(x).unwrap();
+    let l1 = robot.geometry().l1;
+    let at_elbow = (1.0 - b.rod_platform_share) * b.rod_mass;
+    let platform = b.platform_mass + b.payload_mass + 4.0 * b.rod_platform_share * b.rod_mass;
+    let arms: f64 = q
+        .iter()
+        .map(|a| -(b.arm_mass * b.arm_com + at_elbow * l1) * a.sin())
+        .sum();
+    b.gravity * (platform * x.z + arms)
+}
+
+#[test]
+fn at_rest_the_torques_balance_gravity_by_virtual_work() {
+    let mut rng = Rng::new(53);
+    let zero = Vector4::zeros();
+    for _ in 0..cases(100_000) / 100 {
+        let robot = random_robot(&mut rng, 0.0, 0.0);
+        let x = random_pose(&mut rng, &robot);
+        let tau = robot.inverse_dynamics(&x, &zero, &zero).unwrap();
+        // tau . d alpha = dV for a virtual displacement dx, both by
+        // central differences of the inverse kinematics and the energy.
+        let dx = Vector4::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+        );
+        let h = 1e-6;
+        let (xp, xm) = (x + dx * h, x - dx * h);
+        let dalpha = (robot.inverse(&xp).unwrap() - robot.inverse(&xm).unwrap()) / (2.0 * h);
+        let dv = (potential(&robot, &xp) - potential(&robot, &xm)) / (2.0 * h);
+        let work = tau.arm.dot(&dalpha);
+        let scale = tau.arm.abs().dot(&dalpha.abs());
+        assert!(
+            (work - dv).abs() <= 1e-6 * scale,
+            "virtual work {work} J vs dV {dv} J at {x:?}"
+        );
+        // At rest the motors see the arm torque through the gear only.
+        let g = robot.dynamics().motor.gear_ratio;
+        assert!((tau.motor - tau.arm / g).amax() <= 1e-15 * tau.arm.amax());
+        assert_eq!(tau.motor_speed, zero);
+    }
+}
+
+#[test]
+fn a_payload_alone_is_its_weight_through_the_jacobian() {
+    let mut rng = Rng::new(59);
+    let zero = Vector4::zeros();
+    let bodies = Bodies {
+        platform_mass: 0.0,
+        platform_inertia: 0.0,
+        payload_mass: 1.5,
+        arm_mass: 0.0,
+        arm_com: 0.0,
+        arm_inertia: 0.0,
+        fork_inertia: 0.0,
+        rod_mass: 0.0,
+        ..Bodies::default()
+    };
+    let robot = Robot::default()
+        .with_dynamics(Dynamics {
+            bodies,
+            motor: Motor::default(),
+        })
+        .unwrap();
+    for _ in 0..cases(100_000) / 100 {
+        let x = random_pose(&mut rng, &robot);
+        let tau = robot.inverse_dynamics(&x, &zero, &zero).unwrap();
+        // J^T tau is the force the platform must exert: m g up.
+        let j = robot.jacobian(&x).unwrap();
+        let wrench = j.transpose() * tau.arm;
+        let weight = Vector4::new(0.0, 0.0, 1.5 * bodies.gravity, 0.0);
+        assert!(
+            (wrench - weight).amax() <= 1e-12 * weight.z,
+            "{wrench:?} vs {weight:?}"
+        );
+    }
+}
+
+#[test]
+fn f32_torques_agree_with_f64() {
+    let mut rng = Rng::new(61);
+    let robot = Robot::<f64>::default();
+    let robot32 = Robot::<f32>::default();
+    for _ in 0..cases(100_000) / 100 {
+        let plan = random_plan(&mut rng, &robot);
+        let s = plan.state(rng.range(0.0, plan.duration()));
+        let tau = robot
+            .inverse_dynamics(&s.pose, &s.velocity, &s.acceleration)
+            .unwrap();
+        let to32 = |v: &Vector4<f64>| v.map(|c| c as f32);
+        let tau32 = robot32
+            .inverse_dynamics(&to32(&s.pose), &to32(&s.velocity), &to32(&s.acceleration))
+            .unwrap();
+        let diff = (tau32.motor.map(f64::from) - tau.motor).amax();
+        assert!(
+            diff <= 1e-4 * (1.0 + tau.motor.amax()),
+            "{tau32:?} vs {tau:?}"
+        );
+    }
+}
+
+#[test]
+fn bad_parameters_are_named() {
+    let d = Dynamics::<f64>::default();
+    let with = |d: Dynamics<f64>| Robot::default().with_dynamics(d).unwrap_err().to_string();
+    let mut bad = d;
+    bad.bodies.arm_mass = -1.0;
+    assert!(with(bad).contains("arm_mass"));
+    let mut bad = d;
+    bad.bodies.rod_platform_share = 1.5;
+    assert!(with(bad).contains("rod_platform_share"));
+    let mut bad = d;
+    bad.motor.peak_torque = 1.0;
+    assert!(with(bad).contains("peak_torque"));
+    let mut bad = d;
+    bad.motor.gear_ratio = f64::NAN;
+    assert!(with(bad).contains("gear_ratio"));
+}
