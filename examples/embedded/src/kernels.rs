@@ -1,0 +1,54 @@
+//! The measured operations of rrss-core, each in an `#[inline(never)]`
+//! wrapper: what is timed and traced is then the code an application
+//! calling rrss-core gets, not code the harness's loops inlined. The
+//! measuring run and the profiling run call these same functions, and
+//! `profile.sh` lists them by these names.
+//!
+//! Besides `plan.rs` (shared with the host), this is the one module that
+//! imports from rrss-core; the others take the items from here.
+
+pub use nalgebra::Vector4;
+pub use rrss_core::{CartesianState, Error, GatePlan, Real, Robot, Setpoint};
+
+/// The setpoint stream of a gate plan.
+pub type Stream<'a, T> = rrss_core::Setpoints<'a, T, GatePlan<T>>;
+
+/// One positions-only setpoint, as an application would call it from its
+/// servo interrupt.
+#[inline(never)]
+pub fn positions_once<T: Real>(
+    sp: &Stream<'_, T>,
+    i: u32,
+) -> Result<(T, Vector4<T>, Vector4<T>), Error> {
+    sp.positions(i)
+}
+
+/// One full-state setpoint (pose, velocity, acceleration and the joint
+/// angles, velocities and accelerations) at time `t`.
+#[inline(never)]
+pub fn full_once<T: Real>(
+    robot: &Robot<T>,
+    plan: &GatePlan<T>,
+    t: T,
+) -> Result<Setpoint<T>, Error> {
+    rrss_core::setpoint::setpoint_at(robot, plan, t)
+}
+
+/// The pose alone at time `t`: the motion-law part of a setpoint.
+#[inline(never)]
+pub fn pose_once<T: Real>(plan: &GatePlan<T>, t: T) -> Vector4<T> {
+    plan.pose(t)
+}
+
+/// Pose, velocity and acceleration at time `t`: the motion-law part of a
+/// full setpoint.
+#[inline(never)]
+pub fn cartesian_once<T: Real>(plan: &GatePlan<T>, t: T) -> CartesianState<T> {
+    plan.state(t)
+}
+
+/// The inverse kinematics of the four chains alone, at pose `x`.
+#[inline(never)]
+pub fn inverse_once<T: Real>(robot: &Robot<T>, x: &Vector4<T>) -> Result<Vector4<T>, Error> {
+    robot.inverse(x)
+}
