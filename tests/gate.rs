@@ -4,7 +4,8 @@
 
 use nalgebra::Vector4;
 use rrss_core::motion::law::LAW_NAMES;
-use rrss_core::{Error, GateLegs, GateMove, GatePlan, GateSpec, Law, LegSpec};
+use rrss_core::plan::LegLimit;
+use rrss_core::{Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Leg, LegSpec};
 use rrss_tests::{standard_legs, Rng};
 
 const DT: f64 = 1e-4;
@@ -191,6 +192,132 @@ fn leg_accelerations_keep_their_specified_limits() {
         let peak = (leg.profile.peaks().a * leg.direction.xyz().norm() - a).abs();
         assert!(peak < 1e-9 * a, "leg peak off by {peak}");
     }
+}
+
+/// Largest |v| and |a| of the translation and of theta along a leg,
+/// sampled densely: ((v_xyz, a_xyz), (v_theta, a_theta)).
+fn leg_axis_peaks(leg: &Leg<f64>) -> ((f64, f64), (f64, f64)) {
+    let (mut lin, mut rot) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
+    let n = 20_000;
+    for i in 0..=n {
+        let m = leg.profile.state(leg.duration() * i as f64 / n as f64);
+        let (v, a) = (leg.direction * m.v, leg.direction * m.a);
+        lin = (lin.0.max(v.xyz().norm()), lin.1.max(a.xyz().norm()));
+        rot = (rot.0.max(v.w.abs()), rot.1.max(a.w.abs()));
+    }
+    (lin, rot)
+}
+
+#[test]
+fn every_axis_of_the_traverse_keeps_its_limits() {
+    // The reproducers: the rotation's velocity limit stretches the
+    // traverse (the translation once reached 100 m/s^2 against 25), and a
+    // translation velocity limit stretches it the other way (the rotation
+    // once reached 83 rad/s^2 against 30).
+    let mut gate = GateMove::standard(-0.45);
+    gate.place.w = 0.3;
+    let mut spec = GateSpec::uniform(Law::corrected345(), 25.0);
+    spec.rotation_v_max = Some(0.2);
+    let legs = GateLegs::plan(&gate, &spec).unwrap();
+    let ((_, a), (v_th, _)) = leg_axis_peaks(&legs.legs[1]);
+    assert!(a <= 25.0 * (1.0 + 1e-9), "translation {a} m/s^2 > 25");
+    assert!(v_th <= 0.2 * (1.0 + 1e-9), "rotation {v_th} rad/s > 0.2");
+    assert_eq!(legs.legs[1].binding, LegLimit::RotationVelocity);
+    gate.place.w = 1.0;
+    let mut spec = GateSpec::uniform(Law::corrected345(), 25.0);
+    spec.traverse.v_max = Some(0.5);
+    spec.rotation_a_max = 30.0;
+    let legs = GateLegs::plan(&gate, &spec).unwrap();
+    let ((v, _), (_, a_th)) = leg_axis_peaks(&legs.legs[1]);
+    assert!(a_th <= 30.0 * (1.0 + 1e-9), "rotation {a_th} rad/s^2 > 30");
+    assert!(v <= 0.5 * (1.0 + 1e-9), "translation {v} m/s > 0.5");
+    assert_eq!(legs.legs[1].binding, LegLimit::TranslationVelocity);
+
+    // Random traverses with every law and limits on both axes: each axis
+    // within its limits, and the leading axis at one of its limits.
+    let mut rng = Rng::new(35);
+    for _ in 0..300 {
+        let law = Law::from_name(LAW_NAMES[(rng.unit() * 7.0) as usize]).unwrap();
+        let mut gate = GateMove::standard(-0.45);
+        gate.place.x = rng.range(-0.15, 0.3);
+        gate.place.w = rng.range(-1.5, 1.5);
+        let maybe =
+            |rng: &mut Rng, lo: f64, hi: f64| (rng.unit() < 0.7).then(|| rng.log_range(lo, hi));
+        let spec = GateSpec {
+            traverse: LegSpec {
+                law,
+                a_max: rng.range(5.0, 40.0),
+                v_max: maybe(&mut rng, 0.1, 3.0),
+            },
+            rotation_a_max: rng.log_range(5.0, 300.0),
+            rotation_v_max: maybe(&mut rng, 0.1, 20.0),
+            ..GateSpec::uniform(law, 25.0)
+        };
+        let leg = GateLegs::plan(&gate, &spec).unwrap().legs[1];
+        let ((v, a), (v_th, a_th)) = leg_axis_peaks(&leg);
+        let within = |x: f64, limit: Option<f64>| limit.is_none_or(|l| x <= l * (1.0 + 1e-9));
+        assert!(
+            within(a, Some(spec.traverse.a_max)),
+            "{a} > {}",
+            spec.traverse.a_max
+        );
+        assert!(
+            within(v, spec.traverse.v_max),
+            "{v} > {:?}",
+            spec.traverse.v_max
+        );
+        assert!(
+            within(a_th, Some(spec.rotation_a_max)),
+            "{a_th} > {}",
+            spec.rotation_a_max
+        );
+        assert!(
+            within(v_th, spec.rotation_v_max),
+            "{v_th} > {:?}",
+            spec.rotation_v_max
+        );
+        // The binding limit is reached (to the sampling's resolution).
+        let at = |x: f64, limit: Option<f64>| limit.is_some_and(|l| x >= l * (1.0 - 1e-3));
+        let reached = match leg.binding {
+            LegLimit::TranslationAcceleration => at(a, Some(spec.traverse.a_max)),
+            LegLimit::TranslationVelocity => at(v, spec.traverse.v_max),
+            LegLimit::RotationAcceleration => at(a_th, Some(spec.rotation_a_max)),
+            LegLimit::RotationVelocity => at(v_th, spec.rotation_v_max),
+        };
+        assert!(reached, "{:?} not reached: {leg:?}", leg.binding);
+    }
+}
+
+#[test]
+fn a_lift_to_exactly_the_place_height_has_no_descent() {
+    // -0.45 + 0.03 rounds below -0.42: the traverse is at the place height
+    // to rounding, not below it.
+    let (z0, lift, z1) = (std::hint::black_box(-0.45f64), 0.03, -0.42);
+    assert!(z0 + lift < z1);
+    let gate = GateMove {
+        pick: Vector4::new(-0.15, 0.0, -0.45, 0.0),
+        place: Vector4::new(0.15, 0.0, -0.42, 0.0),
+        lift: 0.03,
+    };
+    assert_eq!(gate.validate(), Ok(()));
+    assert_eq!(gate.descent(), 0.0);
+    let legs = GateLegs::plan(&gate, &GateSpec::uniform(Law::corrected345(), 25.0)).unwrap();
+    assert_eq!(legs.legs[2].duration(), 0.0);
+    let plan = GatePlan::new(legs, 1.0).unwrap();
+    assert_eq!(plan.state(plan.duration()).pose, gate.place);
+    // A real shortfall, a micrometre below, is still refused.
+    let low = GateMove {
+        lift: 0.03 - 1e-6,
+        ..gate
+    };
+    assert!(low.validate().unwrap_err().to_string().contains("lift"));
+    // f32 likewise.
+    let gate32 = GateMove::<f32> {
+        pick: Vector4::new(-0.15, 0.0, -0.45, 0.0),
+        place: Vector4::new(0.15, 0.0, -0.42, 0.0),
+        lift: 0.03,
+    };
+    assert_eq!(gate32.validate(), Ok(()));
 }
 
 #[test]

@@ -50,9 +50,30 @@ impl<T: Real> GateMove<T> {
         }
     }
 
-    /// Descent height above the place pose (m): `pick.z + lift - place.z`.
+    /// Descent height above the place pose (m): `pick.z + lift - place.z`,
+    /// taken as exactly 0 when it is no larger than the rounding of that
+    /// sum (four units in the last place of its largest operand), so that
+    /// a lift to exactly the place height is not refused because
+    /// `-0.45 + 0.03` rounds below `-0.42`.
     pub fn descent(&self) -> T {
-        self.pick.z + self.lift - self.place.z
+        let d = self.pick.z + self.lift - self.place.z;
+        if d.abs() <= self.rounding() {
+            T::zero()
+        } else {
+            d
+        }
+    }
+
+    /// The rounding error that `pick.z + lift - place.z` may carry: four
+    /// units in the last place of its largest operand (m).
+    fn rounding(&self) -> T {
+        let largest = self
+            .pick
+            .z
+            .abs()
+            .max(self.lift.abs())
+            .max(self.place.z.abs());
+        largest * T::default_epsilon() * c(4.0)
     }
 
     /// The way back: from place to pick, lifting by this move's descent.
@@ -134,42 +155,97 @@ impl<T: Real> GateSpec<T> {
     }
 }
 
+/// The limit that sets a leg's timing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LegLimit {
+    /// The translation's peak acceleration (`a_max` of the leg).
+    TranslationAcceleration,
+    /// The translation's peak velocity (`v_max` of the leg).
+    TranslationVelocity,
+    /// The rotation's peak angular acceleration (traverse only).
+    RotationAcceleration,
+    /// The rotation's peak angular velocity (traverse only).
+    RotationVelocity,
+}
+
 /// One planned leg: its displacement is `direction * profile.s(t)`.
+///
+/// Translation and rotation follow one profile shape, so the leg is a
+/// straight line in (x, y, z, theta) and both axes start, peak and stop
+/// together, each below its own limits; the limit that allows the
+/// slowest shape sets the timing ([`Leg::binding`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Leg<T> {
-    /// Motion along the leg's leading axis (m, or rad when the rotation
-    /// takes longer than the translation).
+    /// Motion along the leading axis (m, or rad when the rotation's
+    /// acceleration limit is the tighter one).
     pub profile: Profile<T>,
     /// Displacement of (x, y, z, theta) per unit of `profile` distance.
     pub direction: Vector4<T>,
+    /// The limit that sets the leg's timing.
+    pub binding: LegLimit,
 }
 
 impl<T: Real> Leg<T> {
+    /// Plans the displacement `delta` (m, rad) with the law and limits of
+    /// `spec` for the translation and, on the traverse, `rot` = (peak
+    /// angular acceleration, optional peak angular velocity) for theta.
+    ///
+    /// With a common shape of unit distance, axis k of length `L_k` peaks
+    /// at `L_k` times the shape's acceleration and velocity, so the shape
+    /// may use `min_k a_k / L_k` and `min_k v_k / L_k`. The profile runs
+    /// along the axis with the smallest acceleration ratio, at that
+    /// axis's own limit, with the smallest velocity ratio scaled to its
+    /// distance; every other axis then stays below its limits.
     fn plan(
-        law_spec: &LegSpec<T>,
+        spec: &LegSpec<T>,
         delta: Vector4<T>,
         rot: Option<(T, Option<T>)>,
     ) -> Result<Self, Error> {
+        positive(spec.a_max, "a_max")?;
+        spec.v_max.map(|v| positive(v, "v_max")).transpose()?;
         let d = delta.xyz().norm();
-        let lin = Profile::from_acceleration(law_spec.law, d, law_spec.a_max, law_spec.v_max)?;
-        if let Some((ra, rv)) = rot {
-            let dth = delta.w.abs();
-            let turn = Profile::from_acceleration(law_spec.law, dth, ra, rv)?;
-            if turn.duration() > lin.duration() {
-                return Ok(Leg {
-                    profile: turn,
-                    direction: delta / dth,
-                });
+        let turn = match rot {
+            Some((ra, rv)) if delta.w != T::zero() => Some((delta.w.abs(), ra, rv)),
+            _ => None,
+        };
+        let (length, a_max, by_acceleration) = match turn {
+            Some((dth, ra, _)) if !(d > T::zero()) || ra / dth < spec.a_max / d => {
+                (dth, ra, LegLimit::RotationAcceleration)
             }
-        }
-        let direction = if d > T::zero() {
-            delta / d
+            _ => (d, spec.a_max, LegLimit::TranslationAcceleration),
+        };
+        // The smallest velocity ratio, and whose it is.
+        let ratio = |v: Option<T>, l: T| v.filter(|_| l > T::zero()).map(|v| v / l);
+        let by_velocity = match (
+            ratio(spec.v_max, d),
+            turn.and_then(|(dth, _, rv)| ratio(rv, dth)),
+        ) {
+            (Some(a), Some(b)) if b < a => Some((b, LegLimit::RotationVelocity)),
+            (Some(a), _) => Some((a, LegLimit::TranslationVelocity)),
+            (None, b) => b.map(|b| (b, LegLimit::RotationVelocity)),
+        };
+        let free = Profile::from_acceleration(spec.law, length, a_max, None)?;
+        let (profile, binding) = match by_velocity {
+            Some((v, limit)) => {
+                let limited =
+                    Profile::from_acceleration(spec.law, length, a_max, Some(v * length))?;
+                if limited.duration() > free.duration() {
+                    (limited, limit)
+                } else {
+                    (free, by_acceleration)
+                }
+            }
+            None => (free, by_acceleration),
+        };
+        let direction = if length > T::zero() {
+            delta / length
         } else {
             Vector4::zeros()
         };
         Ok(Leg {
-            profile: lin,
+            profile,
             direction,
+            binding,
         })
     }
 
@@ -193,6 +269,9 @@ impl<T: Real> GateLegs<T> {
     pub fn plan(gate: &GateMove<T>, spec: &GateSpec<T>) -> Result<Self, Error> {
         gate.validate()?;
         positive(spec.rotation_a_max, "rotation_a_max")?;
+        (spec.rotation_v_max)
+            .map(|v| positive(v, "rotation_v_max"))
+            .transpose()?;
         let z = T::zero();
         let up = Vector4::new(z, z, gate.lift, z);
         let down = Vector4::new(z, z, -gate.descent(), z);

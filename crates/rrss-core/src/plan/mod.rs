@@ -9,6 +9,6 @@ pub mod kmix;
 pub mod scaling;
 
 pub use arm_peaks::{arm_peaks, ArmLimits, ArmPeaks};
-pub use gate::{CartesianState, GateLegs, GateMove, GatePlan, GateSpec, Leg, LegSpec};
+pub use gate::{CartesianState, GateLegs, GateMove, GatePlan, GateSpec, Leg, LegLimit, LegSpec};
 pub use kmix::{Clearance, Constraints, KMix, Selection, SweepRow};
 pub use scaling::{fastest, Fastest};
