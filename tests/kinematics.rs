@@ -358,6 +358,9 @@ fn geometry_validation_names_the_parameter() {
         (Geometry { zeta1: 1.0, ..g }, "zeta1"),
         (Geometry { zeta2: 2.0, ..g }, "zeta2"),
         (Geometry { l2: 0.1, ..g }, "l2"),
+        // Tiny but positive: once a panic inside the SVD of `conditioning`.
+        (Geometry { r2: 1e-310, ..g }, "r2"),
+        (Geometry { r2: 1e-9, ..g }, "r2"),
     ];
     for (geom, name) in bad {
         let e = Robot::try_new(geom, lim).unwrap_err();
@@ -382,6 +385,116 @@ fn geometry_validation_names_the_parameter() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("work_plane_z"));
+}
+
+#[test]
+fn tiny_dimensions_are_refused_in_f32_too() {
+    let g = Geometry::<f32> {
+        r2: 1e-40,
+        ..Geometry::default()
+    };
+    let e = Robot::try_new(g, RobotLimits::default()).unwrap_err();
+    assert!(e.to_string().contains("r2"), "{e}");
+}
+
+#[test]
+fn conditioning_is_finite_or_an_error_on_random_robots() {
+    // Random valid geometries and poses, reachable or not: never a panic,
+    // and every Ok condition number finite and >= 1.
+    let mut rng = Rng::new(17);
+    let mut ok = 0;
+    for _ in 0..cases(100_000) / 10 {
+        let l1 = rng.log_range(1e-3, 1e3);
+        let g = Geometry {
+            r1: l1 * rng.log_range(1e-3, 3.0),
+            r2: l1 * rng.log_range(1e-4, 2.0),
+            l1,
+            l2: l1 * rng.range(1.01, 5.0),
+            zeta1: rng.range(1.6, 3.1),
+            zeta2: rng.range(-1.5, 1.5),
+            zeta3: rng.range(-1.5, 1.5),
+        };
+        let Ok(robot) = Robot::try_new(
+            g,
+            RobotLimits {
+                work_plane_z: -l1,
+                ..RobotLimits::default()
+            },
+        ) else {
+            continue;
+        };
+        let x = Vector4::new(
+            rng.range(-1.0, 1.0) * l1,
+            rng.range(-1.0, 1.0) * l1,
+            -rng.range(0.1, 2.0) * g.l2,
+            rng.range(-1.0, 1.0),
+        );
+        if let Ok(c) = robot.conditioning(&x) {
+            assert!(
+                c.condition.is_finite() && c.condition >= 1.0 - 1e-12,
+                "{c:?}"
+            );
+            assert!(c.parallel.is_finite() && c.transmission.iter().all(|t| t.is_finite()));
+            ok += 1;
+        }
+    }
+    assert!(ok > 100, "only {ok} conditioned poses");
+}
+
+#[test]
+fn without_a_transmission_margin_every_ok_state_is_finite() {
+    // min_transmission = 0 lets a chain reach its serial singularity, where
+    // J and the rates divide by zero. Walk out to the reach boundary by
+    // bisection (to the last bit) along random rays: every Ok result is
+    // finite, the rest are errors naming a chain.
+    let robot = with_limits(RobotLimits {
+        min_transmission: 0.0,
+        min_parallel: 0.0,
+        alpha_min: -3.2,
+        alpha_max: 3.2,
+        ..RobotLimits::default()
+    });
+    let mut rng = Rng::new(19);
+    let xd = Vector4::new(0.3, -0.2, 0.1, 0.5);
+    for _ in 0..cases(100_000) / 100 {
+        let (inside, _) = random_reachable(&mut rng, &Robot::default());
+        let dir = Vector4::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            0.0,
+        );
+        let (mut lo, mut hi) = (0.0, 2.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            let x = inside + dir * mid;
+            match robot.joint_state(&x, &xd, &xd) {
+                Ok(j) => {
+                    assert!(
+                        j.qd.iter().chain(j.qdd.iter()).all(|v| v.is_finite()),
+                        "{j:?} at {x:?}"
+                    );
+                    if let Ok(jac) = robot.jacobian(&x) {
+                        assert!(jac.iter().all(|v| v.is_finite()));
+                    }
+                    lo = mid;
+                }
+                Err(e) => {
+                    assert!(
+                        matches!(
+                            e,
+                            Error::Unreachable { .. }
+                                | Error::SerialSingularity { .. }
+                                | Error::ParallelSingularity
+                                | Error::JointLimit { .. }
+                        ),
+                        "{e}"
+                    );
+                    hi = mid;
+                }
+            }
+        }
+    }
 }
 
 fn generic_ik<T: Real>() -> Vector4<T> {

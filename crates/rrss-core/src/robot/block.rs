@@ -216,6 +216,7 @@ impl<T: Real> Robot<T> {
             ok &= parallel_measure(&jx) >= min_parallel;
             ok &= finite_at(x, k) & finite_at(xd, k) & finite_at(xdd, k);
             ok &= self.chains_pass(&r.d2, &r.q, k, margin2);
+            ok &= finite_at(&r.qd, k) & finite_at(&r.qdd, k);
         }
         if !ok {
             // Cold: a failing block ends the stream.

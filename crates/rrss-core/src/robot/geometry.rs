@@ -81,6 +81,23 @@ impl<T: Real> Geometry<T> {
                 ));
             }
         }
+        // The Jacobian's rotation column scales with r2 and its rows with
+        // the lengths: a dimension below sqrt(eps) of the largest leaves
+        // the robot's conditioning below the scalar's resolution.
+        let largest = self.r1.max(self.r2).max(self.l1).max(self.l2);
+        for (v, n) in [
+            (self.r1, "r1"),
+            (self.r2, "r2"),
+            (self.l1, "l1"),
+            (self.l2, "l2"),
+        ] {
+            if v < largest * T::default_epsilon().sqrt() {
+                return Err(Error::OutOfRange(
+                    n,
+                    "too small beside the other dimensions (below sqrt(epsilon) of the largest)",
+                ));
+            }
+        }
         if !(self.l2 > self.l1) {
             return Err(Error::Geometry("l2 must be longer than l1"));
         }

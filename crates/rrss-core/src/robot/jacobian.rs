@@ -19,7 +19,7 @@
 use super::inverse::Closure;
 use super::Robot;
 use crate::lanes::lanes;
-use crate::real::{c, finite_vector, Real};
+use crate::real::{finite_vector, Real};
 use crate::Error;
 use nalgebra::{Matrix4, RowVector4, Vector3, Vector4};
 
@@ -228,6 +228,13 @@ impl<T: Real> Robot<T> {
         if parallel_measure(&out.jx) < self.limits().min_parallel {
             return Err(Error::ParallelSingularity);
         }
+        // With min_transmission = 0 a chain may sit exactly on its serial
+        // singularity (D = 0), where its rates are not finite.
+        for i in 0..4 {
+            if !(out.state.qd[i].is_finite() && out.state.qdd[i].is_finite()) {
+                return Err(Error::SerialSingularity { chain: i as u8 + 1 });
+            }
+        }
         Ok(out)
     }
 
@@ -238,36 +245,84 @@ impl<T: Real> Robot<T> {
         let l1 = self.geometry().l1;
         let mut j = Matrix4::zeros();
         for (i, k) in ch.iter().enumerate() {
-            j.set_row(i, &(k.jx_row(l1, T::one()) / k.den(l1)));
+            let row = k.jx_row(l1, T::one()) / k.den(l1);
+            if !row.iter().all(|v| v.is_finite()) {
+                return Err(Error::SerialSingularity { chain: i as u8 + 1 });
+            }
+            j.set_row(i, &row);
         }
         Ok(j)
     }
 
     /// Condition number, transmission indices and the parallel-singularity
-    /// measure at pose `x`.
+    /// measure at pose `x` (no margin is applied: a pose below
+    /// `min_parallel` is reported, not refused).
+    ///
+    /// Fails like [`Robot::inverse`] where the pose is out of reach, and
+    /// with [`Error::ParallelSingularity`] where J is singular (the
+    /// condition number would be infinite).
     pub fn conditioning(&self, x: &Vector4<T>) -> Result<Conditioning<T>, Error> {
         let ch = self.chains(x)?;
         let g = self.geometry();
-        let mut scaled = self.jacobian(x)?;
-        for i in 0..4 {
-            scaled[(i, 3)] /= g.r2;
-        }
-        let sv = scaled
-            .try_svd(false, false, T::default_epsilon() * c(16.0), 200)
-            .ok_or(Error::NoConvergence)?
-            .singular_values;
+        let mut scaled = Matrix4::zeros();
         let mut jx = Matrix4::zeros();
         let mut transmission = Vector4::zeros();
         for (i, k) in ch.iter().enumerate() {
-            jx.set_row(i, &k.jx_row(g.l1, g.r2));
+            let row = k.jx_row(g.l1, g.r2);
+            jx.set_row(i, &row);
+            scaled.set_row(i, &(row / k.den(g.l1)));
             transmission[i] = (k.den(g.l1) / (g.l1 * g.l2)).abs();
         }
+        let sv = singular_values(scaled);
+        let condition = sv.max() / sv.min();
+        if !condition.is_finite() {
+            return Err(Error::ParallelSingularity);
+        }
         Ok(Conditioning {
-            condition: sv.max() / sv.min(),
+            condition,
             transmission,
             parallel: parallel_measure(&jx),
         })
     }
+}
+
+/// Singular values of a 4x4 matrix by one-sided Jacobi rotations
+/// (Hestenes): plane rotations of column pairs until every pair is
+/// orthogonal to rounding; the singular values are then the column norms.
+/// Each rotation makes one pair orthogonal and keeps the sum of squares,
+/// so the sweeps converge (quadratically, in a handful for 4x4); the cap
+/// of 32 sweeps only bounds the work for non-finite input, for which the
+/// result is non-finite. Never panics (unlike a general SVD on NaN).
+fn singular_values<T: Real>(mut a: Matrix4<T>) -> Vector4<T> {
+    let eps = T::default_epsilon();
+    for _ in 0..32 {
+        let mut rotated = false;
+        for p in 0..3 {
+            for q in p + 1..4 {
+                let (alpha, beta) = (a.column(p).norm_squared(), a.column(q).norm_squared());
+                let gamma = a.column(p).dot(&a.column(q));
+                if !(gamma.abs() > eps * (alpha * beta).sqrt()) {
+                    continue;
+                }
+                rotated = true;
+                // The rotation angle that zeroes the pair's inner product:
+                // tan(phi) = t, the smaller root of t^2 + 2 zeta t - 1 = 0.
+                let zeta = (beta - alpha) / (gamma + gamma);
+                let t = zeta.signum() / (zeta.abs() + (T::one() + zeta * zeta).sqrt());
+                let cs = T::one() / (T::one() + t * t).sqrt();
+                let sn = cs * t;
+                for i in 0..4 {
+                    let (ap, aq) = (a[(i, p)], a[(i, q)]);
+                    a[(i, p)] = cs * ap - sn * aq;
+                    a[(i, q)] = sn * ap + cs * aq;
+                }
+            }
+        }
+        if !rotated {
+            break;
+        }
+    }
+    Vector4::from_fn(|i, _| a.column(i).norm())
 }
 
 /// |det| of a matrix after scaling every row to unit length (Hadamard
@@ -300,8 +355,40 @@ fn determinant<T: Real>(m: &Matrix4<T>) -> T {
 
 #[cfg(test)]
 mod tests {
-    use super::determinant;
-    use nalgebra::Matrix4;
+    use super::{determinant, singular_values};
+    use nalgebra::{Matrix4, Vector4};
+
+    #[test]
+    fn singular_values_agree_with_the_svd_and_never_panic() {
+        let mut seed = 9u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..1000 {
+            let m = Matrix4::from_fn(|_, _| next());
+            let mut ours = singular_values(m).as_slice().to_vec();
+            let mut svd = m.svd(false, false).singular_values.as_slice().to_vec();
+            ours.sort_by(f64::total_cmp);
+            svd.sort_by(f64::total_cmp);
+            for (a, b) in ours.iter().zip(&svd) {
+                assert!((a - b).abs() < 1e-13 * svd[3], "{ours:?} vs {svd:?}");
+            }
+        }
+        // Rank 3: the smallest is zero to rounding.
+        let mut m = Matrix4::from_fn(|_, _| next());
+        let (c0, c1) = (m.column(0).into_owned(), m.column(1).into_owned());
+        m.set_column(3, &(c0 * 2.0 - c1));
+        let sv = singular_values(m);
+        assert!(sv.min() < 1e-14 * sv.max());
+        // Non-finite input gives non-finite output, no panic.
+        let mut m = Matrix4::<f64>::identity();
+        m[(1, 2)] = f64::NAN;
+        assert!(singular_values(m).iter().any(|v| v.is_nan()));
+        assert_eq!(singular_values(Matrix4::<f64>::zeros()), Vector4::zeros());
+    }
 
     #[test]
     fn determinant_agrees_with_lu() {
