@@ -324,6 +324,59 @@ fn corrected_family_ends_are_bang_bang_and_345() {
     }
 }
 
+/// Tiny lambda1 (once a zero-duration profile, or infinite states, and
+/// zero coefficients): refused below the scalar's resolution, and above
+/// it the family is continuous down to its bang-bang end: finite states,
+/// the exact end, the bang-bang duration and coefficients in the limit.
+fn tiny_lambda1<T: Real>(smallest: f64, tol: f64) {
+    let mut rng = Rng::new(71);
+    let (l, a) = (0.3, 25.0);
+    let bang =
+        Profile::from_acceleration(Law::<T>::ConstantAcceleration, t(l), t(a), None).unwrap();
+    let lambda1_min = f(Law::<T>::lambda1_min());
+    for _ in 0..2000 {
+        let lambda1 = rng.log_range(smallest, 1e-3);
+        let law = Law::Corrected345 {
+            lambda1: t::<T>(lambda1),
+        };
+        let planned = Profile::from_acceleration(law, t(l), t(a), None);
+        if f(t::<T>(lambda1)) < lambda1_min {
+            let e = planned.unwrap_err();
+            assert!(matches!(e, Error::OutOfRange("lambda1", _)), "{e}");
+            assert!(law.coefficients().is_err());
+            continue;
+        }
+        let p = planned.unwrap();
+        let dur = f(p.duration());
+        // T grows with lambda1 from the bang-bang duration: the 3-4-5 time
+        // share f goes as sqrt(lambda1), and so does the difference.
+        let near = |x: f64, y: f64| (x - y).abs() <= (tol + 10.0 * lambda1.sqrt()) * y;
+        assert!(near(dur, f(bang.duration())), "lambda1 {lambda1}: T {dur}");
+        for i in 0..=200 {
+            let m = p.state(t(dur * i as f64 / 200.0));
+            assert!(
+                [m.s, m.v, m.a, m.j].iter().all(|v| v.is_finite()),
+                "lambda1 {lambda1}: {m:?}"
+            );
+            assert!(f(m.a).abs() <= a * (1.0 + tol));
+        }
+        let last = p.segments().last().unwrap();
+        let end = last.state(p.duration() - last.start);
+        assert!((f(end.s) - l).abs() <= tol * l && f(end.v).abs() <= tol * a * dur);
+        let k = law.coefficients().unwrap();
+        assert!(near(f(k.ca), 4.0), "lambda1 {lambda1}: Ca {}", f(k.ca));
+        assert!(near(f(k.cv), 2.0), "lambda1 {lambda1}: Cv {}", f(k.cv));
+    }
+}
+
+#[test]
+fn the_corrected_family_is_continuous_down_to_bang_bang() {
+    assert!((Law::<f64>::lambda1_min() - 1.6e-16).abs() < 0.1e-16);
+    assert!((Law::<f32>::lambda1_min() - 8.2e-8).abs() < 0.1e-8);
+    tiny_lambda1::<f64>(1e-300, 1e-9);
+    tiny_lambda1::<f32>(1e-40, 1e-4);
+}
+
 /// lambda2 (both holds, eq. 13) at the right boundary of eq. 15 as printed.
 #[test]
 fn lambda2_boundary_of_eq_15_holds() {

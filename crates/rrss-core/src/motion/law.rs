@@ -110,15 +110,35 @@ impl<T: Real> Law<T> {
         }
     }
 
-    /// Checks the law's parameter.
+    /// Checks the law's parameter: `lambda1` in [0, 1], and not in
+    /// `(0, lambda1_min)` ([`Law::lambda1_min`]).
     pub fn validate(&self) -> Result<(), Error> {
         if let Law::Corrected345 { lambda1 } = *self {
             let l = crate::real::finite(lambda1, "lambda1")?;
             if !(l >= T::zero() && l <= T::one()) {
                 return Err(Error::OutOfRange("lambda1", "must lie in [0, 1]"));
             }
+            if l > T::zero() && l < Self::lambda1_min() {
+                return Err(Error::OutOfRange(
+                    "lambda1",
+                    "too small to resolve in this scalar type (below about 1.6e-16 in f64, 8.2e-8 in f32): use 0, the constant-acceleration end",
+                ));
+            }
         }
         Ok(())
+    }
+
+    /// The smallest positive `lambda1` the scalar type resolves: the one
+    /// whose 3-4-5 pieces take a share `f = sqrt(epsilon)` of the
+    /// accelerating time (1.6e-16 in f64, 8.2e-8 in f32). Below it the
+    /// pieces would be shorter than the resolution of the move's times
+    /// (about epsilon of the duration) times `1 / sqrt(epsilon)`, their
+    /// states would be evaluated off their own interval, and their jerk
+    /// coefficients `a / (f t)^3` overflow; such values are refused rather
+    /// than rounded to the bang-bang end, which they approach as
+    /// `sqrt(lambda1)`.
+    pub fn lambda1_min() -> T {
+        lambda1_from_fraction(T::default_epsilon().sqrt())
     }
 
     /// True for the laws that take a cruise phase under a velocity limit
@@ -206,7 +226,18 @@ fn cubic345<T: Real>(a: T, t345: T, s0: T) -> [T; 6] {
 /// `f` is the share of the accelerating-plus-decelerating time `t` spent
 /// in 3-4-5 pieces, so the 3-4-5 period is `T_M345 = f t` and each
 /// constant-acceleration hold lasts `(1 - f) t / 2`.
+///
+/// A share below the scalar's epsilon is taken as 0, the constant
+/// acceleration end of the family: its 3-4-5 pieces would last less than
+/// the resolution of the move's times, and their jerk coefficients
+/// (`a / (f t)^3`) would overflow. The family is thereby continuous down
+/// to bang-bang (the profile's states differ from it by O(f)).
 fn corrected<T: Real>(b: &mut Builder<T>, a: T, t: T, cruise: T, f: T) {
+    let f = if f > T::default_epsilon() {
+        f
+    } else {
+        T::zero()
+    };
     let t345 = f * t;
     let hold = (T::one() - f) * t / c(2.0);
     let tau1: T = c(TAU1);
