@@ -140,6 +140,90 @@ fn forward_of_inverse_is_identity_f32() {
     }
 }
 
+/// A random valid robot of any size (1 mm to 1 km arms) with a work plane
+/// one rod length down.
+fn random_robot(rng: &mut Rng) -> Robot<f64> {
+    loop {
+        let l1 = rng.log_range(1e-3, 1e3);
+        let g = Geometry {
+            r1: l1 * rng.range(0.3, 1.5),
+            r2: l1 * rng.range(0.1, 0.8),
+            l1,
+            l2: l1 * rng.range(1.5, 3.5),
+            zeta1: rng.range(1.7, 2.6),
+            zeta2: rng.range(-0.5, 0.5),
+            zeta3: rng.range(-0.5, 0.5),
+        };
+        let limits = RobotLimits {
+            work_plane_z: -g.l2,
+            ..RobotLimits::default()
+        };
+        if let Ok(robot) = Robot::try_new(g, limits) {
+            return robot;
+        }
+    }
+}
+
+#[test]
+fn forward_kinematics_solves_random_robots_nearest_theta_zero() {
+    // Random robots and reachable, well-conditioned poses with
+    // |theta| < 0.9 rad: the default seeds find this pose or another
+    // assembly mode of the same angles nearer theta = 0; never a failure,
+    // never a mode farther out (once -0.607 for a true -0.080), whatever
+    // the robot's size (the Newton step was an absolute 0.05 m).
+    let mut rng = Rng::new(14);
+    let mut solved = 0;
+    while solved < cases(100_000) / 2 {
+        let robot = random_robot(&mut rng);
+        let g = *robot.geometry();
+        let x = Vector4::new(
+            rng.range(-1.0, 1.0) * g.l1,
+            rng.range(-1.0, 1.0) * g.l1,
+            -rng.range(0.5, 1.3) * g.l2,
+            rng.range(-0.9, 0.9),
+        );
+        let well = robot.conditioning(&x).is_ok_and(|c| c.condition < 50.0);
+        if !well || robot.inverse_checked(&x).is_err() {
+            continue;
+        }
+        solved += 1;
+        let q = robot.inverse(&x).unwrap();
+        let back = robot
+            .forward(&q, &ForwardOptions::default())
+            .unwrap_or_else(|e| panic!("{g:?}: FK(IK({x:?})): {e}"));
+        let q_back = robot.inverse(&back).unwrap();
+        assert!(
+            (q_back - q).amax() <= 100.0 * f64::EPSILON,
+            "{g:?}: {back:?} gives {q_back:?}, not {q:?}"
+        );
+        assert!(
+            back.w.abs() <= x.w.abs() + 1e-9,
+            "{g:?}: FK(IK({x:?})) = {back:?}, farther from theta = 0"
+        );
+    }
+}
+
+#[test]
+fn forward_kinematics_keeps_the_callers_tolerance() {
+    // The answer is checked against the tolerance itself (it once used
+    // its square root, so angles could be 10x the tolerance off).
+    let robot = Robot::default();
+    let mut rng = Rng::new(15);
+    for _ in 0..cases(100_000) / 10 {
+        let (x, q) = random_reachable(&mut rng, &robot);
+        let tolerance = rng.log_range(1e-13, 1e-3);
+        let options = ForwardOptions {
+            tolerance,
+            seed: (rng.unit() < 0.5).then(|| nearby(&mut rng, &x)),
+            ..ForwardOptions::default()
+        };
+        if let Ok(back) = robot.forward(&q, &options) {
+            let off = (robot.inverse(&back).unwrap() - q).amax();
+            assert!(off <= tolerance, "angles off by {off} > {tolerance}");
+        }
+    }
+}
+
 /// Central differences of the inverse kinematics with step h.
 fn fd_jacobian(robot: &Robot<f64>, x: &Vector4<f64>, h: f64) -> Matrix4<f64> {
     let mut j = Matrix4::zeros();

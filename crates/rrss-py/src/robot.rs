@@ -263,10 +263,11 @@ impl PyRobot {
 
     /// Forward kinematics: poses ``(x, y, z, theta)`` (m, rad) for arm
     /// angles ``alpha`` (rad), shape (4,) or (N, 4). Newton's method from
-    /// ``seed`` (a pose, (4,) or (N, 4); default (0, 0, work_plane_z, 0))
-    /// to ``tolerance`` (m; default 100 machine epsilons) within
-    /// ``max_iterations`` (default 50). A solution of another assembly
-    /// mode is rejected (PlanError), never returned.
+    /// ``seed`` (a pose, (4,) or (N, 4)) or, without one, from a scan of
+    /// theta that returns the solution nearest theta = 0; the answer's arm
+    /// angles agree with ``alpha`` to ``tolerance`` (rad; default 100
+    /// machine epsilons), within ``max_iterations`` (default 50), or a
+    /// PlanError is raised: never a wrong pose.
     #[pyo3(signature = (alpha, *, seed=None, tolerance=None, max_iterations=None))]
     fn fk<'py>(
         &self,

@@ -3,17 +3,17 @@
 
 use super::inverse::fork_dir;
 use super::Robot;
-use crate::real::{c, finite_vector, non_negative, positive, Real};
+use crate::real::{c, finite_vector, positive, Real};
 use crate::Error;
 use nalgebra::{Matrix4, RowVector4, Vector3, Vector4};
 
 /// Options of [`Robot::forward`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ForwardOptions<T> {
-    /// Convergence tolerance on the Newton step (m; the rotation step is
-    /// measured as r2 * dtheta).
+    /// Largest difference between the given arm angles and those of the
+    /// returned pose (rad): the answer is checked against it.
     pub tolerance: T,
-    /// Iteration cap.
+    /// Iteration cap of Newton's method.
     pub max_iterations: u32,
     /// Starting pose for Newton's method (the previous pose, in a
     /// controller); `None` scans theta over +-[`THETA_SCAN`] rad and
@@ -26,9 +26,11 @@ pub const THETA_SCAN: f64 = 1.0;
 /// Grid intervals of the default seed scan on each side of theta = 0
 /// (a step of 0.05 rad).
 const SCAN_STEPS: i32 = 20;
+/// Regula falsi (Illinois) steps of the one-dimensional solve in theta.
+const BRACKET_STEPS: usize = 60;
 
 impl<T: Real> Default for ForwardOptions<T> {
-    /// Tolerance 100 machine epsilons (m), 50 iterations, default seed.
+    /// Tolerance 100 machine epsilons (rad), 50 iterations, default seed.
     fn default() -> Self {
         ForwardOptions {
             tolerance: T::default_epsilon() * c(100.0),
@@ -38,10 +40,20 @@ impl<T: Real> Default for ForwardOptions<T> {
     }
 }
 
-/// Largest Newton step (m) before the step is shortened.
-const MAX_STEP: f64 = 0.05;
+/// Largest Newton step, as a share of the arm length l1.
+const MAX_STEP: f64 = 0.25;
 /// Largest Newton step in theta (rad).
 const MAX_TURN: f64 = 0.1;
+
+/// The two points that close chains 1-3 at one theta, on either side of
+/// the plane of the three sphere centres c_1, c_2, c_3: along
+/// `(c_1 - c_3) x (c_2 - c_3)` or against it. Unlike "below" and "above",
+/// this labelling is continuous in theta, also where the plane is vertical.
+#[derive(Clone, Copy)]
+enum Side {
+    Along,
+    Against,
+}
 
 impl<T: Real> Robot<T> {
     /// Pose `(x, y, z, theta)` for the arm angles `alpha` (rad).
@@ -52,9 +64,10 @@ impl<T: Real> Robot<T> {
     /// theta (below). The four angles can close at more than one pose
     /// (assembly modes that differ in theta): a seed near the true pose
     /// (the previous cycle's, in a controller) returns that pose; the
-    /// default returns the one nearest theta = 0. The answer is checked
-    /// by running the inverse kinematics on it: no convergence within the
-    /// cap, or a pose whose angles differ from `alpha`, is
+    /// default returns the one nearest theta = 0 within +-[`THETA_SCAN`].
+    /// The answer is checked by running the inverse kinematics on it: no
+    /// convergence within the cap, or a pose whose angles differ from
+    /// `alpha` by more than `options.tolerance`, is
     /// [`Error::NoConvergence`], never a wrong answer.
     pub fn forward(
         &self,
@@ -69,46 +82,65 @@ impl<T: Real> Robot<T> {
             alpha[2].sin_cos(),
             alpha[3].sin_cos(),
         ];
+        // Newton stops on steps below what moves an arm by a tenth of the
+        // tolerance, or below the rounding of the pose's coordinates.
+        let g = self.geometry();
+        let step_tol = (tol * g.l1 * c(0.1)).max(T::default_epsilon() * (g.l1 + g.l2) * c(4.0));
         if let Some(seed) = options.seed {
             finite_vector(&seed, "seed")?;
             return self
-                .newton(&arms, seed, tol, options.max_iterations)
+                .newton(&arms, seed, step_tol, options.max_iterations)
                 .and_then(|x| self.confirm(alpha, x, tol));
         }
         // Default seeds. For a fixed theta the translation is closed
         // form: the platform centre is a rod length l2 from the three
         // points c_i = a_i + l1 u_i - p_i(theta) of chains 1-3 (the
-        // trilateration of a delta robot), below them. What is left is
-        // one equation in theta, g(theta) = |r(theta) - c_4| - l2 = 0,
-        // whose sign changes on a grid of SCAN_STEP bracket every
-        // assembly mode with |theta| <= THETA_SCAN. Newton on all four
-        // equations polishes each bracket, and of the confirmed poses the
-        // one nearest theta = 0 is returned.
-        let at = |k: i32| {
-            let theta = c::<T>(THETA_SCAN * k as f64 / SCAN_STEPS as f64);
-            self.trilaterate(&arms, theta)
-                .map(|(r, g)| (Vector4::new(r.x, r.y, r.z, theta), g))
-        };
+        // trilateration of a delta robot), on either side of their plane
+        // ([`Side`]).
+        // What is left is one equation in theta per side,
+        // g(theta) = |r(theta) - c_4| - l2 = 0, whose sign changes on a
+        // grid of SCAN_STEP bracket every assembly mode with
+        // |theta| <= THETA_SCAN. Each bracket is solved in theta alone
+        // (regula falsi, the root stays inside it), Newton on all four
+        // equations polishes the pose, and of the confirmed poses the one
+        // nearest theta = 0 is returned.
+        let step = c::<T>(THETA_SCAN / SCAN_STEPS as f64);
         let mut result: Result<Vector4<T>, Error> = Err(Error::NoConvergence);
         // Rings of brackets outward from theta = 0: (0, +-step), then
         // (+-step, +-2 step), ...; a root found in one ring is nearer
         // theta = 0 than any in the next.
         for ring in 0..SCAN_STEPS {
             for sign in [1, -1] {
-                let (Some((x0, g0)), Some((x1, g1))) = (at(sign * ring), at(sign * (ring + 1)))
-                else {
-                    continue;
-                };
-                if g0 * g1 > T::zero() {
-                    continue;
-                }
-                // The secant point of the bracket as the seed.
-                let w = if g0 == g1 { c(0.5) } else { g0 / (g0 - g1) };
-                let found = self.newton(&arms, x0 + (x1 - x0) * w, tol, options.max_iterations);
-                match (found.and_then(|x| self.confirm(alpha, x, tol)), result) {
-                    (Ok(x), Ok(best)) if x.w.abs() >= best.w.abs() => {}
-                    (Err(_), Ok(_)) => {}
-                    (found, _) => result = found,
+                let (t0, t1) = (
+                    step * c(f64::from(sign * ring)),
+                    step * c(f64::from(sign * (ring + 1))),
+                );
+                for side in [Side::Along, Side::Against] {
+                    let Some(theta) = self.bracketed_root(&arms, side, t0, t1) else {
+                        continue;
+                    };
+                    let Some((r, _)) = self.trilaterate(&arms, theta, side) else {
+                        continue;
+                    };
+                    let seed = Vector4::new(r.x, r.y, r.z, theta);
+                    let found = self
+                        .newton(&arms, seed, step_tol, options.max_iterations)
+                        .and_then(|x| self.confirm(alpha, x, tol))
+                        // The polished pose must be the bracket's root,
+                        // not a mode Newton wandered off to.
+                        .and_then(|x| {
+                            let (lo, hi) = (t0.min(t1) - step, t0.max(t1) + step);
+                            if x.w >= lo && x.w <= hi {
+                                Ok(x)
+                            } else {
+                                Err(Error::NoConvergence)
+                            }
+                        });
+                    match (found, result) {
+                        (Ok(x), Ok(best)) if x.w.abs() >= best.w.abs() => {}
+                        (Err(_), Ok(_)) => {}
+                        (found, _) => result = found,
+                    }
                 }
             }
             if result.is_ok() {
@@ -118,10 +150,73 @@ impl<T: Real> Robot<T> {
         result
     }
 
-    /// Translation at rotation `theta` closing chains 1-3 (the lower of
-    /// the two trilateration points), and the closure error of chain 4
-    /// there (m); `None` if the three spheres do not meet.
-    fn trilaterate(&self, arms: &[(T, T); 4], theta: T) -> Option<(Vector3<T>, T)> {
+    /// The root in theta of the closure error of chain 4 on `side` inside
+    /// `[t0, t1]` (rad), if its sign changes there: regula falsi with the
+    /// Illinois modification, which keeps the root bracketed.
+    fn bracketed_root(&self, arms: &[(T, T); 4], side: Side, t0: T, t1: T) -> Option<T> {
+        let g = |theta: T| self.trilaterate(arms, theta, side).map(|(_, g)| g);
+        let (mut a, mut b) = (t0, t1);
+        // Where the three spheres stop meeting inside the bracket, its end
+        // moves to the last theta where they still do (bisection on that
+        // edge), so a root between the edge and the other end is kept.
+        match (g(a), g(b)) {
+            (Some(_), Some(_)) => {}
+            (Some(_), None) => b = self.meeting_edge(arms, side, a, b),
+            (None, Some(_)) => a = self.meeting_edge(arms, side, b, a),
+            (None, None) => return None,
+        }
+        let (mut ga, mut gb) = (g(a)?, g(b)?);
+        if ga * gb > T::zero() {
+            return None;
+        }
+        let half: T = c(0.5);
+        let mut last = 0i8;
+        for _ in 0..BRACKET_STEPS {
+            if ga == gb || (b - a).abs() <= T::default_epsilon() * (a.abs() + b.abs()) {
+                break;
+            }
+            let m = b - gb * (b - a) / (gb - ga);
+            let Some(gm) = g(m) else { break };
+            if gm == T::zero() {
+                return Some(m);
+            }
+            if gm * gb < T::zero() {
+                (a, ga) = (b, gb);
+                last = 0;
+            } else {
+                // The same end kept twice: halve its value (Illinois).
+                if last == 1 {
+                    ga *= half;
+                }
+                last = 1;
+            }
+            (b, gb) = (m, gm);
+        }
+        Some(if ga.abs() < gb.abs() { a } else { b })
+    }
+
+    /// The theta between `inside` (where chains 1-3 close) and `outside`
+    /// (where they do not) nearest `outside` at which they still close,
+    /// by bisection to the scalar's resolution.
+    fn meeting_edge(&self, arms: &[(T, T); 4], side: Side, mut inside: T, mut outside: T) -> T {
+        for _ in 0..BRACKET_STEPS {
+            let mid = (inside + outside) * c(0.5);
+            if mid == inside || mid == outside {
+                break;
+            }
+            if self.trilaterate(arms, mid, side).is_some() {
+                inside = mid;
+            } else {
+                outside = mid;
+            }
+        }
+        inside
+    }
+
+    /// Translation at rotation `theta` closing chains 1-3 (the point on
+    /// `side` of their sphere centres' plane), and the closure error of
+    /// chain 4 there (m); `None` if the three spheres do not meet.
+    fn trilaterate(&self, arms: &[(T, T); 4], theta: T, side: Side) -> Option<(Vector3<T>, T)> {
         let g = self.geometry();
         let (st, ct) = theta.sin_cos();
         let centre = |i: usize| {
@@ -144,15 +239,18 @@ impl<T: Real> Robot<T> {
         if h2 < T::zero() {
             return None;
         }
-        let mut n = axb / area2.sqrt();
-        if n.z > T::zero() {
-            n = -n;
-        }
+        let n = match side {
+            Side::Along => axb / area2.sqrt(),
+            Side::Against => -axb / area2.sqrt(),
+        };
         let r = o + n * h2.sqrt();
         Some((r, (r - centre(3)).norm() - g.l2))
     }
 
-    /// Damped Newton iteration on the closure equations from `x`.
+    /// Damped Newton iteration on the closure equations from `x`, until a
+    /// step is below `tol` (m) or the residuals are at the rounding level
+    /// of the robot's dimensions (where a shallow closure, a poorly
+    /// conditioned pose, would make the steps rounding noise).
     fn newton(
         &self,
         arms: &[(T, T); 4],
@@ -160,17 +258,22 @@ impl<T: Real> Robot<T> {
         tol: T,
         iterations: u32,
     ) -> Result<Vector4<T>, Error> {
-        let r2 = self.geometry().r2;
+        let g = self.geometry();
+        let (r2, max_step) = (g.r2, c::<T>(MAX_STEP) * g.l1);
+        let noise = T::default_epsilon() * (g.l1 + g.l2) * c(2.0);
         let mut res = self.closure(arms, &x).0;
         for _ in 0..iterations {
+            if res.amax() <= noise {
+                return Ok(x);
+            }
             let jac = self.closure(arms, &x).1;
-            let mut step = jac.lu().solve(&(-res)).ok_or(Error::ParallelSingularity)?;
+            let mut step = jac.lu().solve(&(-res)).ok_or(Error::NoConvergence)?;
             let len = (step.xyz().norm_squared() + r2 * r2 * step.w * step.w).sqrt();
             if !len.is_finite() {
                 return Err(Error::NoConvergence);
             }
-            if len > c(MAX_STEP) {
-                step *= c::<T>(MAX_STEP) / len;
+            if len > max_step {
+                step *= max_step / len;
             }
             if step.w.abs() > c(MAX_TURN) {
                 step *= c::<T>(MAX_TURN) / step.w.abs();
@@ -216,11 +319,11 @@ impl<T: Real> Robot<T> {
         (res, jac)
     }
 
-    /// Accepts `x` only if the inverse kinematics returns `alpha` there.
+    /// Accepts `x` only if the inverse kinematics returns `alpha` there,
+    /// to `tol` (rad).
     fn confirm(&self, alpha: &Vector4<T>, x: Vector4<T>, tol: T) -> Result<Vector4<T>, Error> {
         let back = self.inverse(&x).map_err(|_| Error::NoConvergence)?;
-        let worst = (back - alpha).amax();
-        if worst <= non_negative(tol, "tolerance")?.sqrt() {
+        if (back - alpha).amax() <= tol {
             Ok(x)
         } else {
             Err(Error::NoConvergence)
