@@ -420,6 +420,22 @@ impl<T: Real> GatePlan<T> {
         out
     }
 
+    /// Jerk of the end effector at time `t` (s): the third derivative of
+    /// the pose (m/s^3, rad/s^3). Zero at rest; where a law's acceleration
+    /// jumps (the constant-acceleration law and the holds of the
+    /// 345-corrected trapezoid at their ends) the impulses are left out.
+    #[inline]
+    pub fn jerk(&self, t: T) -> Vector4<T> {
+        let mut jerk = Vector4::zeros();
+        if t >= self.duration {
+            return jerk;
+        }
+        for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
+            jerk += leg.direction * leg.profile.state(t - start).j;
+        }
+        jerk
+    }
+
     /// Pose only at time `t` (s): `state(t).pose`, computed alone.
     #[inline]
     pub fn pose(&self, t: T) -> Vector4<T> {

@@ -79,14 +79,16 @@ pub(super) struct JointLevel<T> {
 /// One chain solved at one pose.
 #[derive(Clone, Copy)]
 pub(super) struct Chain<T> {
-    alpha: T,
+    pub(super) alpha: T,
     /// Fork direction (c_i, s_i) of theta + gamma_i.
-    dir: (T, T),
+    pub(super) dir: (T, T),
     /// sin, cos of alpha.
-    sa: T,
-    ca: T,
-    p: Vector3<T>,
-    q: Vector3<T>,
+    pub(super) sa: T,
+    pub(super) ca: T,
+    /// Platform point p_i, turned by theta (m).
+    pub(super) p: Vector3<T>,
+    /// Rod vector q_i = m_i - l1 u_i (m).
+    pub(super) q: Vector3<T>,
 }
 
 impl<T: Real> Chain<T> {
@@ -127,7 +129,7 @@ fn zx<T: Real>(a: &Vector3<T>) -> Vector3<T> {
 
 impl<T: Real> Robot<T> {
     /// The four chains with their direction vectors, for the velocity level.
-    fn chains(&self, x: &Vector4<T>) -> Result<[Chain<T>; 4], Error> {
+    pub(super) fn chains(&self, x: &Vector4<T>) -> Result<[Chain<T>; 4], Error> {
         let k = self.solve(x)?;
         Ok(lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z)))
     }

@@ -1,6 +1,7 @@
 //! The 4-RR(SS)2 robot (paper section 2): its dimensions and limits
 //! ([`geometry`]), the inverse position kinematics ([`inverse`]), the
 //! Jacobian and the arm velocity and acceleration maps ([`jacobian`]),
+//! the arms' jerk ([`jerk`]),
 //! the forward kinematics ([`forward`]), the inverse dynamics
 //! ([`dynamics`]) and many poses at once ([`block`]).
 //!
@@ -13,6 +14,7 @@ pub mod forward;
 pub mod geometry;
 pub mod inverse;
 pub mod jacobian;
+pub mod jerk;
 
 pub use dynamics::{Bodies, Dynamics, Motor, Torques};
 pub use forward::ForwardOptions;
