@@ -4,11 +4,12 @@
 //! errors.
 
 use rrss_core::kmix::{self, clearance_z, grid_len, sweep, DEFAULT_DK};
+use rrss_core::motion::law::LAW_NAMES;
 use rrss_core::{
-    arm_peaks, fastest, ArmLimits, Clearance, Constraints, Error, GatePlan, GateSpec, KMix, Law,
-    Limit, SweepRow,
+    arm_peaks, fastest, ArmLimits, Clearance, Constraints, Error, GateLegs, GateMove, GatePlan,
+    GateSpec, KMix, Law, LegSpec, Limit, Robot, SweepRow,
 };
-use rrss_tests::{sampled_peaks, standard_legs};
+use rrss_tests::{fine_peaks, sampled_peaks, standard_legs, Rng};
 
 /// 10x finer than the 0.1 ms at which moves are checked.
 const FINE: f64 = 1e-5;
@@ -138,6 +139,55 @@ fn arm_peaks_are_within_half_a_percent_of_a_10x_finer_sampling() {
             .joint_state(&s.pose, &s.velocity, &s.acceleration)
             .unwrap();
         assert!((j.qdd[p.qdd_chain as usize - 1].abs() - p.qdd).abs() < 1e-9 * p.qdd);
+    }
+}
+
+#[test]
+fn arm_peaks_find_short_legs_inside_long_plans() {
+    // Legs of very different durations (a fixed grid over the plan once
+    // missed the peak of a short leg: 9.3 rad/s^2 for a true 1,935), every
+    // law: within half a percent of a ten times finer sampling.
+    let robot = Robot::default();
+    let mut rng = Rng::new(81);
+    let mut checked = 0;
+    while checked < 60 {
+        let mut law = || Law::from_name(LAW_NAMES[(rng.unit() * 7.0) as usize]).unwrap();
+        let (l0, l1, l2) = (law(), law(), law());
+        let mut rng2 = Rng::new(rng.unit().to_bits());
+        let mut leg = |law| LegSpec {
+            law,
+            a_max: rng2.log_range(0.5, 2000.0),
+            v_max: None,
+        };
+        let spec = GateSpec {
+            lift: leg(l0),
+            traverse: leg(l1),
+            descent: leg(l2),
+            rotation_a_max: 100.0,
+            rotation_v_max: None,
+        };
+        let gate = GateMove {
+            lift: rng.range(0.005, 0.05),
+            ..GateMove::standard(-0.45)
+        };
+        let legs = GateLegs::plan(&gate, &spec).unwrap();
+        let plan = GatePlan::new(legs, rng.range(legs.k_mix_min(), 1.0)).unwrap();
+        let Ok(p) = arm_peaks(&robot, &plan) else {
+            continue;
+        };
+        checked += 1;
+        let (qd, qdd) = fine_peaks(&robot, &plan);
+        let [t1, t2, t3] = legs.durations();
+        assert!(
+            p.qd >= qd * 0.995 && p.qd <= qd * 1.005,
+            "T {t1} {t2} {t3}: qd {} vs {qd}",
+            p.qd
+        );
+        assert!(
+            p.qdd >= qdd * 0.995 && p.qdd <= qdd * 1.005,
+            "T {t1} {t2} {t3}: qdd {} vs {qdd}",
+            p.qdd
+        );
     }
 }
 

@@ -106,6 +106,27 @@ impl<T: Real> Segment<T> {
         }
     }
 
+    /// The time scale (s) on which this segment's acceleration can turn,
+    /// for a segment lasting `duration`: a quarter period of its harmonic
+    /// term, or its duration divided by the degree of its acceleration
+    /// polynomial (the duration itself when the acceleration is linear or
+    /// constant). A sampler that takes a few samples per such time sees
+    /// every bump of the segment's acceleration and jerk.
+    pub fn feature_time(&self, duration: T) -> T {
+        let zero = T::zero();
+        let h = &self.harmonic;
+        if h.amplitude != zero && h.omega != zero {
+            return duration.min(T::frac_pi_2() / h.omega.abs());
+        }
+        let degree = self.poly.iter().rposition(|&c| c != zero).unwrap_or(0);
+        // Position degree k: acceleration degree k - 2.
+        if degree > 3 {
+            duration / c((degree - 2) as f64)
+        } else {
+            duration
+        }
+    }
+
     /// The position polynomial at local time `u` (Horner's scheme).
     #[inline(always)]
     fn polynomial(&self, u: T) -> T {

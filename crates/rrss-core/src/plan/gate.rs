@@ -398,42 +398,46 @@ impl<T: Real> GatePlan<T> {
     /// move: at and after the end it is exactly the place pose at rest.
     #[inline]
     pub fn state(&self, t: T) -> CartesianState<T> {
-        let gate = &self.legs.gate;
-        if t >= self.duration {
-            return CartesianState {
-                pose: gate.place,
-                velocity: Vector4::zeros(),
-                acceleration: Vector4::zeros(),
-            };
-        }
-        let mut out = CartesianState {
-            pose: gate.pick,
-            velocity: Vector4::zeros(),
-            acceleration: Vector4::zeros(),
-        };
-        for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
-            let m = leg.profile.state(t - start);
-            out.pose += leg.direction * m.s;
-            out.velocity += leg.direction * m.v;
-            out.acceleration += leg.direction * m.a;
-        }
-        out
+        // The jerk's sums fold away once inlined.
+        self.state_with_jerk(t).0
     }
 
     /// Jerk of the end effector at time `t` (s): the third derivative of
     /// the pose (m/s^3, rad/s^3). Zero at rest; where a law's acceleration
     /// jumps (the constant-acceleration law and the holds of the
     /// 345-corrected trapezoid at their ends) the impulses are left out.
-    #[inline]
     pub fn jerk(&self, t: T) -> Vector4<T> {
-        let mut jerk = Vector4::zeros();
+        self.state_with_jerk(t).1
+    }
+
+    /// [`GatePlan::state`] and [`GatePlan::jerk`] at time `t` (s) in one
+    /// evaluation of the legs.
+    #[inline]
+    pub fn state_with_jerk(&self, t: T) -> (CartesianState<T>, Vector4<T>) {
+        let gate = &self.legs.gate;
+        let z = Vector4::zeros();
         if t >= self.duration {
-            return jerk;
+            let rest = CartesianState {
+                pose: gate.place,
+                velocity: z,
+                acceleration: z,
+            };
+            return (rest, z);
         }
+        let mut out = CartesianState {
+            pose: gate.pick,
+            velocity: z,
+            acceleration: z,
+        };
+        let mut jerk = z;
         for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
-            jerk += leg.direction * leg.profile.state(t - start).j;
+            let m = leg.profile.state(t - start);
+            out.pose += leg.direction * m.s;
+            out.velocity += leg.direction * m.v;
+            out.acceleration += leg.direction * m.a;
+            jerk += leg.direction * m.j;
         }
-        jerk
+        (out, jerk)
     }
 
     /// Pose only at time `t` (s): `state(t).pose`, computed alone.

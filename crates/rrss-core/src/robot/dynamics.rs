@@ -1,6 +1,7 @@
 //! Inverse dynamics of the 4-RR(SS)2 robot: the lumped-mass model used
 //! for Delta-type robots, by virtual work (not in the paper, which reports
-//! only peak torques, Table 2).
+//! only peak torques, Table 2). The model's parameters are in
+//! [`super::bodies`].
 //!
 //! ## The model and its assumptions
 //! Gravity `g` acts along -z (z points up; the work plane is below the
@@ -66,176 +67,11 @@
 //! friction power), and at rest the torques balance gravity by virtual
 //! work.
 
+use super::jacobian::JointLevel;
 use super::Robot;
-use crate::real::{c, finite, non_negative, positive, Real};
+use crate::real::Real;
 use crate::Error;
-use nalgebra::{Matrix4, Vector4};
-
-/// Masses and inertias of the moving bodies (kg, kg m^2, m, m/s^2).
-///
-/// [`Bodies::default`] is illustrative, plausible for the default robot's
-/// size; the prototype's masses are not published.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Bodies<T> {
-    /// Moving platform, without the payload (kg).
-    pub platform_mass: T,
-    /// Moving platform's inertia about the vertical through its centre O'
-    /// (kg m^2).
-    pub platform_inertia: T,
-    /// Payload, a point mass at the platform's centre (kg).
-    pub payload_mass: T,
-    /// One active arm (kg).
-    pub arm_mass: T,
-    /// Distance of the arm's centre of mass from its axis, along the arm
-    /// (m).
-    pub arm_com: T,
-    /// One arm's inertia about its axis (kg m^2), also taken about every
-    /// other axis through A'_i normal to the arm (a slender arm).
-    pub arm_inertia: T,
-    /// One fork's inertia about its vertical axis, with what it carries
-    /// round that axis (kg m^2).
-    pub fork_inertia: T,
-    /// The rod pair (parallelogram) of one chain (kg).
-    pub rod_mass: T,
-    /// Share of the rod mass lumped at the platform; the rest is at the
-    /// elbow (in [0, 1]).
-    pub rod_platform_share: T,
-    /// Gravitational acceleration, along -z (m/s^2).
-    pub gravity: T,
-}
-
-impl<T: Real> Default for Bodies<T> {
-    /// Platform 0.25 kg and 4.5e-4 kg m^2, payload 0.1 kg, arm 0.3 kg with
-    /// its centre at l1/2 = 0.1 m and 5e-3 kg m^2, fork 2e-3 kg m^2, rod
-    /// pair 0.08 kg shared half and half, g = 9.80665 m/s^2 (illustrative).
-    fn default() -> Self {
-        Bodies {
-            platform_mass: c(0.25),
-            platform_inertia: c(4.5e-4),
-            payload_mass: c(0.1),
-            arm_mass: c(0.3),
-            arm_com: c(0.1),
-            arm_inertia: c(5e-3),
-            fork_inertia: c(2e-3),
-            rod_mass: c(0.08),
-            rod_platform_share: c(0.5),
-            gravity: c(9.80665),
-        }
-    }
-}
-
-impl<T: Real> Bodies<T> {
-    /// Checks the parameters: masses and inertias finite and >= 0, the
-    /// share in [0, 1], the centre of mass and gravity finite.
-    pub fn validate(&self) -> Result<(), Error> {
-        for (v, name) in [
-            (self.platform_mass, "platform_mass"),
-            (self.platform_inertia, "platform_inertia"),
-            (self.payload_mass, "payload_mass"),
-            (self.arm_mass, "arm_mass"),
-            (self.arm_inertia, "arm_inertia"),
-            (self.fork_inertia, "fork_inertia"),
-            (self.rod_mass, "rod_mass"),
-        ] {
-            non_negative(v, name)?;
-        }
-        finite(self.arm_com, "arm_com")?;
-        finite(self.gravity, "gravity")?;
-        let s = finite(self.rod_platform_share, "rod_platform_share")?;
-        if !(s >= T::zero() && s <= T::one()) {
-            return Err(Error::OutOfRange(
-                "rod_platform_share",
-                "must lie in [0, 1]",
-            ));
-        }
-        Ok(())
-    }
-}
-
-/// A servo motor behind a gear, one per arm (SI: N m, rad/s, kg m^2).
-///
-/// [`Motor::default`] is an illustrative 400 W class servo.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Motor<T> {
-    /// Motor turns per arm turn (> 0).
-    pub gear_ratio: T,
-    /// Rotor inertia about its axis (kg m^2).
-    pub rotor_inertia: T,
-    /// Rated (continuous) torque at the motor shaft (N m, > 0): the
-    /// reference of RMS use and of the drives' per-mille torque units.
-    pub rated_torque: T,
-    /// Peak torque at the motor shaft (N m, >= rated).
-    pub peak_torque: T,
-    /// Highest motor speed (rad/s, > 0).
-    pub max_speed: T,
-    /// Viscous friction at the motor shaft (N m s/rad, >= 0).
-    pub viscous: T,
-    /// Coulomb friction at the motor shaft (N m, >= 0).
-    pub coulomb: T,
-}
-
-impl<T: Real> Default for Motor<T> {
-    /// Gear 10, rotor 3e-5 kg m^2, 1.27 N m rated, 3.8 N m peak, 3000 rpm,
-    /// no friction (a 400 W class servo; illustrative).
-    fn default() -> Self {
-        Motor {
-            gear_ratio: c(10.0),
-            rotor_inertia: c(3e-5),
-            rated_torque: c(1.27),
-            peak_torque: c(3.8),
-            max_speed: c(3000.0 * core::f64::consts::TAU / 60.0),
-            viscous: T::zero(),
-            coulomb: T::zero(),
-        }
-    }
-}
-
-impl<T: Real> Motor<T> {
-    /// Checks the parameters.
-    pub fn validate(&self) -> Result<(), Error> {
-        positive(self.gear_ratio, "gear_ratio")?;
-        non_negative(self.rotor_inertia, "rotor_inertia")?;
-        positive(self.rated_torque, "rated_torque")?;
-        positive(self.peak_torque, "peak_torque")?;
-        if self.peak_torque < self.rated_torque {
-            return Err(Error::OutOfRange(
-                "peak_torque",
-                "must not be below rated_torque",
-            ));
-        }
-        positive(self.max_speed, "max_speed")?;
-        non_negative(self.viscous, "viscous")?;
-        non_negative(self.coulomb, "coulomb")?;
-        Ok(())
-    }
-}
-
-/// The dynamic model of a robot: its bodies and its motors.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Dynamics<T> {
-    /// Masses and inertias.
-    pub bodies: Bodies<T>,
-    /// The four (identical) motors.
-    pub motor: Motor<T>,
-}
-
-impl<T: Real> Default for Dynamics<T> {
-    /// [`Bodies::default`] and [`Motor::default`] (illustrative).
-    fn default() -> Self {
-        Dynamics {
-            bodies: Bodies::default(),
-            motor: Motor::default(),
-        }
-    }
-}
-
-impl<T: Real> Dynamics<T> {
-    /// Checks both parts.
-    pub fn validate(&self) -> Result<(), Error> {
-        self.bodies.validate()?;
-        self.motor.validate()
-    }
-}
+use nalgebra::{Matrix4, Vector3, Vector4};
 
 /// Torques and motor speeds of the four chains at one state.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -294,7 +130,7 @@ impl<T: Real> Robot<T> {
     /// The torques of the module docs from a solved joint level.
     pub(super) fn torques(
         &self,
-        k: &super::jacobian::JointLevel<T>,
+        k: &JointLevel<T>,
         xd: &Vector4<T>,
         xdd: &Vector4<T>,
     ) -> Result<Torques<T>, Error> {
@@ -308,17 +144,18 @@ impl<T: Real> Robot<T> {
         let g = b.gravity;
         // The platform's demand (F, M_z) plus the chains' theta demand.
         let rdd = xdd.xyz();
-        let weight = rdd + nalgebra::Vector3::z() * g;
+        let weight = rdd + Vector3::z() * g;
         let mut force = weight * (b.platform_mass + b.payload_mass);
         let mut moment_z = b.platform_inertia * thdd;
         let mut q_alpha = Vector4::zeros();
         for i in 0..4 {
-            let (px, py) = k.p[i];
-            let (sa, ca) = (k.sin_alpha[i], k.cos_alpha[i]);
+            let chain = &k.chains[i];
+            let (px, py) = (chain.p.x, chain.p.y);
+            let (sa, ca) = (chain.sa, chain.ca);
             let (ad, add) = (k.state.qd[i], k.state.qdd[i]);
             // P'_i: a = r'' + theta'' z x p - theta'^2 p (p horizontal).
-            let zxp = nalgebra::Vector3::new(-py, px, T::zero());
-            let p = nalgebra::Vector3::new(px, py, T::zero());
+            let zxp = Vector3::new(-py, px, T::zero());
+            let p = Vector3::new(px, py, T::zero());
             force += (weight + zxp * thdd - p * (thd * thd)) * at_platform;
             moment_z += at_platform * (zxp.dot(&rdd) + (px * px + py * py) * thdd);
             q_alpha[i] = inertia * (add + thd * thd * sa * ca) - g * moment * ca;

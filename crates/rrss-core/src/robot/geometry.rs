@@ -1,6 +1,6 @@
 //! The robot's dimensions and limits (paper section 2, Fig. 2).
 
-use super::dynamics::Dynamics;
+use super::bodies::Dynamics;
 use crate::real::{c, finite, positive, Real};
 use crate::Error;
 use nalgebra::Vector3;

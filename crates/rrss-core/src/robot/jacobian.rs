@@ -69,11 +69,8 @@ pub(super) struct JointLevel<T> {
     pub(super) jx: Matrix4<T>,
     /// `l1 q.(v x u)` of each chain (m^2): `J = diag(1/den) J_x`.
     pub(super) den: [T; 4],
-    /// sin and cos of each arm angle.
-    pub(super) sin_alpha: [T; 4],
-    pub(super) cos_alpha: [T; 4],
-    /// x and y of each platform point p_i, turned by theta (m).
-    pub(super) p: [(T, T); 4],
+    /// The chains solved at the pose.
+    pub(super) chains: [Chain<T>; 4],
 }
 
 /// One chain solved at one pose.
@@ -129,7 +126,7 @@ fn zx<T: Real>(a: &Vector3<T>) -> Vector3<T> {
 
 impl<T: Real> Robot<T> {
     /// The four chains with their direction vectors, for the velocity level.
-    pub(super) fn chains(&self, x: &Vector4<T>) -> Result<[Chain<T>; 4], Error> {
+    fn chains(&self, x: &Vector4<T>) -> Result<[Chain<T>; 4], Error> {
         let k = self.solve(x)?;
         Ok(lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z)))
     }
@@ -206,26 +203,21 @@ impl<T: Real> Robot<T> {
     ) -> Result<JointLevel<T>, Error> {
         finite_vector(xd, "velocity")?;
         finite_vector(xdd, "acceleration")?;
-        let ch = self.chains(x)?;
-        let z = [T::zero(); 4];
+        let chains = self.chains(x)?;
         let mut out = JointLevel {
             state: JointState::default(),
             jx: Matrix4::zeros(),
-            den: z,
-            sin_alpha: z,
-            cos_alpha: z,
-            p: [(T::zero(), T::zero()); 4],
+            den: [T::zero(); 4],
+            chains,
         };
         let l1 = self.geometry().l1;
-        for (i, k) in ch.iter().enumerate() {
+        for (i, k) in chains.iter().enumerate() {
             let (qd, qdd, row) = self.chain_rates(k, xd, xdd);
             out.state.q[i] = k.alpha;
             out.state.qd[i] = qd;
             out.state.qdd[i] = qdd;
             out.jx.set_row(i, &row);
             out.den[i] = k.den(l1);
-            (out.sin_alpha[i], out.cos_alpha[i]) = (k.sa, k.ca);
-            out.p[i] = (k.p.x, k.p.y);
         }
         if parallel_measure(&out.jx) < self.limits().min_parallel {
             return Err(Error::ParallelSingularity);

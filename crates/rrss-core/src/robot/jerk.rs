@@ -44,11 +44,11 @@ impl<T: Real> Robot<T> {
         xdd: &Vector4<T>,
         xddd: &Vector4<T>,
     ) -> Result<(JointState<T>, Vector4<T>), Error> {
+        let level = self.joint_level(x, xd, xdd)?;
         finite_vector(xddd, "jerk")?;
-        let state = self.joint_state(x, xd, xdd)?;
-        let chains = self.chains(x)?;
+        let state = level.state;
         let mut jerk = Vector4::zeros();
-        for (i, k) in chains.iter().enumerate() {
+        for (i, k) in level.chains.iter().enumerate() {
             jerk[i] = self.chain_jerk(k, xd, xdd, xddd, state.qd[i], state.qdd[i]);
             if !jerk[i].is_finite() {
                 return Err(Error::SerialSingularity { chain: i as u8 + 1 });

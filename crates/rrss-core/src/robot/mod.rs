@@ -3,12 +3,14 @@
 //! Jacobian and the arm velocity and acceleration maps ([`jacobian`]),
 //! the arms' jerk ([`jerk`]),
 //! the forward kinematics ([`forward`]), the inverse dynamics
-//! ([`dynamics`]) and many poses at once ([`block`]).
+//! ([`dynamics`], with its parameters in [`bodies`]) and many poses at
+//! once ([`block`]).
 //!
 //! This side knows nothing of motion laws or plans: it maps poses and
 //! their derivatives to arm angles and theirs.
 
 pub mod block;
+pub mod bodies;
 pub mod dynamics;
 pub mod forward;
 pub mod geometry;
@@ -16,7 +18,8 @@ pub mod inverse;
 pub mod jacobian;
 pub mod jerk;
 
-pub use dynamics::{Bodies, Dynamics, Motor, Torques};
+pub use bodies::{Bodies, Dynamics, Motor};
+pub use dynamics::Torques;
 pub use forward::ForwardOptions;
 pub use geometry::{Branch, Geometry, Robot, RobotLimits};
 pub use jacobian::{Conditioning, JointState};
