@@ -8,7 +8,9 @@ use rrss_core::lanes::Fused;
 use rrss_core::lanes::BLOCK;
 use rrss_core::motion::law::LAW_NAMES;
 use rrss_core::stream::setpoints::setpoint_at;
-use rrss_core::{Cycle, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Profile, Real, Robot};
+use rrss_core::{
+    Cycle, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Param, Profile, Real, Robot,
+};
 use rrss_core::{Setpoint, Setpoints, Trajectory};
 use rrss_tests::{cases, standard_legs, Rng};
 
@@ -251,7 +253,22 @@ fn positions_into_errors_name_the_first_failing_setpoint() {
     let e = stream
         .positions_into(n - 5, &mut t, &mut poses, &mut q[..])
         .unwrap_err();
-    assert!(matches!(e, (_, Error::OutOfRange("first", _))), "{e:?}");
+    assert!(
+        matches!(
+            e,
+            (
+                _,
+                Error::OutOfRange {
+                    param: Param {
+                        name: "first",
+                        leg: None
+                    },
+                    ..
+                }
+            )
+        ),
+        "{e:?}"
+    );
     // A move that leaves the workspace partway: the index is the first
     // setpoint that `positions` refuses, with its error, and the entries
     // before it are filled.
@@ -414,6 +431,15 @@ fn setpoints_into_errors_name_the_first_failing_setpoint() {
     }
     assert!(matches!(
         stream.setpoints_into(n - 3, &mut out[..4]),
-        Err((_, Error::OutOfRange("first", _)))
+        Err((
+            _,
+            Error::OutOfRange {
+                param: Param {
+                    name: "first",
+                    leg: None
+                },
+                ..
+            }
+        ))
     ));
 }

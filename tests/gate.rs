@@ -4,7 +4,7 @@
 
 use nalgebra::Vector4;
 use rrss_core::motion::law::LAW_NAMES;
-use rrss_core::{Error, GateLegs, GateMove, GatePlan, GateSpec, Law, LegSpec};
+use rrss_core::{Error, GateLegs, GateMove, GatePlan, GateSpec, Law, LegSpec, Param};
 use rrss_tests::{standard_legs, Rng};
 
 const DT: f64 = 1e-4;
@@ -228,7 +228,9 @@ fn timing_follows_eq_18_to_20_generalized_to_unequal_legs() {
     assert!(GatePlan::new(legs, 1.0 + 1e-6).is_err());
     assert_eq!(
         GatePlan::new(legs, f64::NAN),
-        Err(Error::NonFinite("k_mix"))
+        Err(Error::NonFinite {
+            param: Param::new("k_mix")
+        })
     );
 }
 

@@ -2,7 +2,7 @@
 //! differences, round trips and every error path.
 
 use nalgebra::{Matrix4, Vector3, Vector4};
-use rrss_core::{Branch, Error, ForwardOptions, Geometry, Real, Robot, RobotLimits};
+use rrss_core::{Branch, Error, ForwardOptions, Geometry, Param, Real, Robot, RobotLimits};
 use rrss_tests::{cases, Rng};
 
 /// Random poses in a box around the default workspace; the code's own
@@ -276,14 +276,21 @@ fn conditioning_agrees_with_eigenvalues() {
 fn errors_name_the_chain_and_reason() {
     let robot = Robot::default();
     let nan = Vector4::new(f64::NAN, 0.0, -0.45, 0.0);
-    assert_eq!(robot.inverse(&nan), Err(Error::NonFinite("pose")));
+    assert_eq!(
+        robot.inverse(&nan),
+        Err(Error::NonFinite {
+            param: Param::new("pose")
+        })
+    );
     assert_eq!(
         robot.joint_state(
             &Vector4::new(0.0, 0.0, -0.45, 0.0),
             &Vector4::new(0.0, f64::INFINITY, 0.0, 0.0),
             &Vector4::zeros()
         ),
-        Err(Error::NonFinite("velocity"))
+        Err(Error::NonFinite {
+            param: Param::new("velocity")
+        })
     );
     // Far below: chain out of reach.
     assert!(matches!(
@@ -344,7 +351,9 @@ fn errors_name_the_chain_and_reason() {
             &Vector4::new(f64::NAN, 0.0, 0.0, 0.0),
             &ForwardOptions::default()
         ),
-        Err(Error::NonFinite("alpha"))
+        Err(Error::NonFinite {
+            param: Param::new("alpha")
+        })
     );
 }
 

@@ -221,7 +221,12 @@ fn clearance_is_exact_and_kept_in_the_guarded_region() {
         ..cons
     };
     let e = kmix::constrained(&robot, &legs, &high, DEFAULT_DK).unwrap_err();
-    assert_eq!(e, Error::Infeasible(Limit::Clearance));
+    assert_eq!(
+        e,
+        Error::Infeasible {
+            limit: Limit::Clearance
+        }
+    );
     assert!(e.to_string().contains("clearance"), "{e}");
 }
 
@@ -236,7 +241,12 @@ fn limits_no_k_mix_keeps_are_errors_naming_the_limit() {
         clearance: None,
     };
     let e = kmix::constrained(&robot, &legs, &tight, DEFAULT_DK).unwrap_err();
-    assert_eq!(e, Error::Infeasible(Limit::ArmAcceleration));
+    assert_eq!(
+        e,
+        Error::Infeasible {
+            limit: Limit::ArmAcceleration
+        }
+    );
     assert!(e.to_string().contains("acceleration"), "{e}");
     let slow = Constraints {
         arms: ArmLimits {
@@ -247,7 +257,9 @@ fn limits_no_k_mix_keeps_are_errors_naming_the_limit() {
     };
     assert_eq!(
         kmix::constrained(&robot, &legs, &slow, DEFAULT_DK),
-        Err(Error::Infeasible(Limit::ArmVelocity))
+        Err(Error::Infeasible {
+            limit: Limit::ArmVelocity
+        })
     );
     let bad = Constraints {
         arms: ArmLimits {

@@ -2,7 +2,7 @@
 //! differences and a seeded property sweep, in f32 and f64.
 
 use rrss_core::motion::law::{fraction_from_lambda1, lambda1_from_fraction, LAW_NAMES};
-use rrss_core::{Error, Law, Profile, Real};
+use rrss_core::{Error, Law, Param, Profile, Real};
 use rrss_tests::{cases, Rng};
 use std::f64::consts::PI;
 
@@ -397,45 +397,68 @@ fn bad_inputs_name_the_parameter() {
     let cases: [(Result<Profile<f64>, Error>, Error); 9] = [
         (
             Profile::from_acceleration(law, f64::NAN, 1.0, None),
-            Error::NonFinite("distance"),
+            Error::NonFinite {
+                param: Param::new("distance"),
+            },
         ),
         (
             Profile::from_acceleration(law, -1.0, 1.0, None),
-            Error::Negative("distance"),
+            Error::Negative {
+                param: Param::new("distance"),
+            },
         ),
         (
             Profile::from_acceleration(law, 1.0, 0.0, None),
-            Error::NotPositive("a_max"),
+            Error::NotPositive {
+                param: Param::new("a_max"),
+            },
         ),
         (
             Profile::from_acceleration(law, 1.0, f64::INFINITY, None),
-            Error::NonFinite("a_max"),
+            Error::NonFinite {
+                param: Param::new("a_max"),
+            },
         ),
         (
             Profile::from_acceleration(law, 1.0, 1.0, Some(-2.0)),
-            Error::NotPositive("v_max"),
+            Error::NotPositive {
+                param: Param::new("v_max"),
+            },
         ),
         (
             Profile::from_duration(law, 1.0, 0.0, None),
-            Error::ImpossibleDuration,
+            Error::ImpossibleDuration {
+                param: Param::new("duration"),
+            },
         ),
         (
             Profile::from_duration(law, 1.0, 1.0, Some(0.5)),
-            Error::ImpossibleDuration,
+            Error::ImpossibleDuration {
+                param: Param::new("duration"),
+            },
         ),
         (
             Profile::from_duration(Law::Cycloidal, 1.0, 1.0, Some(1.5)),
-            Error::ImpossibleDuration,
+            Error::ImpossibleDuration {
+                param: Param::new("duration"),
+            },
         ),
         (
             Profile::from_acceleration(Law::Corrected345 { lambda1: 1.5 }, 1.0, 1.0, None),
-            Error::OutOfRange("lambda1", "must lie in [0, 1]"),
+            Error::OutOfRange {
+                param: Param::new("lambda1"),
+                reason: "must lie in [0, 1]",
+            },
         ),
     ];
     for (got, want) in cases {
         assert_eq!(got.unwrap_err(), want);
     }
-    assert!(Error::NotPositive("a_max").to_string().contains("a_max"));
+    assert!(Error::NotPositive {
+        param: Param::new("a_max")
+    }
+    .to_string()
+    .contains("a_max"));
 }
 
 /// Seeded sweep over random laws, distances, limits and lambda1: the

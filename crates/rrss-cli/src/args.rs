@@ -1,8 +1,10 @@
 //! Command-line arguments (clap derive). Units are SI unless a flag
 //! says otherwise: m, rad, s, m/s, m/s^2, rad/s, rad/s^2.
 
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use rrss_core::motion::law::LAW_NAMES;
+use rrss_core::{KMixRule, LegId};
 use std::path::PathBuf;
 
 /// Plans gate moves of 4-RR(SS)2 parallel pick-and-place robots and
@@ -78,7 +80,7 @@ pub struct MoveArgs {
 pub struct LawArgs {
     /// Motion law of every leg.
     #[arg(long, value_name = "NAME", default_value = "345-corrected",
-          value_parser = clap::builder::PossibleValuesParser::new(LAW_NAMES))]
+          value_parser = PossibleValuesParser::new(LAW_NAMES))]
     pub law: String,
     /// Share of the distance in 3-4-5 pieces of the 345-corrected law, in [0, 1] (default 0.2023, the paper's).
     #[arg(long, value_name = "X")]
@@ -106,6 +108,17 @@ pub struct LawArgs {
     pub rotation_vmax: Option<f64>,
 }
 
+impl LawArgs {
+    /// The peak acceleration flag of leg `leg` (`--amax-lift`, ..), if given.
+    pub fn amax_of(&self, leg: LegId) -> Option<f64> {
+        match leg {
+            LegId::Lift => self.amax_lift,
+            LegId::Traverse => self.amax_traverse,
+            LegId::Descent => self.amax_descent,
+        }
+    }
+}
+
 /// Limits of the constrained k_mix rule and the grid step.
 #[derive(Debug, Args, Clone)]
 pub struct LimitArgs {
@@ -126,46 +139,63 @@ pub struct LimitArgs {
     pub dk: f64,
 }
 
-/// How k_mix is chosen in `plan`, `moves` and `plot`.
+/// How k_mix is chosen in `plan`, `moves` and `plot`: a rule of the
+/// core's table, with the value of the fixed rule.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum KmixChoice {
-    Constrained,
-    Entropy,
-    EntropyLiteral,
-    Fixed(f64),
+pub struct KmixChoice {
+    pub rule: KMixRule,
+    /// The value of [`KMixRule::Fixed`] (`None` for the other rules).
+    pub value: Option<f64>,
 }
 
 impl KmixChoice {
+    /// The rule's name, and for the fixed rule its value: `fixed 0.73`.
     pub fn name(&self) -> String {
-        match self {
-            KmixChoice::Constrained => "constrained".into(),
-            KmixChoice::Entropy => "entropy".into(),
-            KmixChoice::EntropyLiteral => "entropy-literal".into(),
-            KmixChoice::Fixed(k) => format!("fixed {k}"),
+        match self.value {
+            Some(k) => format!("{} {k}", self.rule.name()),
+            None => self.rule.name().into(),
         }
     }
 }
 
+/// The names of the rules that choose k_mix themselves (`--rule`; with
+/// `--kmix` also a number, the fixed rule).
+fn choosing_rules() -> impl Iterator<Item = &'static str> {
+    KMixRule::ALL
+        .into_iter()
+        .filter(|r| r.chooses())
+        .map(KMixRule::name)
+}
+
+/// `--kmix`: a choosing rule's name or a number.
 fn parse_kmix(s: &str) -> Result<KmixChoice, String> {
-    match s {
-        "constrained" => Ok(KmixChoice::Constrained),
-        "entropy" => Ok(KmixChoice::Entropy),
-        "entropy-literal" => Ok(KmixChoice::EntropyLiteral),
-        _ => s.parse::<f64>().map(KmixChoice::Fixed).map_err(|_| {
-            "expected constrained, entropy, entropy-literal or a number in [k_min, 1]".to_string()
-        }),
+    match KMixRule::from_name(s).filter(|r| r.chooses()) {
+        Some(rule) => Ok(KmixChoice { rule, value: None }),
+        None => s
+            .parse::<f64>()
+            .map(|k| KmixChoice {
+                rule: KMixRule::Fixed,
+                value: Some(k),
+            })
+            .map_err(|_| {
+                format!(
+                    "expected {} or a number in [k_min, 1]",
+                    choosing_rules().collect::<Vec<_>>().join(", ")
+                )
+            }),
     }
 }
 
-/// The rule of the `kmix` command.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Rule {
-    /// Shortest move within the arm limits (and clearance).
-    Constrained,
-    /// Entropy-weight method, best compromise (largest composite index).
-    Entropy,
-    /// Entropy-weight method as printed in the paper (smallest index).
-    EntropyLiteral,
+/// `--rule` of the `kmix` command: a choosing rule's name.
+fn parse_rule(s: &str) -> Result<KMixRule, String> {
+    KMixRule::from_name(s)
+        .filter(|r| r.chooses())
+        .ok_or_else(|| {
+            format!(
+                "expected one of {}",
+                choosing_rules().collect::<Vec<_>>().join(", ")
+            )
+        })
 }
 
 #[derive(Debug, Args, Clone)]
@@ -259,8 +289,9 @@ pub struct KmixArgs {
     #[command(flatten)]
     pub law: LawArgs,
     /// Rule whose choice is shown.
-    #[arg(long, value_enum, default_value_t = Rule::Constrained)]
-    pub rule: Rule,
+    #[arg(long, value_name = "RULE", default_value = "constrained",
+          value_parser = PossibleValuesParser::new(choosing_rules()).try_map(|s| parse_rule(&s)))]
+    pub rule: KMixRule,
     #[command(flatten)]
     pub limits: LimitArgs,
     /// Print the sweep and the choice as JSON.

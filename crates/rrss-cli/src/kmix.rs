@@ -1,7 +1,7 @@
 //! `rrss kmix`: the core's k_mix sweep for one move and the choice of a
 //! rule, as a table on stdout or as JSON.
 
-use crate::args::{KmixArgs, KmixChoice, Rule};
+use crate::args::{KmixArgs, KmixChoice};
 use crate::output::print_report;
 use crate::setup::{build_move, build_rule, build_spec, plan_move, Ctx, Explain};
 use anyhow::Result;
@@ -40,18 +40,13 @@ struct Report {
     sweep: Vec<Row>,
 }
 
-fn rule_choice(rule: Rule) -> (KmixChoice, &'static str) {
-    match rule {
-        Rule::Constrained => (KmixChoice::Constrained, "constrained"),
-        Rule::Entropy => (KmixChoice::Entropy, "entropy"),
-        Rule::EntropyLiteral => (KmixChoice::EntropyLiteral, "entropy-literal"),
-    }
-}
-
 pub fn run(ctx: &Ctx, args: &KmixArgs) -> Result<()> {
     let (mv, names) = build_move(ctx, &args.mv)?;
     let spec = build_spec(&args.law)?;
-    let (choice, rule_name) = rule_choice(args.rule);
+    let choice = KmixChoice {
+        rule: args.rule,
+        value: None,
+    };
     let rule = build_rule(ctx, choice, &args.limits);
     let explain = Explain {
         mv: names,
@@ -71,7 +66,7 @@ pub fn run(ctx: &Ctx, args: &KmixArgs) -> Result<()> {
     })?;
     let arms = rule.arms;
     let report = Report {
-        rule: rule_name,
+        rule: args.rule.name(),
         law: spec.lift.law.name(),
         k_mix_min: legs.k_mix_min(),
         dk: rule.dk,

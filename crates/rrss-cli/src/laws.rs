@@ -42,15 +42,11 @@ struct Report {
 
 fn row(ctx: &Ctx, law: Law<f64>, args: &LawsArgs, at: &Vector4<f64>) -> Result<Row> {
     let flag = |e: rrss_core::Error| {
-        use rrss_core::Error as E;
-        let name = match e {
-            E::NonFinite(p) | E::NotPositive(p) | E::Negative(p) | E::OutOfRange(p, _) => match p {
-                "distance" => "--distance",
-                "a_max" => "--amax",
-                "v_max" => "--vmax",
-                "lambda1" => "--lambda1",
-                _ => "--law",
-            },
+        let name = match e.param().map(|p| p.name) {
+            Some("distance") => "--distance",
+            Some("a_max") => "--amax",
+            Some("v_max") => "--vmax",
+            Some("lambda1") => "--lambda1",
             _ => "--law",
         };
         anyhow!("{name}: {e} (law {})", law.name())

@@ -7,7 +7,7 @@ use anyhow::{anyhow, Result};
 use nalgebra::Vector4;
 use rrss_config::Config;
 use rrss_core::error::Limit;
-use rrss_core::kmix::{self, Clearance, Constraints, KMix, Selection, SweepRow};
+use rrss_core::kmix::{self, Clearance, Constraints, KMix, KMixRule, Selection, SweepRow};
 use rrss_core::{ArmLimits, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, LegSpec};
 use std::path::Path;
 
@@ -195,11 +195,12 @@ pub fn build_rule(ctx: &Ctx, choice: KmixChoice, args: &LimitArgs) -> RuleSetup 
         (Some(z_min), Some(radius)) => Some(Clearance { z_min, radius }),
         _ => None,
     };
-    let rule = match choice {
-        KmixChoice::Constrained => KMix::Constrained(Constraints { arms, clearance }),
-        KmixChoice::Entropy => KMix::Entropy,
-        KmixChoice::EntropyLiteral => KMix::EntropyLiteral,
-        KmixChoice::Fixed(k) => KMix::Fixed(k),
+    let rule = match choice.rule {
+        KMixRule::Constrained => KMix::Constrained(Constraints { arms, clearance }),
+        KMixRule::Entropy => KMix::Entropy,
+        KMixRule::EntropyLiteral => KMix::EntropyLiteral,
+        // `parse_kmix` gives the fixed rule its value; NaN is the core's to refuse.
+        KMixRule::Fixed => KMix::Fixed(choice.value.unwrap_or(f64::NAN)),
     };
     RuleSetup {
         rule,
@@ -218,57 +219,34 @@ pub struct Explain {
     pub clearance_z: Option<f64>,
 }
 
-fn bad(v: f64) -> bool {
-    !(v.is_finite() && v > 0.0)
-}
-
 impl Explain {
-    /// The flag (or other name) a core error is about, if known.
+    /// The flag (or other name) a core error is about, if known: from
+    /// the parameter, the leg and the limit the error carries.
     fn name_of(&self, e: &Error) -> Option<String> {
-        let param = match e {
-            Error::NonFinite(p)
-            | Error::NotPositive(p)
-            | Error::Negative(p)
-            | Error::OutOfRange(p, _) => *p,
-            Error::Infeasible(Limit::ArmVelocity) => {
-                return self.limits.as_ref().map(|l| l.qd.clone())
-            }
-            Error::Infeasible(Limit::ArmAcceleration) => {
-                return self.limits.as_ref().map(|l| l.qdd.clone())
-            }
-            Error::Infeasible(Limit::Clearance) => {
-                return self.clearance_z.map(|z| format!("--clearance-z {z} m"));
-            }
-            _ => return None,
-        };
-        let law = self.law.as_ref();
-        Some(
-            match param {
-                "pick" => self.mv.pick.as_str(),
-                "place" => self.mv.place.as_str(),
-                "lift" => self.mv.lift.as_str(),
-                "a_max" => match law {
-                    Some(l) => {
-                        let legs = [
-                            (l.amax_lift, "--amax-lift"),
-                            (l.amax_traverse, "--amax-traverse"),
-                            (l.amax_descent, "--amax-descent"),
-                        ];
-                        legs.iter()
-                            .find(|(v, _)| v.is_some_and(bad))
-                            .map_or("--amax", |(_, f)| *f)
-                    }
-                    None => "--amax",
-                },
-                "v_max" => match law {
-                    Some(l)
-                        if l.vmax.is_none_or(|v| !bad(v)) && l.rotation_vmax.is_some_and(bad) =>
-                    {
-                        "--rotation-vmax"
-                    }
-                    _ => "--vmax",
-                },
+        if let Some(limit) = e.limit() {
+            return match limit {
+                Limit::ArmVelocity => self.limits.as_ref().map(|l| l.qd.clone()),
+                Limit::ArmAcceleration => self.limits.as_ref().map(|l| l.qdd.clone()),
+                Limit::Clearance => self.clearance_z.map(|z| format!("--clearance-z {z} m")),
+            };
+        }
+        let param = e.param()?;
+        Some(match param.name {
+            "pick" => self.mv.pick.clone(),
+            "place" => self.mv.place.clone(),
+            "lift" => self.mv.lift.clone(),
+            // A leg's own flag when given (`--amax-traverse`), else the
+            // one of every leg.
+            "a_max" => match (param.leg, &self.law) {
+                (Some(leg), Some(law)) if law.amax_of(leg).is_some() => {
+                    format!("--amax-{}", leg.name())
+                }
+                _ => "--amax".into(),
+            },
+            name => match name {
+                "v_max" => "--vmax",
                 "rotation_a_max" => "--rotation-amax",
+                "rotation_v_max" => "--rotation-vmax",
                 "lambda1" => "--lambda1",
                 "distance" => "--distance",
                 "dt" => "--dt",
@@ -279,10 +257,10 @@ impl Explain {
                 "qdd_max" => "--qdd-max",
                 "z_min" => "--clearance-z",
                 "radius" => "--clearance-radius",
-                other => other,
+                _ => return Some(param.to_string()),
             }
-            .to_string(),
-        )
+            .into(),
+        })
     }
 
     /// `name: message`, or `context: message` when no name is known.

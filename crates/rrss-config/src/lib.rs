@@ -54,177 +54,13 @@ use rrss_core::{ArmLimits, Branch, Geometry, Robot, RobotLimits};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::{Path, PathBuf};
+use toml::de::{DeTable, DeValue};
+use toml::Spanned;
 
 /// Counts per encoder revolution of the default drive: a 20-bit encoder.
 pub const DEFAULT_COUNTS_PER_REV: u64 = 1 << 20;
 /// Gear ratio of the default drive (motor turns per arm turn).
 pub const DEFAULT_GEAR_RATIO: f64 = 10.0;
-
-/// The `[geometry]` table: dimensions in m and rad ([`rrss_core::Geometry`]).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct GeometryTable {
-    /// Static-platform radius R1 (m).
-    pub r1: f64,
-    /// Moving-platform radius R2 (m).
-    pub r2: f64,
-    /// Active-arm length L1 (m).
-    pub l1: f64,
-    /// Parallelogram-rod length L2 (m).
-    pub l2: f64,
-    /// Moving-platform structure angle zeta1 (rad, obtuse).
-    pub zeta1: f64,
-    /// Moving-platform offset angle zeta2 (rad).
-    pub zeta2: f64,
-    /// Static-platform offset angle zeta3 (rad).
-    pub zeta3: f64,
-}
-
-impl Default for GeometryTable {
-    fn default() -> Self {
-        Self::from(&Geometry::<f64>::default())
-    }
-}
-
-impl From<&Geometry<f64>> for GeometryTable {
-    fn from(g: &Geometry<f64>) -> Self {
-        GeometryTable {
-            r1: g.r1,
-            r2: g.r2,
-            l1: g.l1,
-            l2: g.l2,
-            zeta1: g.zeta1,
-            zeta2: g.zeta2,
-            zeta3: g.zeta3,
-        }
-    }
-}
-
-impl GeometryTable {
-    /// The core's geometry (not yet validated).
-    pub fn to_core(&self) -> Geometry<f64> {
-        Geometry {
-            r1: self.r1,
-            r2: self.r2,
-            l1: self.l1,
-            l2: self.l2,
-            zeta1: self.zeta1,
-            zeta2: self.zeta2,
-            zeta3: self.zeta3,
-        }
-    }
-}
-
-/// The assembly branch as written in the file.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum BranchName {
-    /// `"elbow-out"`.
-    ElbowOut,
-    /// `"elbow-in"`.
-    ElbowIn,
-}
-
-impl From<Branch> for BranchName {
-    fn from(b: Branch) -> Self {
-        match b {
-            Branch::ElbowOut => BranchName::ElbowOut,
-            Branch::ElbowIn => BranchName::ElbowIn,
-        }
-    }
-}
-
-impl From<BranchName> for Branch {
-    fn from(b: BranchName) -> Self {
-        match b {
-            BranchName::ElbowOut => Branch::ElbowOut,
-            BranchName::ElbowIn => Branch::ElbowIn,
-        }
-    }
-}
-
-/// The `[limits]` table: joint limits, singularity margins, work plane
-/// and branch ([`rrss_core::RobotLimits`]).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct LimitsTable {
-    /// Lowest arm angle (rad; 0 horizontal, positive down).
-    pub alpha_min: f64,
-    /// Highest arm angle (rad).
-    pub alpha_max: f64,
-    /// Least transmission index, in [0, 1).
-    pub min_transmission: f64,
-    /// Least normalized parallel-singularity measure, in [0, 1).
-    pub min_parallel: f64,
-    /// Height of the work plane (m, < 0).
-    pub work_plane_z: f64,
-    /// Assembly branch, `"elbow-out"` or `"elbow-in"`.
-    pub branch: BranchName,
-}
-
-impl Default for LimitsTable {
-    fn default() -> Self {
-        Self::from(&RobotLimits::<f64>::default())
-    }
-}
-
-impl From<&RobotLimits<f64>> for LimitsTable {
-    fn from(l: &RobotLimits<f64>) -> Self {
-        LimitsTable {
-            alpha_min: l.alpha_min,
-            alpha_max: l.alpha_max,
-            min_transmission: l.min_transmission,
-            min_parallel: l.min_parallel,
-            work_plane_z: l.work_plane_z,
-            branch: l.branch.into(),
-        }
-    }
-}
-
-impl LimitsTable {
-    /// The core's limits (not yet validated).
-    pub fn to_core(&self) -> RobotLimits<f64> {
-        RobotLimits {
-            branch: self.branch.into(),
-            alpha_min: self.alpha_min,
-            alpha_max: self.alpha_max,
-            min_transmission: self.min_transmission,
-            min_parallel: self.min_parallel,
-            work_plane_z: self.work_plane_z,
-        }
-    }
-}
-
-/// The `[arm_limits]` table: the arm limits of the constrained k_mix
-/// rule ([`rrss_core::ArmLimits`]).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ArmLimitsTable {
-    /// Largest |arm angular velocity| (rad/s).
-    pub qd_max: f64,
-    /// Largest |arm angular acceleration| (rad/s^2).
-    pub qdd_max: f64,
-}
-
-impl Default for ArmLimitsTable {
-    fn default() -> Self {
-        let a = ArmLimits::<f64>::default();
-        ArmLimitsTable {
-            qd_max: a.qd_max,
-            qdd_max: a.qdd_max,
-        }
-    }
-}
-
-impl ArmLimitsTable {
-    /// The core's arm limits (not yet validated).
-    pub fn to_core(&self) -> ArmLimits<f64> {
-        ArmLimits {
-            qd_max: self.qd_max,
-            qdd_max: self.qdd_max,
-        }
-    }
-}
 
 /// The `[drive]` table: how arm angles become drive counts.
 ///
@@ -254,9 +90,10 @@ impl Default for DriveTable {
 }
 
 impl DriveTable {
-    /// Checks the table and returns the drive.
-    pub fn to_drive(&self) -> Result<Drive, (String, String)> {
-        let bad = |key: &str, why: String| Err((format!("drive.{key}"), why));
+    /// Checks the table and returns the drive, or the key (field) at
+    /// fault and why.
+    pub fn to_drive(&self) -> Result<Drive, (&'static str, String)> {
+        let bad = |key: &'static str, why: String| Err((key, why));
         if self.counts_per_rev == 0 {
             return bad(
                 "counts_per_rev",
@@ -373,15 +210,21 @@ impl Drive {
 
 /// A robot file as written, every key present (missing ones filled with
 /// the defaults), not yet checked for physical sense.
+///
+/// The first three tables are the core's own types (their serde form,
+/// feature `serde` of rrss-core: one key per field, named as the field);
+/// the drive table is this crate's.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RobotFile {
-    /// `[geometry]`.
-    pub geometry: GeometryTable,
-    /// `[limits]`.
-    pub limits: LimitsTable,
-    /// `[arm_limits]`.
-    pub arm_limits: ArmLimitsTable,
+    /// `[geometry]`: dimensions (m, rad).
+    pub geometry: Geometry<f64>,
+    /// `[limits]`: arm angle range (rad), singularity margins, work plane
+    /// (m) and branch.
+    pub limits: RobotLimits<f64>,
+    /// `[arm_limits]`: arm velocity (rad/s) and acceleration (rad/s^2)
+    /// limits of the constrained k_mix rule.
+    pub arm_limits: ArmLimits<f64>,
     /// `[drive]`.
     pub drive: DriveTable,
 }
@@ -412,6 +255,11 @@ pub enum ConfigError {
     Invalid {
         /// File name or other origin of the text.
         origin: String,
+        /// 1-based line and column of the key in the text; of the
+        /// table's header when the key is not written (its default value
+        /// conflicts with a written one); `None` when neither is written
+        /// or there is no text.
+        location: Option<(usize, usize)>,
         /// `table.key` of the offending value.
         key: String,
         /// The reason (the core's error message).
@@ -421,31 +269,31 @@ pub enum ConfigError {
 
 impl fmt::Display for ConfigError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
+        let (origin, location, key, message) = match self {
             ConfigError::Read { path, source } => {
-                write!(f, "cannot read robot file {}: {source}", path.display())
+                return write!(f, "cannot read robot file {}: {source}", path.display())
             }
             ConfigError::Parse {
                 origin,
                 location,
                 key,
                 message,
-            } => {
-                write!(f, "{origin}")?;
-                if let Some((line, col)) = location {
-                    write!(f, ":{line}:{col}")?;
-                }
-                if let Some(key) = key {
-                    write!(f, ": key `{key}`")?;
-                }
-                write!(f, ": {message}")
-            }
+            } => (origin, location, key.as_deref(), message),
             ConfigError::Invalid {
                 origin,
+                location,
                 key,
                 message,
-            } => write!(f, "{origin}: key `{key}`: {message}"),
+            } => (origin, location, Some(key.as_str()), message),
+        };
+        write!(f, "{origin}")?;
+        if let Some((line, col)) = location {
+            write!(f, ":{line}:{col}")?;
         }
+        if let Some(key) = key {
+            write!(f, ": key `{key}`")?;
+        }
+        write!(f, ": {message}")
     }
 }
 
@@ -467,92 +315,73 @@ impl ConfigError {
             ConfigError::Invalid { key, .. } => Some(key),
         }
     }
-}
 
-const GEOMETRY_KEYS: [&str; 7] = ["r1", "r2", "l1", "l2", "zeta1", "zeta2", "zeta3"];
-const LIMITS_KEYS: [&str; 6] = [
-    "alpha_min",
-    "alpha_max",
-    "min_transmission",
-    "min_parallel",
-    "work_plane_z",
-    "branch",
-];
-const ARM_KEYS: [&str; 2] = ["qd_max", "qdd_max"];
-
-/// The `table.key` of a parameter named by a core error.
-fn key_of_param(param: &str) -> String {
-    let table = if GEOMETRY_KEYS.contains(&param) {
-        "geometry"
-    } else if LIMITS_KEYS.contains(&param) {
-        "limits"
-    } else if ARM_KEYS.contains(&param) {
-        "arm_limits"
-    } else {
-        return param.to_string();
-    };
-    format!("{table}.{param}")
-}
-
-/// The `table.key` a core error is about.
-fn key_of_core_error(e: &rrss_core::Error) -> String {
-    use rrss_core::Error as E;
-    match e {
-        E::NonFinite(p) | E::NotPositive(p) | E::Negative(p) | E::OutOfRange(p, _) => {
-            key_of_param(p)
+    /// 1-based line and column in the text the error is about, if known.
+    pub fn location(&self) -> Option<(usize, usize)> {
+        match self {
+            ConfigError::Read { .. } => None,
+            ConfigError::Parse { location, .. } | ConfigError::Invalid { location, .. } => {
+                *location
+            }
         }
-        // "l2 must be longer than l1": the first word is the key.
-        E::Geometry(why) => match why.split_whitespace().next() {
-            Some(w) if GEOMETRY_KEYS.contains(&w) => key_of_param(w),
-            _ => "geometry".to_string(),
-        },
-        _ => "robot".to_string(),
     }
 }
 
 /// Line and column (1-based) of byte `offset` in `text`.
 fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let offset = offset.min(text.len());
+    let offset = (0..=offset)
+        .rev()
+        .find(|&i| text.is_char_boundary(i))
+        .unwrap_or(0);
     let before = &text[..offset];
     let line = before.matches('\n').count() + 1;
     let start = before.rfind('\n').map_or(0, |i| i + 1);
     (line, before[start..].chars().count() + 1)
 }
 
-/// The `table.key` at byte `offset` of a TOML text: the last table
-/// header before it and the key of its line.
-fn key_at(text: &str, offset: usize) -> Option<String> {
-    let offset = offset.min(text.len());
-    let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
-    let line_end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
-    let line = text[line_start..line_end].trim();
-    let mut table = None;
-    for l in text[..line_start].lines() {
-        let l = l.trim();
-        if l.starts_with('[') {
-            if let Some(end) = l.find(']') {
-                table = Some(l[1..end].trim_matches(['[', ']', ' ']).to_string());
-            }
+/// The keys from the root of `table` to the innermost key whose name or
+/// value holds byte `offset` (from the parser's spans), and whether that
+/// is a table named by its header.
+fn path_at<'t>(table: &'t DeTable<'_>, offset: usize) -> Option<(Vec<&'t str>, bool)> {
+    // Spans are half-open; an empty one (a missing value) holds its start.
+    let holds = |s: std::ops::Range<usize>| {
+        s.start <= offset && (offset < s.end || s.is_empty() && offset == s.start)
+    };
+    for (k, v) in table.iter() {
+        let inner = match v.get_ref() {
+            DeValue::Table(t) => path_at(t, offset),
+            _ => None,
+        };
+        if let Some((mut path, header)) = inner {
+            path.insert(0, k.get_ref().as_ref());
+            return Some((path, header));
+        }
+        if holds(k.span()) || holds(v.span()) {
+            return Some((vec![k.get_ref().as_ref()], v.get_ref().is_table()));
         }
     }
-    if line.starts_with('[') {
-        let name = line
-            .trim_start_matches('[')
-            .split(']')
-            .next()
-            .unwrap_or("")
-            .trim();
-        return Some(format!("[{name}]"));
-    }
-    let key = line
-        .split('=')
-        .next()
-        .map(str::trim)
-        .filter(|k| !k.is_empty() && !k.starts_with('#'))?;
-    Some(match table {
-        Some(t) => format!("{t}.{key}"),
-        None => key.to_string(),
-    })
+    None
+}
+
+/// The `table.key` at byte `offset` of a parsed file: `table.key`, or
+/// `[table]` for a table's header.
+fn key_of_span(doc: &DeTable<'_>, offset: usize) -> Option<String> {
+    let (path, header) = path_at(doc, offset)?;
+    let path = path.join(".");
+    Some(if header { format!("[{path}]") } else { path })
+}
+
+/// Byte offset of key `key` of table `table` in a parsed file, or of the
+/// table's header when the key is not written.
+fn offset_of(doc: &DeTable<'_>, table: &str, key: &str) -> Option<usize> {
+    let (name, value) = doc.iter().find(|(k, _)| k.get_ref() == table)?;
+    let in_table = match value.get_ref() {
+        DeValue::Table(t) => t.iter().find(|(k, _)| k.get_ref() == key),
+        _ => None,
+    };
+    let header = name.span().start.min(value.span().start);
+    Some(in_table.map_or(header, |(k, _)| k.span().start))
 }
 
 impl RobotFile {
@@ -561,31 +390,80 @@ impl RobotFile {
     /// This checks syntax, keys and types only; [`RobotFile::build`]
     /// checks the values.
     pub fn parse(text: &str, origin: &str) -> Result<RobotFile, ConfigError> {
-        toml::from_str(text).map_err(|e| {
-            let span = e.span();
+        Self::parse_spanned(text, origin).map(|(file, _)| file)
+    }
+
+    /// Parses the text and keeps the parser's tree of spans.
+    fn parse_spanned<'t>(
+        text: &'t str,
+        origin: &str,
+    ) -> Result<(RobotFile, Spanned<DeTable<'t>>), ConfigError> {
+        let parse_error = |e: &toml::de::Error, doc: &DeTable<'_>| {
+            let at = e.span().map(|s| s.start);
+            let key = at.and_then(|at| key_of_span(doc, at));
+            let mut message = e.message().trim().to_string();
+            if let (Some(at), None) = (at, &key) {
+                // No key to name (e.g. a broken table header): quote the line.
+                let (line, _) = line_col(text, at);
+                if let Some(l) = text.lines().nth(line - 1).map(str::trim) {
+                    if !l.is_empty() {
+                        message = format!("{message} (in `{l}`)");
+                    }
+                }
+            }
             ConfigError::Parse {
                 origin: origin.to_string(),
-                location: span.as_ref().map(|s| line_col(text, s.start)),
-                key: span.and_then(|s| key_at(text, s.start)),
-                message: e.message().trim().to_string(),
+                location: at.map(|at| line_col(text, at)),
+                key,
+                message,
             }
-        })
+        };
+        let (doc, errors) = DeTable::parse_recoverable(text);
+        if let Some(e) = errors.first() {
+            return Err(parse_error(e, doc.get_ref()));
+        }
+        let file = RobotFile::deserialize(toml::de::Deserializer::from(doc.clone()))
+            .map_err(|e| parse_error(&e, doc.get_ref()))?;
+        Ok((file, doc))
     }
 
     /// Checks every value and builds the robot, its arm limits and drive.
+    ///
+    /// Errors name the `table.key` but no location: the file has no text
+    /// here ([`Config::from_toml`] adds the location).
     pub fn build(&self, origin: &str) -> Result<Config, ConfigError> {
-        let invalid = |key: String, message: String| ConfigError::Invalid {
+        self.check(origin, None)
+    }
+
+    /// [`RobotFile::build`], with the error located in `doc` (the parsed
+    /// `text`) when given.
+    fn check(
+        &self,
+        origin: &str,
+        doc: Option<(&str, &DeTable<'_>)>,
+    ) -> Result<Config, ConfigError> {
+        let invalid = |table: &str, key: Option<&str>, message: String| ConfigError::Invalid {
             origin: origin.to_string(),
-            key,
+            location: doc.and_then(|(text, doc)| {
+                offset_of(doc, table, key.unwrap_or("")).map(|at| line_col(text, at))
+            }),
+            key: key.map_or_else(|| table.to_string(), |k| format!("{table}.{k}")),
             message,
         };
-        let robot = Robot::try_new(self.geometry.to_core(), self.limits.to_core())
-            .map_err(|e| invalid(key_of_core_error(&e), e.to_string()))?;
-        let arm_limits = self.arm_limits.to_core();
-        arm_limits
-            .validate()
-            .map_err(|e| invalid(key_of_core_error(&e), e.to_string()))?;
-        let drive = self.drive.to_drive().map_err(|(k, m)| invalid(k, m))?;
+        // The core names a parameter by its field, which is the key.
+        let core = |table: &str, e: rrss_core::Error| {
+            let key = e.param().map(|p| p.to_string());
+            invalid(table, key.as_deref(), e.to_string())
+        };
+        self.geometry.validate().map_err(|e| core("geometry", e))?;
+        self.limits.validate().map_err(|e| core("limits", e))?;
+        let robot = Robot::try_new(self.geometry, self.limits).map_err(|e| core("geometry", e))?;
+        let arm_limits = self.arm_limits;
+        arm_limits.validate().map_err(|e| core("arm_limits", e))?;
+        let drive = self
+            .drive
+            .to_drive()
+            .map_err(|(k, m)| invalid("drive", Some(k), m))?;
         Ok(Config {
             file: *self,
             robot,
@@ -601,13 +479,15 @@ impl RobotFile {
             "# rrss robot file. Units: m, rad, s. Every table and key is optional;\n\
              # missing ones take these defaults, unknown keys are errors.\n",
         );
+        let [out_name, in_name] = Branch::NAMES;
+        let limits_comment = format!(
+            "# Arm angle range (rad, 0 horizontal, positive down), singularity margins in [0, 1),\n\
+             # work plane height (m) and assembly branch (\"{out_name}\" or \"{in_name}\")."
+        );
         for line in body.lines() {
             let comment = match line {
                 "[geometry]" => Some("# Dimensions in the paper's symbols: R1, R2, L1, L2 (m), zeta1..3 (rad)."),
-                "[limits]" => Some(
-                    "# Arm angle range (rad, 0 horizontal, positive down), singularity margins in [0, 1),\n\
-                     # work plane height (m) and assembly branch (\"elbow-out\" or \"elbow-in\").",
-                ),
+                "[limits]" => Some(limits_comment.as_str()),
                 "[arm_limits]" => {
                     Some("# Arm angular velocity (rad/s) and acceleration (rad/s^2) limits of the constrained k_mix rule.")
                 }
@@ -658,7 +538,8 @@ impl Default for Config {
 impl Config {
     /// Parses and checks the text of a robot file; `origin` prefixes errors.
     pub fn from_toml(text: &str, origin: &str) -> Result<Config, ConfigError> {
-        RobotFile::parse(text, origin)?.build(origin)
+        let (file, doc) = RobotFile::parse_spanned(text, origin)?;
+        file.check(origin, Some((text, doc.get_ref())))
     }
 
     /// Reads, parses and checks a robot file.
@@ -734,16 +615,20 @@ mod tests {
             s.contains("robot.toml:3:1") && s.contains("unknown field `foo`"),
             "{s}"
         );
+        assert_eq!(e.location(), Some((3, 1)), "{e}");
         let e = err("[geometery]\nr1 = 0.15\n");
         assert_eq!(e.key(), Some("[geometery]"), "{e}");
+        assert_eq!(e.location(), Some((1, 2)), "{e}");
         let e = err("[drive]\nsigns = [1, 1, 1, 1]\n");
         assert_eq!(e.key(), Some("drive.signs"), "{e}");
+        assert_eq!(e.location(), Some((2, 1)), "{e}");
     }
 
     #[test]
     fn wrong_types_are_named() {
         let e = err("[geometry]\nr1 = \"big\"\n");
         assert_eq!(e.key(), Some("geometry.r1"), "{e}");
+        assert_eq!(e.location(), Some((2, 6)), "{e}");
         let e = err("[limits]\nbranch = \"sideways\"\n");
         assert_eq!(e.key(), Some("limits.branch"), "{e}");
         assert!(e.to_string().contains("elbow-out"), "{e}");
@@ -810,10 +695,131 @@ mod tests {
         ];
         for (text, key, why) in cases {
             let e = err(text);
+            assert!(matches!(e, ConfigError::Invalid { .. }), "{text}: {e}");
             assert_eq!(e.key(), Some(key), "{text}: {e}");
+            // The key is on line 2, column 1.
+            assert_eq!(e.location(), Some((2, 1)), "{text}: {e}");
             let s = e.to_string();
-            assert!(s.starts_with("robot.toml: key `"), "{s}");
+            assert!(
+                s.starts_with(&format!("robot.toml:2:1: key `{key}`: ")),
+                "{s}"
+            );
             assert!(s.contains(why), "{text}: {s}");
+            // Without a text, the same key and reason, no location.
+            let file = RobotFile::parse(text, "robot.toml").unwrap();
+            let e = file.build("robot.toml").unwrap_err();
+            assert_eq!((e.key(), e.location()), (Some(key), None), "{e}");
+            assert!(
+                e.to_string()
+                    .starts_with(&format!("robot.toml: key `{key}`: ")),
+                "{e}"
+            );
+        }
+    }
+
+    /// Every key of every table, wherever it stands: a NaN there is an
+    /// error naming that `table.key` and its line and column (of the key
+    /// when the value is read but not physical, of the value when it has
+    /// the wrong type), found from the parser's spans. The keys are the
+    /// default file's, so a core field the file lacks fails here.
+    #[test]
+    fn every_key_is_located_from_the_spans() {
+        let default = default_toml();
+        let (_, doc) = RobotFile::parse_spanned(&default, "default").unwrap();
+        let mut seen = 0;
+        for (table, value) in doc.get_ref().iter() {
+            let DeValue::Table(keys) = value.get_ref() else {
+                panic!("{} is not a table", table.get_ref());
+            };
+            for (key, _) in keys.iter() {
+                let (table, key) = (table.get_ref().as_ref(), key.get_ref().as_ref());
+                let pad = "  ".repeat(seen % 3);
+                let text = format!("# a robot\n\n[{table}]\n{pad}{key} = nan\n");
+                let e = err(&text);
+                let want = format!("{table}.{key}");
+                assert_eq!(e.key(), Some(want.as_str()), "{text}: {e}");
+                let col = match e {
+                    ConfigError::Invalid { .. } => pad.len() + 1,
+                    _ => pad.len() + key.len() + 4,
+                };
+                assert_eq!(e.location(), Some((4, col)), "{text}: {e}");
+                assert!(
+                    e.to_string()
+                        .starts_with(&format!("robot.toml:4:{col}: key `{want}`: ")),
+                    "{e}"
+                );
+                seen += 1;
+            }
+        }
+        // 7 + 6 + 2 + 4 keys.
+        assert_eq!(seen, 19);
+    }
+
+    #[test]
+    fn an_unwritten_key_is_located_at_its_table() {
+        // l1 written, the default l2 now too short: l2 is at fault, and
+        // the table header is where to add it.
+        let e = err("\n[geometry]\nl1 = 0.5\n");
+        assert_eq!(e.key(), Some("geometry.l2"), "{e}");
+        assert_eq!(e.location(), Some((2, 1)), "{e}");
+        assert!(e.to_string().contains("l2 must be longer than l1"), "{e}");
+        // Dotted keys and inline tables are located too.
+        let e = err("geometry.l2 = 0.1\n");
+        assert_eq!(
+            (e.key(), e.location()),
+            (Some("geometry.l2"), Some((1, 10))),
+            "{e}"
+        );
+        let e = err("arm_limits = { qd_max = 1.0, qdd_max = -2.0 }\n");
+        assert_eq!(
+            (e.key(), e.location()),
+            (Some("arm_limits.qdd_max"), Some((1, 30))),
+            "{e}"
+        );
+        let e = err("arm_limits = { qd_max = 1.0, qdd = 2.0 }\n");
+        assert_eq!(
+            (e.key(), e.location()),
+            (Some("arm_limits.qdd"), Some((1, 30))),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn syntax_errors_are_located() {
+        let e = err("[geometry]\nr1 = 0.15\nr1 = 0.2\n");
+        assert!(matches!(e, ConfigError::Parse { .. }), "{e}");
+        // The second key is not in the parser's tree: the line is quoted.
+        assert_eq!((e.key(), e.location()), (None, Some((3, 1))), "{e}");
+        let s = e.to_string();
+        assert!(
+            s.contains("duplicate key") && s.contains("(in `r1 = 0.2`)"),
+            "{e}"
+        );
+        // A value the parser cannot read is named by its key.
+        let e = err("[limits]\nbranch = elbow-in\n");
+        assert_eq!(
+            (e.key(), e.location()),
+            (Some("limits.branch"), Some((2, 10))),
+            "{e}"
+        );
+        // No key to name: the line is quoted.
+        let e = err("[limits]\nbranch = \"elbow-in\"\n[geometry\n");
+        assert_eq!(e.location(), Some((3, 10)), "{e}");
+        assert!(e.to_string().starts_with("robot.toml:3:10: "), "{e}");
+        assert!(e.to_string().contains("(in `[geometry`)"), "{e}");
+    }
+
+    #[test]
+    fn branch_names_are_the_cores() {
+        for b in Branch::ALL {
+            let text = format!("[limits]\nbranch = \"{}\"\n", b.name());
+            let c = Config::from_toml(&text, "x").unwrap();
+            assert_eq!(c.robot.limits().branch, b);
+            let written = c.file.to_toml();
+            assert!(
+                written.contains(&format!("branch = \"{}\"", b.name())),
+                "{written}"
+            );
         }
     }
 

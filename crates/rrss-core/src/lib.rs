@@ -47,12 +47,12 @@ pub mod real;
 pub mod robot;
 pub mod stream;
 
-pub use error::{Error, Limit};
+pub use error::{Error, LegId, Limit, Param};
 pub use motion::{Coefficients, Law, MotionState, Profile};
 pub use plan::kmix;
 pub use plan::{
     arm_peaks, fastest, ArmLimits, ArmPeaks, CartesianState, Clearance, Constraints, Fastest,
-    GateLegs, GateMove, GatePlan, GateSpec, KMix, Leg, LegSpec, Selection, SweepRow,
+    GateLegs, GateMove, GatePlan, GateSpec, KMix, KMixRule, Leg, LegSpec, Selection, SweepRow,
 };
 pub use real::Real;
 pub use robot::{Branch, Conditioning, ForwardOptions, Geometry, JointState, Robot, RobotLimits};

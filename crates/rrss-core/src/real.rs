@@ -38,7 +38,7 @@ pub(crate) fn finite<T: Real>(value: T, param: &'static str) -> Result<T, crate:
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(crate::Error::NonFinite(param))
+        Err(crate::Error::non_finite(param))
     }
 }
 
@@ -47,7 +47,7 @@ pub(crate) fn positive<T: Real>(value: T, param: &'static str) -> Result<T, crat
     if finite(value, param)? > T::zero() {
         Ok(value)
     } else {
-        Err(crate::Error::NotPositive(param))
+        Err(crate::Error::not_positive(param))
     }
 }
 
@@ -56,7 +56,7 @@ pub(crate) fn non_negative<T: Real>(value: T, param: &'static str) -> Result<T, 
     if finite(value, param)? >= T::zero() {
         Ok(value)
     } else {
-        Err(crate::Error::Negative(param))
+        Err(crate::Error::negative(param))
     }
 }
 
@@ -68,6 +68,6 @@ pub(crate) fn finite_vector<T: Real>(
     if x.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
-        Err(crate::Error::NonFinite(param))
+        Err(crate::Error::non_finite(param))
     }
 }

@@ -34,18 +34,36 @@ impl Fail {
 
     /// A core error on row `row` of a batch argument `name`.
     pub fn at_row(error: rrss_core::Error, name: &str, row: usize) -> Self {
-        Fail::Plan(format!("{error} (at {name}[{row}])"))
+        Fail::Plan(format!("{} (at {name}[{row}])", describe(&error)))
     }
 
     /// A core error in the context of argument `name` (e.g. a leg of a gate move).
     pub fn within(error: rrss_core::Error, context: &str) -> Self {
-        Fail::Plan(format!("{context}: {error}"))
+        Fail::Plan(format!("{context}: {}", describe(&error)))
+    }
+}
+
+/// The core's sentence about `error`; for a parameter of a leg of a gate
+/// move (`descent.a_max`), also the Python argument it came from: the
+/// gate functions take `law`, `a_max` and `v_max` as one value or a
+/// sequence (lift, traverse, descent), so `a_max[2]`.
+fn describe(error: &rrss_core::Error) -> String {
+    match error.param() {
+        Some(rrss_core::Param {
+            leg: Some(leg),
+            name,
+        }) => {
+            // lambda1 is a parameter of the leg's law.
+            let arg = if name == "lambda1" { "law" } else { name };
+            format!("{error} ({arg}[{}], the {leg} leg)", leg.index())
+        }
+        _ => error.to_string(),
     }
 }
 
 impl From<rrss_core::Error> for Fail {
     fn from(error: rrss_core::Error) -> Self {
-        Fail::Plan(error.to_string())
+        Fail::Plan(describe(&error))
     }
 }
 

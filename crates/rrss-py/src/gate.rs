@@ -3,16 +3,14 @@
 
 use crate::convert::array;
 use crate::error::{Fail, Res};
-use crate::gate_args::{
-    arm_limits, leg_context, limit_arg, move_args, plan_legs, rule, sweep_dict, sweep_rows,
-};
+use crate::gate_args::{arm_limits, move_args, rule, sweep_dict, sweep_rows};
 use crate::plan::{PyFastest, PyGatePlan};
 use crate::robot::PyRobot;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use rrss_core::kmix::{self, DEFAULT_DK};
 use rrss_core::plan::scaling::fastest;
-use rrss_core::{GateMove, KMix, Robot, SweepRow};
+use rrss_core::{GateLegs, GateMove, KMix, KMixRule, Robot, SweepRow};
 
 /// The paper's standard cycle path, 25 mm up, 300 mm across, 25 mm down:
 /// ``(pick, place, lift)`` with pick = (-0.15, 0, z, 0), place =
@@ -94,7 +92,7 @@ pub fn plan_gate(
         Some(k) => rule(&m.robot, k, qd_max, qdd_max, z_min, radius)?,
         None => rule(
             &m.robot,
-            &PyString::new(py, "constrained").into_any(),
+            &PyString::new(py, KMixRule::Constrained.name()).into_any(),
             qd_max,
             qdd_max,
             z_min,
@@ -103,7 +101,7 @@ pub fn plan_gate(
     };
     let dk = dk.unwrap_or(DEFAULT_DK);
     py.detach(|| -> Res<PyGatePlan> {
-        let legs = plan_legs(&m.gate, &m.spec)?;
+        let legs = GateLegs::plan(&m.gate, &m.spec)?;
         let mut rows = match rule {
             KMix::Entropy | KMix::EntropyLiteral => sweep_rows(kmix::grid_len(&legs, dk)?)?,
             _ => Vec::new(),
@@ -155,7 +153,7 @@ pub fn sweep_kmix<'py>(
     )?;
     let dk = dk.unwrap_or(DEFAULT_DK);
     let rows = py.detach(|| -> Res<Vec<SweepRow<f64>>> {
-        let legs = plan_legs(&m.gate, &m.spec)?;
+        let legs = GateLegs::plan(&m.gate, &m.spec)?;
         let mut rows = sweep_rows(kmix::grid_len(&legs, dk)?)?;
         let n = kmix::sweep(&m.robot.inner, &legs, dk, &mut rows)?;
         rows.truncate(n);
@@ -201,11 +199,10 @@ pub fn fastest_feasible(
     )?;
     let limits = arm_limits(&m.robot, qd_max, qdd_max);
     py.detach(|| -> Res<PyFastest> {
-        let f = fastest(&m.robot.inner, &m.gate, &m.spec, k_mix, &limits)
-            .map_err(|e| leg_context(e, &m.spec))?;
+        let f = fastest(&m.robot.inner, &m.gate, &m.spec, k_mix, &limits)?;
         Ok(PyFastest {
             scale: f.scale,
-            binding: limit_arg(f.binding),
+            binding: f.binding.param().name,
             plan: PyGatePlan {
                 plan: f.plan,
                 peaks: f.peaks,

@@ -1,6 +1,6 @@
 //! Translation of the gate functions' Python arguments (poses, per-leg
-//! laws and limits, the k_mix rule) into the core's inputs, and of core
-//! errors into messages that name the argument.
+//! laws and limits, the k_mix rule) into the core's inputs (core errors
+//! become messages in [`crate::error`]).
 
 use crate::convert::{array, floats};
 use crate::error::{Fail, Res};
@@ -10,8 +10,7 @@ use nalgebra::Vector4;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use rrss_core::{
-    ArmLimits, Clearance, Constraints, Error, GateLegs, GateMove, GateSpec, KMix, Law, Limit,
-    Profile, SweepRow,
+    ArmLimits, Clearance, Constraints, GateMove, GateSpec, KMix, KMixRule, Law, SweepRow,
 };
 
 /// Reads a pose argument of shape (4,).
@@ -146,59 +145,6 @@ pub(crate) fn move_args(
     })
 }
 
-/// Plans the legs; an error about a limit says which leg (or the
-/// rotation) it belongs to.
-pub(crate) fn plan_legs(gate: &GateMove<f64>, spec: &GateSpec<f64>) -> Res<GateLegs<f64>> {
-    GateLegs::plan(gate, spec).map_err(|e| leg_context(e, spec))
-}
-
-/// Attributes a core error on `a_max` or `v_max` to the leg whose limit
-/// the core rejects (asking the core with each leg's limits alone, in
-/// the order the core plans them), e.g. `rotation_v_max` for the turn.
-pub(crate) fn leg_context(e: Error, spec: &GateSpec<f64>) -> Fail {
-    let param = match e {
-        Error::NonFinite(p @ ("a_max" | "v_max")) | Error::NotPositive(p @ ("a_max" | "v_max")) => {
-            p
-        }
-        _ => return e.into(),
-    };
-    // (leg index or None for the rotation, law, a_max, v_max), in the
-    // order GateLegs::plan checks them.
-    let checks = [
-        (Some(0), spec.lift.law, spec.lift.a_max, spec.lift.v_max),
-        (
-            Some(1),
-            spec.traverse.law,
-            spec.traverse.a_max,
-            spec.traverse.v_max,
-        ),
-        (
-            None,
-            spec.traverse.law,
-            spec.rotation_a_max,
-            spec.rotation_v_max,
-        ),
-        (
-            Some(2),
-            spec.descent.law,
-            spec.descent.a_max,
-            spec.descent.v_max,
-        ),
-    ];
-    for (leg, law, a_max, v_max) in checks {
-        if Profile::from_acceleration(law, 0.0, a_max, v_max).err() == Some(e) {
-            return Fail::arg(match leg {
-                Some(i) => {
-                    let name = ["lift", "traverse", "descent"][i];
-                    format!("{e} ({name} leg, {param}[{i}])")
-                }
-                None => format!("rotation_{e}"),
-            });
-        }
-    }
-    e.into()
-}
-
 /// Arm limits: the robot's with the given overrides.
 pub(crate) fn arm_limits(
     robot: &PyRobot,
@@ -224,13 +170,19 @@ pub(crate) fn rule(
     z_min: Option<f64>,
     radius: Option<f64>,
 ) -> Res<KMix<f64>> {
-    const MODES: &str =
-        "a number in [k_mix_min, 1] or one of \"constrained\", \"entropy\", \"entropy-literal\"";
+    let modes = || {
+        let names: Vec<String> = KMixRule::ALL
+            .into_iter()
+            .filter(|r| r.chooses())
+            .map(|r| format!("{:?}", r.name()))
+            .collect();
+        format!("a number in [k_mix_min, 1] or one of {}", names.join(", "))
+    };
     let rule = if let Ok(k) = k_mix.extract::<f64>() {
         KMix::Fixed(k)
     } else if let Ok(s) = k_mix.extract::<String>() {
-        match s.as_str() {
-            "constrained" => {
+        match KMixRule::from_name(&s).filter(|r| r.chooses()) {
+            Some(KMixRule::Constrained) => {
                 let clearance = match (z_min, radius) {
                     (Some(z_min), r) => Some(Clearance {
                         z_min,
@@ -246,14 +198,14 @@ pub(crate) fn rule(
                     clearance,
                 })
             }
-            "entropy" => KMix::Entropy,
-            "entropy-literal" => KMix::EntropyLiteral,
-            other => return Err(Fail::arg(format!("k_mix must be {MODES} (got {other:?})"))),
+            Some(KMixRule::Entropy) => KMix::Entropy,
+            Some(KMixRule::EntropyLiteral) => KMix::EntropyLiteral,
+            _ => return Err(Fail::arg(format!("k_mix must be {} (got {s:?})", modes()))),
         }
     } else {
-        return Err(Fail::arg(format!("k_mix must be {MODES}")));
+        return Err(Fail::arg(format!("k_mix must be {}", modes())));
     };
-    if !matches!(rule, KMix::Constrained(_)) {
+    if rule.rule() != KMixRule::Constrained {
         for (name, given) in [
             ("qd_max", qd_max.is_some()),
             ("qdd_max", qdd_max.is_some()),
@@ -262,7 +214,8 @@ pub(crate) fn rule(
         ] {
             if given {
                 return Err(Fail::arg(format!(
-                    "{name} applies only to k_mix=\"constrained\""
+                    "{name} applies only to k_mix={:?}",
+                    KMixRule::Constrained.name()
                 )));
             }
         }
@@ -299,12 +252,4 @@ pub(crate) fn sweep_dict<'py>(py: Python<'py>, rows: &[SweepRow<f64>]) -> Res<Bo
 /// A Python error raised while building a result (should not happen).
 pub(crate) fn py_fail(e: PyErr) -> Fail {
     Fail::arg(e.to_string())
-}
-
-pub(crate) fn limit_arg(l: Limit) -> &'static str {
-    match l {
-        Limit::ArmVelocity => "qd_max",
-        Limit::ArmAcceleration => "qdd_max",
-        Limit::Clearance => "z_min",
-    }
 }

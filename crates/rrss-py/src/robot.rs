@@ -9,20 +9,12 @@ use rrss_core::{ArmLimits, Branch, ForwardOptions, Robot};
 use std::path::PathBuf;
 
 fn parse_branch(name: &str) -> Res<Branch> {
-    match name {
-        "elbow-out" => Ok(Branch::ElbowOut),
-        "elbow-in" => Ok(Branch::ElbowIn),
-        other => Err(Fail::arg(format!(
-            "branch must be \"elbow-out\" or \"elbow-in\" (got {other:?})"
-        ))),
-    }
-}
-
-fn branch_name(b: Branch) -> &'static str {
-    match b {
-        Branch::ElbowOut => "elbow-out",
-        Branch::ElbowIn => "elbow-in",
-    }
+    Branch::from_name(name).ok_or_else(|| {
+        let [out, inward] = Branch::NAMES;
+        Fail::arg(format!(
+            "branch must be {out:?} or {inward:?} (got {name:?})"
+        ))
+    })
 }
 
 /// Sets `*dst` to `src` when given.
@@ -129,13 +121,13 @@ impl PyRobot {
             set(dst, src);
         }
         if let Some(b) = branch {
-            l.branch = parse_branch(b)?.into();
+            l.branch = parse_branch(b)?;
         }
         set(&mut file.arm_limits.qd_max, qd_max);
         set(&mut file.arm_limits.qdd_max, qdd_max);
         // The core checks the values and names the parameter (= the keyword).
-        let inner = Robot::try_new(file.geometry.to_core(), file.limits.to_core())?;
-        let arm_limits = file.arm_limits.to_core();
+        let inner = Robot::try_new(file.geometry, file.limits)?;
+        let arm_limits = file.arm_limits;
         arm_limits.validate()?;
         Ok(PyRobot {
             inner,
@@ -214,7 +206,7 @@ impl PyRobot {
         ] {
             d.set_item(k, v)?;
         }
-        d.set_item("branch", branch_name(l.branch))?;
+        d.set_item("branch", l.branch.name())?;
         Ok(d)
     }
 
@@ -236,7 +228,7 @@ impl PyRobot {
             l.min_transmission,
             l.min_parallel,
             l.work_plane_z,
-            branch_name(l.branch),
+            l.branch.name(),
             self.arm_limits.qd_max,
             self.arm_limits.qdd_max
         )

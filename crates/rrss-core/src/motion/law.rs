@@ -25,6 +25,11 @@ use crate::real::{c, Real};
 use crate::Error;
 
 /// A point-to-point motion law.
+///
+/// Named by [`LAW_NAMES`] ([`Law::name`], [`Law::from_name`]). With the
+/// `serde` feature a law is its name (`"cycloidal"`), and the
+/// 345-corrected trapezoid its name with its parameter
+/// (`{ "345-corrected": { "lambda1": 0.2023 } }`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Law<T> {
     /// 3-4-5 polynomial `s = L (10 tau^3 - 15 tau^4 + 6 tau^5)` (paper eq. 7, 9).
@@ -65,6 +70,101 @@ pub const LAW_NAMES: [&str; 7] = [
     "345-corrected",
 ];
 
+/// serde of [`Law`] through [`LAW_NAMES`]: the unit variants by name, the
+/// 345-corrected trapezoid as a struct variant with its `lambda1`.
+#[cfg(feature = "serde")]
+mod serde_names {
+    use super::{Law, LAW_NAMES};
+    use crate::real::Real;
+    use core::fmt;
+    use core::marker::PhantomData;
+    use serde::de::{self, EnumAccess, VariantAccess, Visitor};
+    use serde::ser::SerializeStructVariant;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    /// Index of [`Law::Corrected345`] in [`LAW_NAMES`].
+    const CORRECTED: usize = 6;
+
+    impl<T: Serialize> Serialize for Law<T> {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            // `index` < 7, so the cast is exact.
+            let index = self.index() as u32;
+            match self {
+                Law::Corrected345 { lambda1 } => {
+                    let mut v = s.serialize_struct_variant("Law", index, self.name(), 1)?;
+                    v.serialize_field("lambda1", lambda1)?;
+                    v.end()
+                }
+                _ => s.serialize_unit_variant("Law", index, self.name()),
+            }
+        }
+    }
+
+    /// A law's position in [`LAW_NAMES`], read from its name.
+    struct Tag(usize);
+
+    impl<'de> Deserialize<'de> for Tag {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            struct Names;
+            impl Visitor<'_> for Names {
+                type Value = Tag;
+                fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                    f.write_str("a motion law name")
+                }
+                fn visit_str<E: de::Error>(self, v: &str) -> Result<Tag, E> {
+                    LAW_NAMES
+                        .iter()
+                        .position(|n| *n == v)
+                        .map(Tag)
+                        .ok_or_else(|| E::unknown_variant(v, &LAW_NAMES))
+                }
+                fn visit_u64<E: de::Error>(self, v: u64) -> Result<Tag, E> {
+                    match usize::try_from(v) {
+                        Ok(i) if i < LAW_NAMES.len() => Ok(Tag(i)),
+                        _ => Err(E::invalid_value(
+                            de::Unexpected::Unsigned(v),
+                            &"a law index below 7",
+                        )),
+                    }
+                }
+            }
+            d.deserialize_identifier(Names)
+        }
+    }
+
+    /// The data of the 345-corrected variant.
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Corrected<T> {
+        lambda1: T,
+    }
+
+    impl<'de, T: Real + Deserialize<'de>> Deserialize<'de> for Law<T> {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            struct Laws<T>(PhantomData<T>);
+            impl<'de, T: Real + Deserialize<'de>> Visitor<'de> for Laws<T> {
+                type Value = Law<T>;
+                fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                    f.write_str("a motion law name, or { \"345-corrected\": { \"lambda1\": .. } }")
+                }
+                fn visit_enum<A: EnumAccess<'de>>(self, data: A) -> Result<Law<T>, A::Error> {
+                    let (Tag(i), v) = data.variant()?;
+                    if i == CORRECTED {
+                        let c: Corrected<T> = v.newtype_variant()?;
+                        return Ok(Law::Corrected345 { lambda1: c.lambda1 });
+                    }
+                    v.unit_variant()?;
+                    Law::all()
+                        .get(i)
+                        .copied()
+                        .ok_or_else(|| de::Error::custom("law index out of range"))
+                }
+            }
+            d.deserialize_enum("Law", &LAW_NAMES, Laws(PhantomData))
+        }
+    }
+}
+
 /// sqrt(3), written out once.
 const SQRT3: f64 = 1.732_050_807_568_877_2;
 /// Peak of the 3-4-5 acceleration shape `60 s - 180 s^2 + 120 s^3`,
@@ -82,40 +182,54 @@ impl<T: Real> Law<T> {
         }
     }
 
+    /// Every law, in the order of [`LAW_NAMES`] (the 345-corrected
+    /// trapezoid as [`Law::corrected345`]).
+    pub fn all() -> [Self; 7] {
+        [
+            Law::Polynomial345,
+            Law::Polynomial4567,
+            Law::Cycloidal,
+            Law::ModifiedSine,
+            Law::ModifiedTrapezoid,
+            Law::ConstantAcceleration,
+            Law::corrected345(),
+        ]
+    }
+
     /// Looks a law up by its name in [`LAW_NAMES`] (`345-corrected` is
     /// the paper's default variant).
     pub fn from_name(name: &str) -> Option<Self> {
-        Some(match name {
-            "345" => Law::Polynomial345,
-            "4567" => Law::Polynomial4567,
-            "cycloidal" => Law::Cycloidal,
-            "modified-sine" => Law::ModifiedSine,
-            "modified-trapezoid" => Law::ModifiedTrapezoid,
-            "constant-acceleration" => Law::ConstantAcceleration,
-            "345-corrected" => Law::corrected345(),
-            _ => return None,
-        })
+        Self::all().into_iter().find(|l| l.name() == name)
     }
+}
 
-    /// The law's name in [`LAW_NAMES`].
-    pub fn name(&self) -> &'static str {
+impl<T> Law<T> {
+    /// Position of the law in [`LAW_NAMES`].
+    pub const fn index(&self) -> usize {
         match self {
-            Law::Polynomial345 => LAW_NAMES[0],
-            Law::Polynomial4567 => LAW_NAMES[1],
-            Law::Cycloidal => LAW_NAMES[2],
-            Law::ModifiedSine => LAW_NAMES[3],
-            Law::ModifiedTrapezoid => LAW_NAMES[4],
-            Law::ConstantAcceleration => LAW_NAMES[5],
-            Law::Corrected345 { .. } => LAW_NAMES[6],
+            Law::Polynomial345 => 0,
+            Law::Polynomial4567 => 1,
+            Law::Cycloidal => 2,
+            Law::ModifiedSine => 3,
+            Law::ModifiedTrapezoid => 4,
+            Law::ConstantAcceleration => 5,
+            Law::Corrected345 { .. } => 6,
         }
     }
 
+    /// The law's name in [`LAW_NAMES`].
+    pub const fn name(&self) -> &'static str {
+        LAW_NAMES[self.index()]
+    }
+}
+
+impl<T: Real> Law<T> {
     /// Checks the law's parameter.
     pub fn validate(&self) -> Result<(), Error> {
         if let Law::Corrected345 { lambda1 } = *self {
             let l = crate::real::finite(lambda1, "lambda1")?;
             if !(l >= T::zero() && l <= T::one()) {
-                return Err(Error::OutOfRange("lambda1", "must lie in [0, 1]"));
+                return Err(Error::out_of_range("lambda1", "must lie in [0, 1]"));
             }
         }
         Ok(())

@@ -2,10 +2,10 @@
 
 use super::law::Law;
 use super::segment::{locate, Builder, MotionState, Segment, MAX_SEGMENTS};
+use crate::error::{Error, Param};
 use crate::lanes::BLOCK;
 use crate::lanes::{MulAdd, Separate};
 use crate::real::{c, non_negative, positive, Real};
-use crate::Error;
 
 /// A planned point-to-point motion of one law over one distance.
 ///
@@ -125,14 +125,18 @@ impl<T: Real> Profile<T> {
             return Ok(Self::rest(law, duration));
         }
         if duration == T::zero() {
-            return Err(Error::ImpossibleDuration);
+            return Err(Error::ImpossibleDuration {
+                param: Param::new("duration"),
+            });
         }
         let (k, g) = unit_shape(&law);
         let a = distance / (k * duration * duration);
         let b = match v_max {
             Some(v) if a * duration * g > v => {
                 if !law.has_cruise() || v * duration <= distance {
-                    return Err(Error::ImpossibleDuration);
+                    return Err(Error::ImpossibleDuration {
+                        param: Param::new("duration"),
+                    });
                 }
                 let a = v * (g - k) / (g * g * (duration - distance / v));
                 let t = v / (a * g);

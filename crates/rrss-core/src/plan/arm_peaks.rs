@@ -43,7 +43,20 @@ pub struct ArmPeaks<T> {
 }
 
 /// Limits on the arms' angular velocity and acceleration.
+///
+/// With the `serde` feature it is a table of its fields; missing fields
+/// take the default's values, unknown fields are errors. Values are not
+/// checked on the way in: call [`ArmLimits::validate`].
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        default,
+        deny_unknown_fields,
+        bound(deserialize = "T: Real + serde::Deserialize<'de>")
+    )
+)]
 pub struct ArmLimits<T> {
     /// Largest |angular velocity| of any arm (rad/s).
     pub qd_max: T,
@@ -106,7 +119,7 @@ pub fn arm_peaks<T: Real>(robot: &Robot<T>, plan: &GatePlan<T>) -> Result<ArmPea
     match scan(robot, plan, None)? {
         Scan::Peaks(p) => Ok(p),
         // Not reached: without limits nothing is violated.
-        Scan::Violated(limit, _) => Err(Error::Infeasible(limit)),
+        Scan::Violated(limit, _) => Err(Error::Infeasible { limit }),
     }
 }
 

@@ -20,10 +20,10 @@
 //! The descent must not start before the lift ends, `t32 >= T1`, so
 //! `k_mix >= 1 - T2 / (T1 + T3)` (eq. 19 for `T1 = T3`), and `k_mix >= 0`.
 
+use crate::error::{Error, LegId};
 use crate::lanes::{MulAdd, PoseBlock, BLOCK};
 use crate::motion::{Law, Profile};
 use crate::real::{c, finite_vector, non_negative, positive, Real};
-use crate::Error;
 use nalgebra::Vector4;
 
 /// A pick-and-place gate move. Poses are `(x, y, z, theta)` (m, rad).
@@ -70,9 +70,9 @@ impl<T: Real> GateMove<T> {
         finite_vector(&self.place, "place")?;
         non_negative(self.lift, "lift")?;
         if self.descent() < T::zero() {
-            return Err(Error::OutOfRange(
+            return Err(Error::out_of_range(
                 "lift",
-                "the traverse height pick.z + lift is below the place pose",
+                "is too low: the traverse height pick.z + lift is below the place pose",
             ));
         }
         Ok(())
@@ -120,6 +120,15 @@ impl<T: Real> GateSpec<T> {
             descent: leg,
             rotation_a_max: c(100.0),
             rotation_v_max: None,
+        }
+    }
+
+    /// The law and limits of leg `leg`.
+    pub fn leg(&self, leg: LegId) -> &LegSpec<T> {
+        match leg {
+            LegId::Lift => &self.lift,
+            LegId::Traverse => &self.traverse,
+            LegId::Descent => &self.descent,
         }
     }
 
@@ -190,24 +199,34 @@ pub struct GateLegs<T> {
 
 impl<T: Real> GateLegs<T> {
     /// Plans the three legs of `gate` with the laws and limits of `spec`.
+    ///
+    /// An error about a leg's law or limit names the leg
+    /// ([`Error::leg`]; `traverse.a_max`, `lift.lambda1`); the rotation's
+    /// limits are `rotation_a_max` and `rotation_v_max`.
     pub fn plan(gate: &GateMove<T>, spec: &GateSpec<T>) -> Result<Self, Error> {
         gate.validate()?;
         positive(spec.rotation_a_max, "rotation_a_max")?;
+        if let Some(v) = spec.rotation_v_max {
+            positive(v, "rotation_v_max")?;
+        }
         let z = T::zero();
         let up = Vector4::new(z, z, gate.lift, z);
         let down = Vector4::new(z, z, -gate.descent(), z);
         let d = gate.place - gate.pick;
         let across = Vector4::new(d.x, d.y, z, d.w);
+        let plan = |leg: LegId, delta, rot| {
+            Leg::plan(spec.leg(leg), delta, rot).map_err(|e| e.of_leg(leg))
+        };
         Ok(GateLegs {
             gate: *gate,
             legs: [
-                Leg::plan(&spec.lift, up, None)?,
-                Leg::plan(
-                    &spec.traverse,
+                plan(LegId::Lift, up, None)?,
+                plan(
+                    LegId::Traverse,
                     across,
                     Some((spec.rotation_a_max, spec.rotation_v_max)),
                 )?,
-                Leg::plan(&spec.descent, down, None)?,
+                plan(LegId::Descent, down, None)?,
             ],
         })
     }
@@ -274,12 +293,12 @@ impl<T: Real> GatePlan<T> {
         // k_min + i dk is not refused.
         let slack: T = T::default_epsilon() * c(64.0);
         if k > T::one() + slack {
-            return Err(Error::OutOfRange("k_mix", "must not exceed 1"));
+            return Err(Error::out_of_range("k_mix", "must not exceed 1"));
         }
         if k < legs.k_mix_min() - slack {
-            return Err(Error::OutOfRange(
+            return Err(Error::out_of_range(
                 "k_mix",
-                "below the lower bound 1 - T2/(T1 + T3) of eq. 19: the descent would start before the lift ends",
+                "is below the lower bound 1 - T2/(T1 + T3) of eq. 19: the descent would start before the lift ends",
             ));
         }
         let k = k.min(T::one()).max(legs.k_mix_min());

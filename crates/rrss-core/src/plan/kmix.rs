@@ -31,6 +31,11 @@ pub const MAX_GRID: usize = 100_001;
 /// An obstacle: outside a horizontal radius around the pick and the
 /// place point the end effector must stay at or above `z_min`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Clearance<T> {
     /// Lowest allowed height in the guarded region (m, absolute z).
     pub z_min: T,
@@ -41,6 +46,14 @@ pub struct Clearance<T> {
 
 /// Limits of the constrained k_mix rule.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        deny_unknown_fields,
+        bound(deserialize = "T: Real + serde::Deserialize<'de>")
+    )
+)]
 pub struct Constraints<T> {
     /// Arm velocity and acceleration limits.
     pub arms: ArmLimits<T>,
@@ -48,8 +61,20 @@ pub struct Constraints<T> {
     pub clearance: Option<Clearance<T>>,
 }
 
-/// How to choose k_mix.
+/// How to choose k_mix: a rule ([`KMixRule`]) with its data.
+///
+/// With the `serde` feature the variants are named by
+/// [`KMixRule::NAMES`]: `"entropy"`, `"entropy-literal"`,
+/// `{ fixed = 0.73 }`, `{ constrained = { arms = .., clearance = .. } }`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        rename_all = "kebab-case",
+        bound(deserialize = "T: Real + serde::Deserialize<'de>")
+    )
+)]
 pub enum KMix<T> {
     /// Use this value (checked against the lower bound).
     Fixed(T),
@@ -59,6 +84,76 @@ pub enum KMix<T> {
     Entropy,
     /// Entropy-weight method as printed in the paper (smallest index).
     EntropyLiteral,
+}
+
+impl<T> KMix<T> {
+    /// The rule, without its data.
+    pub fn rule(&self) -> KMixRule {
+        match self {
+            KMix::Fixed(_) => KMixRule::Fixed,
+            KMix::Constrained(_) => KMixRule::Constrained,
+            KMix::Entropy => KMixRule::Entropy,
+            KMix::EntropyLiteral => KMixRule::EntropyLiteral,
+        }
+    }
+}
+
+/// The k_mix rules by name, the names users type: `"constrained"`,
+/// `"entropy"`, `"entropy-literal"` and `"fixed"` ([`KMixRule::NAMES`],
+/// also the serde names of [`KMix`] and of this type).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
+pub enum KMixRule {
+    /// [`KMix::Constrained`], the default.
+    Constrained,
+    /// [`KMix::Entropy`].
+    Entropy,
+    /// [`KMix::EntropyLiteral`].
+    EntropyLiteral,
+    /// [`KMix::Fixed`].
+    Fixed,
+}
+
+impl KMixRule {
+    /// Every rule, the default first.
+    pub const ALL: [KMixRule; 4] = [
+        KMixRule::Constrained,
+        KMixRule::Entropy,
+        KMixRule::EntropyLiteral,
+        KMixRule::Fixed,
+    ];
+    /// Their names, in the order of [`KMixRule::ALL`].
+    pub const NAMES: [&'static str; 4] = [
+        KMixRule::Constrained.name(),
+        KMixRule::Entropy.name(),
+        KMixRule::EntropyLiteral.name(),
+        KMixRule::Fixed.name(),
+    ];
+
+    /// The rule's name.
+    pub const fn name(self) -> &'static str {
+        match self {
+            KMixRule::Constrained => "constrained",
+            KMixRule::Entropy => "entropy",
+            KMixRule::EntropyLiteral => "entropy-literal",
+            KMixRule::Fixed => "fixed",
+        }
+    }
+
+    /// The rule of a name in [`KMixRule::NAMES`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|r| r.name() == name)
+    }
+
+    /// True for the rules that choose k_mix themselves (all but
+    /// [`KMixRule::Fixed`], which needs the value).
+    pub const fn chooses(self) -> bool {
+        !matches!(self, KMixRule::Fixed)
+    }
 }
 
 /// One point of a k_mix sweep. `Default` is all zeros, to fill a buffer
@@ -98,15 +193,15 @@ impl<T: Real> Grid<T> {
     fn new(legs: &GateLegs<T>, dk: T) -> Result<Self, Error> {
         let dk = positive(dk, "dk")?;
         if dk > T::one() {
-            return Err(Error::OutOfRange("dk", "must not exceed 1"));
+            return Err(Error::out_of_range("dk", "must not exceed 1"));
         }
         let k_min = legs.k_mix_min();
         let steps = ((T::one() - k_min) / dk + c(1e-9)).floor();
         let steps = nalgebra::try_convert::<T, f64>(steps).unwrap_or(f64::INFINITY);
         if !(steps < (MAX_GRID - 1) as f64) {
-            return Err(Error::OutOfRange(
+            return Err(Error::out_of_range(
                 "dk",
-                "too small: more than 100001 grid points",
+                "is too small: more than 100001 grid points",
             ));
         }
         let mut len = steps as usize + 1;
@@ -298,7 +393,9 @@ pub fn constrained<T: Real>(
     let window = constraints
         .clearance
         .map(|cl| (cl, guarded_window(legs, &cl)));
-    let mut last = Error::Infeasible(Limit::Clearance);
+    let mut last = Error::Infeasible {
+        limit: Limit::Clearance,
+    };
     let mut witness: Option<(usize, T)> = None;
     for i in 0..grid.len {
         let plan = GatePlan::new(*legs, grid.k(i))?;
@@ -311,7 +408,9 @@ pub fn constrained<T: Real>(
                 None => cl.z_min,
             };
             if z < cl.z_min {
-                last = Error::Infeasible(Limit::Clearance);
+                last = Error::Infeasible {
+                    limit: Limit::Clearance,
+                };
                 continue;
             }
         }
@@ -320,7 +419,7 @@ pub fn constrained<T: Real>(
             if t > T::zero() && t < plan.duration() {
                 if let Ok(m) = arm_maxima(robot, &plan, t) {
                     if let Some((limit, _)) = violation(Some(limits), &m, t) {
-                        last = Error::Infeasible(limit);
+                        last = Error::Infeasible { limit };
                         continue;
                     }
                 }
@@ -329,7 +428,7 @@ pub fn constrained<T: Real>(
         match scan(robot, &plan, Some(limits)) {
             Ok(Scan::Peaks(peaks)) => return Ok(Selection { plan, peaks }),
             Ok(Scan::Violated(limit, t)) => {
-                last = Error::Infeasible(limit);
+                last = Error::Infeasible { limit };
                 let [_, t21, t32] = plan.starts();
                 let corner = if (t - t21).abs() <= (t - t32).abs() {
                     1

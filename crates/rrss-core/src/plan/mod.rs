@@ -10,5 +10,5 @@ pub mod scaling;
 
 pub use arm_peaks::{arm_peaks, ArmLimits, ArmPeaks};
 pub use gate::{CartesianState, GateLegs, GateMove, GatePlan, GateSpec, Leg, LegSpec};
-pub use kmix::{Clearance, Constraints, KMix, Selection, SweepRow};
+pub use kmix::{Clearance, Constraints, KMix, KMixRule, Selection, SweepRow};
 pub use scaling::{fastest, Fastest};

@@ -11,7 +11,7 @@
 
 use super::arm_peaks::{arm_peaks, ArmLimits, ArmPeaks};
 use super::gate::{GateLegs, GateMove, GatePlan, GateSpec};
-use crate::error::Limit;
+use crate::error::{LegId, Limit};
 use crate::real::Real;
 use crate::robot::Robot;
 use crate::Error;
@@ -43,15 +43,16 @@ pub fn fastest<T: Real>(
     limits: &ArmLimits<T>,
 ) -> Result<Fastest<T>, Error> {
     limits.validate()?;
-    if spec.lift.v_max.is_some()
-        || spec.traverse.v_max.is_some()
-        || spec.descent.v_max.is_some()
-        || spec.rotation_v_max.is_some()
+    const NO_CRUISE: &str =
+        "is not allowed: the fastest-feasible scaling needs legs without velocity limits";
+    if let Some(leg) = LegId::ALL
+        .into_iter()
+        .find(|&l| spec.leg(l).v_max.is_some())
     {
-        return Err(Error::OutOfRange(
-            "v_max",
-            "the fastest-feasible scaling needs legs without velocity limits",
-        ));
+        return Err(Error::out_of_range("v_max", NO_CRUISE).of_leg(leg));
+    }
+    if spec.rotation_v_max.is_some() {
+        return Err(Error::out_of_range("rotation_v_max", NO_CRUISE));
     }
     let reference = GatePlan::new(GateLegs::plan(gate, spec)?, k_mix)?;
     let p = arm_peaks(robot, &reference)?;
@@ -72,9 +73,9 @@ pub fn fastest<T: Real>(
         (by_vel, Limit::ArmVelocity)
     };
     if !scale.is_finite() || !(scale > T::zero()) {
-        return Err(Error::OutOfRange(
+        return Err(Error::out_of_range(
             "a_max",
-            "the move does not load the arms: no finite scale",
+            "cannot be scaled: the move does not load the arms (no finite scale)",
         ));
     }
     let spec = spec.scaled(scale);

@@ -5,7 +5,15 @@ use crate::Error;
 use nalgebra::Vector3;
 
 /// Which of the two inverse solutions of every chain the robot is built in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+///
+/// Named `"elbow-out"` and `"elbow-in"` ([`Branch::NAMES`]), also by
+/// serde.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum Branch {
     /// Elbow out: the arm points outward and down (`cos(alpha) > 0` over
     /// the usual workspace); the minus sign of the half-angle formula.
@@ -14,11 +22,45 @@ pub enum Branch {
     ElbowIn,
 }
 
+impl Branch {
+    /// Both branches.
+    pub const ALL: [Branch; 2] = [Branch::ElbowOut, Branch::ElbowIn];
+    /// Their names, in the order of [`Branch::ALL`].
+    pub const NAMES: [&'static str; 2] = [Branch::ElbowOut.name(), Branch::ElbowIn.name()];
+
+    /// The branch's name: `"elbow-out"` or `"elbow-in"`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Branch::ElbowOut => "elbow-out",
+            Branch::ElbowIn => "elbow-in",
+        }
+    }
+
+    /// The branch of a name in [`Branch::NAMES`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|b| b.name() == name)
+    }
+}
+
 /// Dimensions of a 4-RR(SS)2 robot in the paper's symbols (m, rad).
 ///
 /// The prototype's dimensions are not published; [`Geometry::default`]
 /// is an illustrative robot of the same type, not the paper's prototype.
+///
+/// With the `serde` feature it is a table of its fields; missing fields
+/// take the default's values, unknown fields are errors. Values are not
+/// checked on the way in: call [`Geometry::validate`] (or
+/// [`Robot::try_new`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        default,
+        deny_unknown_fields,
+        bound(deserialize = "T: Real + serde::Deserialize<'de>")
+    )
+)]
 pub struct Geometry<T> {
     /// Static-platform radius R1: |a_i| (m).
     pub r1: T,
@@ -66,7 +108,7 @@ impl<T: Real> Geometry<T> {
         }
         let zeta1 = finite(self.zeta1, "zeta1")?;
         if !(zeta1 > T::frac_pi_2() && zeta1 < T::pi()) {
-            return Err(Error::OutOfRange(
+            return Err(Error::out_of_range(
                 "zeta1",
                 "must be an obtuse angle in (pi/2, pi)",
             ));
@@ -74,17 +116,17 @@ impl<T: Real> Geometry<T> {
         for (v, n) in [(self.zeta2, "zeta2"), (self.zeta3, "zeta3")] {
             let v = finite(v, n)?;
             if !(v.abs() < T::frac_pi_2()) {
-                return Err(Error::OutOfRange(
+                return Err(Error::out_of_range(
                     n,
                     "must be an acute angle in (-pi/2, pi/2)",
                 ));
             }
         }
         if !(self.l2 > self.l1) {
-            return Err(Error::Geometry("l2 must be longer than l1"));
+            return Err(Error::out_of_range("l2", "must be longer than l1"));
         }
         if !(self.r2 < self.r1 + self.l1) {
-            return Err(Error::Geometry("r2 must be smaller than r1 + l1"));
+            return Err(Error::out_of_range("r2", "must be smaller than r1 + l1"));
         }
         Ok(())
     }
@@ -105,10 +147,22 @@ pub struct Robot<T> {
 }
 
 /// Joint limits, branch and singularity margins of a robot.
+///
+/// With the `serde` feature it is a table of its fields (the branch by
+/// its name); missing fields take the default's values, unknown fields
+/// are errors. Values are not checked on the way in: call
+/// [`RobotLimits::validate`] (or [`Robot::try_new`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        default,
+        deny_unknown_fields,
+        bound(deserialize = "T: Real + serde::Deserialize<'de>")
+    )
+)]
 pub struct RobotLimits<T> {
-    /// Assembly branch of every chain.
-    pub branch: Branch,
     /// Lowest allowed arm angle alpha_i (rad; 0 is horizontal, positive down).
     pub alpha_min: T,
     /// Highest allowed arm angle alpha_i (rad).
@@ -124,6 +178,8 @@ pub struct RobotLimits<T> {
     /// Height of the work plane (m, negative: below the static platform);
     /// the default pick and place height and the forward-kinematics seed.
     pub work_plane_z: T,
+    /// Assembly branch of every chain.
+    pub branch: Branch,
 }
 
 impl<T: Real> Default for RobotLimits<T> {
@@ -131,12 +187,12 @@ impl<T: Real> Default for RobotLimits<T> {
     /// parallel measure >= 0.08, work plane at z = -0.45 m.
     fn default() -> Self {
         RobotLimits {
-            branch: Branch::ElbowOut,
             alpha_min: c((-60f64).to_radians()),
             alpha_max: c(85f64.to_radians()),
             min_transmission: c(0.1),
             min_parallel: c(0.08),
             work_plane_z: c(-0.45),
+            branch: Branch::ElbowOut,
         }
     }
 }
@@ -147,7 +203,7 @@ impl<T: Real> RobotLimits<T> {
         let lo = finite(self.alpha_min, "alpha_min")?;
         let hi = finite(self.alpha_max, "alpha_max")?;
         if !(lo < hi) {
-            return Err(Error::OutOfRange(
+            return Err(Error::out_of_range(
                 "alpha_max",
                 "must be greater than alpha_min",
             ));
@@ -158,11 +214,11 @@ impl<T: Real> RobotLimits<T> {
         ] {
             let v = finite(v, n)?;
             if !(v >= T::zero() && v < T::one()) {
-                return Err(Error::OutOfRange(n, "must lie in [0, 1)"));
+                return Err(Error::out_of_range(n, "must lie in [0, 1)"));
             }
         }
         if !(finite(self.work_plane_z, "work_plane_z")? < T::zero()) {
-            return Err(Error::OutOfRange(
+            return Err(Error::out_of_range(
                 "work_plane_z",
                 "must be below the static platform (< 0)",
             ));

@@ -24,7 +24,7 @@ impl<T: Real> Cycle<T> {
         let dwell = non_negative(dwell, "dwell")?;
         let (f, b): (&GateMove<T>, &GateMove<T>) = (&forward.legs().gate, &back.legs().gate);
         if f.place != b.pick || f.pick != b.place {
-            return Err(Error::OutOfRange(
+            return Err(Error::out_of_range(
                 "back",
                 "must run from the forward move's place back to its pick",
             ));

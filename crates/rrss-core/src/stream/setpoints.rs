@@ -85,9 +85,9 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
         let intervals = (path.duration() / dt).ceil();
         let intervals = nalgebra::try_convert::<T, f64>(intervals).unwrap_or(f64::INFINITY);
         if !(intervals < MAX_SETPOINTS as f64) {
-            return Err(Error::OutOfRange(
+            return Err(Error::out_of_range(
                 "dt",
-                "too small for the duration: more than 2^30 setpoints",
+                "is too small for the duration: more than 2^30 setpoints",
             ));
         }
         Ok(Setpoints {
@@ -184,8 +184,8 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
     /// ([`Error::OutOfRange`] on `first` otherwise).
     fn check_range(&self, first: u32, n: usize) -> Result<(), (u32, Error)> {
         if first as usize + n > self.count as usize {
-            let why = "the stream has fewer setpoints";
-            return Err((first, Error::OutOfRange("first", why)));
+            let why = "is past the end: the stream has fewer setpoints";
+            return Err((first, Error::out_of_range("first", why)));
         }
         Ok(())
     }
