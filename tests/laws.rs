@@ -188,30 +188,42 @@ fn derivatives_agree_with_central_differences() {
 #[test]
 fn coefficients_match_the_textbook() {
     let sqrt3 = 3f64.sqrt();
-    let expected: [(&str, f64, f64, Option<f64>); 7] = [
-        ("345", 15.0 / 8.0, 10.0 / sqrt3, Some(60.0)),
-        ("4567", 35.0 / 16.0, 7.5132, Some(52.5)),
-        ("cycloidal", 2.0, 2.0 * PI, Some(4.0 * PI * PI)),
+    let expected: [(Law<f64>, f64, f64, Option<f64>); 7] = [
+        (Law::Polynomial345, 15.0 / 8.0, 10.0 / sqrt3, Some(60.0)),
+        (Law::Polynomial4567, 35.0 / 16.0, 7.5132, Some(52.5)),
+        (Law::Cycloidal, 2.0, 2.0 * PI, Some(4.0 * PI * PI)),
         (
-            "modified-sine",
+            Law::ModifiedSine,
             4.0 * PI / (4.0 + PI),
             4.0 * PI * PI / (4.0 + PI),
             Some(16.0 * PI.powi(3) / (4.0 + PI)),
         ),
         (
-            "modified-trapezoid",
+            Law::ModifiedTrapezoid,
             2.0,
             8.0 * PI / (2.0 + PI),
             Some(32.0 * PI * PI / (2.0 + PI)),
         ),
-        ("constant-acceleration", 2.0, 4.0, None),
+        (Law::ConstantAcceleration, 2.0, 4.0, None),
         // T_M = 2 T_M345: Ca = 80 / (7 sqrt 3 + 5) (docs/paper-errata.md).
-        ("345-corrected", f64::NAN, 80.0 / (7.0 * sqrt3 + 5.0), None),
+        (
+            Law::corrected345(),
+            f64::NAN,
+            80.0 / (7.0 * sqrt3 + 5.0),
+            None,
+        ),
     ];
-    for (name, cv, ca, cj) in expected {
-        let c64 = Law::<f64>::from_name(name).unwrap().coefficients().unwrap();
-        let c32 = Law::<f32>::from_name(name).unwrap().coefficients().unwrap();
-        let rel = if name == "4567" { 1e-4 } else { 1e-9 };
+    let covered: Vec<usize> = expected.iter().map(|(l, ..)| l.index()).collect();
+    assert_eq!(covered, (0..LAW_NAMES.len()).collect::<Vec<_>>());
+    for (law, cv, ca, cj) in expected {
+        let name = law.name();
+        let c64 = law.coefficients().unwrap();
+        let c32 = Law::<f32>::all()[law.index()].coefficients().unwrap();
+        let rel = if law == Law::Polynomial4567 {
+            1e-4
+        } else {
+            1e-9
+        };
         assert!(
             (c64.ca - ca).abs() <= rel * ca,
             "{name}: Ca {} vs {ca}",
@@ -228,14 +240,14 @@ fn coefficients_match_the_textbook() {
         match (cj, c64.cj) {
             (Some(e), Some(g)) => assert!((g - e).abs() <= 1e-6 * e, "{name}: Cj {g} vs {e}"),
             (None, None) => {}
-            (None, Some(_)) if name == "345-corrected" => {}
+            (None, Some(_)) if matches!(law, Law::Corrected345 { .. }) => {}
             other => panic!("{name}: Cj {other:?}"),
         }
     }
     // The quoted rounded values of the issue.
-    let ca = |n: &str| Law::<f64>::from_name(n).unwrap().coefficients().unwrap().ca;
-    assert!((ca("modified-trapezoid") - 4.888).abs() < 1e-3);
-    assert!((ca("modified-sine") - 5.528).abs() < 1e-3);
+    let ca = |l: Law<f64>| l.coefficients().unwrap().ca;
+    assert!((ca(Law::ModifiedTrapezoid) - 4.888).abs() < 1e-3);
+    assert!((ca(Law::ModifiedSine) - 5.528).abs() < 1e-3);
 }
 
 /// The 3-4-5 law against its polynomial, written out here.

@@ -232,26 +232,33 @@ fn laws_coefficients_are_the_textbook_values() {
     let pi = std::f64::consts::PI;
     let s3 = 3f64.sqrt();
     // (name, Ca, Cv, Cj or None when unbounded); tolerance 1e-4.
-    let table: [(&str, f64, f64, Option<f64>); 7] = [
-        ("345", 10.0 / s3, 1.875, Some(60.0)),
-        ("4567", 7.5132, 35.0 / 16.0, Some(52.5)),
-        ("cycloidal", 2.0 * pi, 2.0, Some(4.0 * pi * pi)),
+    // Laws by the core's names (the JSON's `law`).
+    let table: [(Law<f64>, f64, f64, Option<f64>); 7] = [
+        (Law::Polynomial345, 10.0 / s3, 1.875, Some(60.0)),
+        (Law::Polynomial4567, 7.5132, 35.0 / 16.0, Some(52.5)),
+        (Law::Cycloidal, 2.0 * pi, 2.0, Some(4.0 * pi * pi)),
         (
-            "modified-sine",
+            Law::ModifiedSine,
             4.0 * pi * pi / (4.0 + pi),
             4.0 * pi / (4.0 + pi),
             Some(69.47),
         ),
         (
-            "modified-trapezoid",
+            Law::ModifiedTrapezoid,
             8.0 * pi / (2.0 + pi),
             2.0,
             Some(61.43),
         ),
-        ("constant-acceleration", 4.0, 2.0, None),
-        ("345-corrected", 80.0 / (7.0 * s3 + 5.0), 1.9266, Some(97.1)),
+        (Law::ConstantAcceleration, 4.0, 2.0, None),
+        (
+            Law::corrected345(),
+            80.0 / (7.0 * s3 + 5.0),
+            1.9266,
+            Some(97.1),
+        ),
     ];
-    for (name, ca, cv, cj) in table {
+    for (law, ca, cv, cj) in table {
+        let name = law.name();
         let l = laws
             .iter()
             .find(|l| l["law"] == name)
@@ -284,8 +291,11 @@ fn laws_coefficients_are_the_textbook_values() {
             .as_f64()
             .unwrap()
     };
-    assert_eq!((t("345") * 1000.0).round(), 76.0);
-    assert_eq!((t("modified-trapezoid") * 1000.0).round(), 70.0);
+    assert_eq!((t(Law::<f64>::Polynomial345.name()) * 1000.0).round(), 76.0);
+    assert_eq!(
+        (t(Law::<f64>::ModifiedTrapezoid.name()) * 1000.0).round(),
+        70.0
+    );
 }
 
 #[test]

@@ -129,9 +129,39 @@ const CASES: &[(&[&str], &[&str])] = &[
     ),
     (
         &["plan", "--amax-lift", "-1", "--out", "keep.csv"],
-        &["--amax-lift"],
+        &["--amax-lift: lift.a_max must be greater than zero"],
     ),
-    (&["plan", "--vmax", "0", "--out", "keep.csv"], &["--vmax"]),
+    // The core names the leg; the flag is the leg's own when given.
+    (
+        &["plan", "--amax-traverse", "0", "--out", "keep.csv"],
+        &["--amax-traverse: traverse.a_max must be greater than zero"],
+    ),
+    (
+        &[
+            "plan",
+            "--amax",
+            "nan",
+            "--amax-lift",
+            "20",
+            "--amax-descent",
+            "20",
+            "--out",
+            "keep.csv",
+        ],
+        &["--amax: traverse.a_max must be finite"],
+    ),
+    (
+        &["plan", "--amax-descent", "inf", "--out", "keep.csv"],
+        &["--amax-descent: descent.a_max must be finite"],
+    ),
+    (
+        &["plan", "--rotation-vmax", "-1", "--out", "keep.csv"],
+        &["--rotation-vmax: rotation_v_max must be greater than zero"],
+    ),
+    (
+        &["plan", "--vmax", "0", "--out", "keep.csv"],
+        &["--vmax: lift.v_max must be greater than zero"],
+    ),
     (
         &["plan", "--rotation-amax", "0", "--out", "keep.csv"],
         &["--rotation-amax"],
@@ -173,7 +203,7 @@ const CASES: &[(&[&str], &[&str])] = &[
     // plan: infeasible limits
     (
         &["plan", "--qdd-max", "10", "--out", "keep.csv"],
-        &["--qdd-max 10", "every k_mix"],
+        &["--qdd-max 10", "(qdd_max) violated for every k_mix"],
     ),
     (
         &["plan", "--qd-max", "1", "--out", "keep.csv"],
@@ -234,15 +264,18 @@ const CASES: &[(&[&str], &[&str])] = &[
     ),
     (
         &["--robot", "nonphys.toml", "plan", "--out", "keep.csv"],
-        &["geometry.l2", "longer than l1"],
+        &[
+            "nonphys.toml:2:1: key `geometry.l2`",
+            "l2 must be longer than l1",
+        ],
     ),
     (
         &["--robot", "baddrive.toml", "plan", "--out", "keep.csv"],
-        &["drive.sign", "axis 2"],
+        &["baddrive.toml:2:1: key `drive.sign`", "axis 2"],
     ),
     (
         &["--robot", "syntax.toml", "plan", "--out", "keep.csv"],
-        &["syntax.toml:1"],
+        &["syntax.toml:1:10", "(in `[geometry`)"],
     ),
     (
         &["--robot", "nonphys.toml", "robot", "--out", "keep.csv"],

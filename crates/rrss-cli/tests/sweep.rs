@@ -8,7 +8,8 @@ mod common;
 
 use common::{close, rrss, Csv};
 use nalgebra::Vector4;
-use rrss_core::Robot;
+use rrss_core::motion::law::LAW_NAMES;
+use rrss_core::{KMixRule, Robot};
 
 /// xorshift64*: a small, seeded, dependency-free generator.
 struct Rng(u64);
@@ -47,21 +48,20 @@ fn random_plans_succeed_correctly_or_fail_cleanly() {
     let robot = Robot::<f64>::default();
     let dir = tempfile::tempdir().unwrap();
     let (mut ok, mut failed) = (0, 0);
+    // The rules that choose k_mix, by the core's names, and fixed values.
+    let kmix_values: Vec<&str> = KMixRule::ALL
+        .into_iter()
+        .filter(|r| r.chooses())
+        .map(KMixRule::name)
+        .chain(["0.5", "1", "0"])
+        .collect();
     for case in 0..cases {
         let (from, to) = (pose(&mut rng), pose(&mut rng));
         let fmt = |p: [f64; 4]| format!("{},{},{},{}", p[0], p[1], p[2], p[3]);
         let lift = rng.range(-0.005, 0.1);
         let amax = rng.range(-2.0, 60.0);
-        let law = rng.pick(&[
-            "345",
-            "4567",
-            "cycloidal",
-            "modified-sine",
-            "modified-trapezoid",
-            "constant-acceleration",
-            "345-corrected",
-        ]);
-        let kmix = rng.pick(&["constrained", "entropy", "entropy-literal", "0.5", "1", "0"]);
+        let law = rng.pick(&LAW_NAMES);
+        let kmix = rng.pick(&kmix_values);
         let out = format!("case{case}.csv");
         let args = [
             "plan",

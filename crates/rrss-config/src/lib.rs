@@ -33,18 +33,27 @@
 //! zero_offset = [0.0, 0.0, 0.0, 0.0]
 //! ```
 //!
-//! Every table and every key is optional; a missing one takes the
-//! default of the core's `Default` impls (and, for the drive, a 20-bit
-//! encoder behind a 10:1 gear, signs +1, offsets 0). Unknown keys are
-//! errors. Values are checked by the core ([`rrss_core::Robot::try_new`],
-//! [`rrss_core::ArmLimits::validate`]) and by [`DriveTable`] itself; every
-//! error names the file, the key (`table.key`) and the reason.
+//! The first three tables are the core's own types, read and written
+//! through their serde form (rrss-core's `serde` feature); the file
+//! layout, the defaults of the drive and the drive table are this
+//! crate's. Every table and every key is optional; a missing one takes
+//! the default of the core's `Default` impls (and, for the drive, a
+//! 20-bit encoder behind a 10:1 gear, signs +1, offsets 0). Unknown keys
+//! are errors. Values are checked by the core
+//! ([`rrss_core::Geometry::validate`], [`rrss_core::RobotLimits::validate`],
+//! [`rrss_core::ArmLimits::validate`]), whose errors name the parameter,
+//! which is the key, and by [`DriveTable`] itself; every error names the
+//! file, the line and column (from the TOML parser's spans), the key
+//! (`table.key`) and the reason.
 //!
 //! ```
 //! let cfg = rrss_config::Config::from_toml("[geometry]\nl2 = 0.5\n", "inline").unwrap();
 //! assert_eq!(cfg.robot.geometry().l2, 0.5);
 //! let err = rrss_config::Config::from_toml("[geometry]\nl2 = -1\n", "inline").unwrap_err();
-//! assert!(err.to_string().contains("geometry.l2"));
+//! assert_eq!(
+//!     err.to_string(),
+//!     "inline:2:1: key `geometry.l2`: l2 must be greater than zero"
+//! );
 //! ```
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
