@@ -76,7 +76,7 @@ impl<T: Real> Bodies<T> {
         finite(self.gravity, "gravity")?;
         let s = finite(self.rod_platform_share, "rod_platform_share")?;
         if !(s >= T::zero() && s <= T::one()) {
-            return Err(Error::OutOfRange(
+            return Err(Error::out_of_range(
                 "rod_platform_share",
                 "must lie in [0, 1]",
             ));
@@ -131,7 +131,7 @@ impl<T: Real> Motor<T> {
         positive(self.rated_torque, "rated_torque")?;
         positive(self.peak_torque, "peak_torque")?;
         if self.peak_torque < self.rated_torque {
-            return Err(Error::OutOfRange(
+            return Err(Error::out_of_range(
                 "peak_torque",
                 "must not be below rated_torque",
             ));
