@@ -29,13 +29,13 @@ fn set(dst: &mut f64, src: Option<f64>) {
 ///
 /// ``Robot()`` is the core's illustrative default robot (r1 = 0.15 m,
 /// r2 = 0.06 m, l1 = 0.20 m, l2 = 0.45 m, zeta1 = 120 deg,
-/// zeta2 = zeta3 = 10 deg, alpha in [-60, 100] deg, elbow out, work plane
+/// zeta2 = zeta3 = 10 deg, alpha in [-60, 85] deg, elbow out, work plane
 /// at z = -0.45 m). Every keyword overrides one value: lengths in m,
 /// angles in rad, ``min_transmission`` and ``min_parallel`` in [0, 1),
 /// ``branch`` ``"elbow-out"`` or ``"elbow-in"``; ``qd_max`` (rad/s) and
 /// ``qdd_max`` (rad/s^2) are the arm limits used by default by the
-/// constrained k_mix rule and :func:`fastest_feasible` (default 20 and
-/// 1000).
+/// constrained k_mix rule and :func:`fastest_feasible` (default 15 and
+/// 150).
 ///
 /// Poses are ``(x, y, z, theta)`` in m and rad; arm angles
 /// ``(alpha_1, .., alpha_4)`` in rad (0 horizontal, positive down).
