@@ -62,11 +62,12 @@ pub fn sampled_peaks(robot: &Robot<f64>, plan: &GatePlan<f64>, dt: f64) -> (f64,
     (qd, qdd)
 }
 
-/// Largest |arm velocity| and |arm acceleration| of `plan`, sampled ten
-/// times finer than [`rrss_core::arm_peaks`] samples it in every piece
-/// between breakpoints (at least 40 intervals each, 640 over the plan),
-/// with both one-sided limits at every breakpoint.
-pub fn fine_peaks(robot: &Robot<f64>, plan: &GatePlan<f64>) -> (f64, f64) {
+/// Largest |arm velocity|, |arm acceleration|, |arm jerk| and |motor
+/// torque| of `plan`, sampled ten times finer than [`rrss_core::arm_peaks`]
+/// samples it in every piece between breakpoints (at least 40 intervals
+/// each, 640 over the plan), with both one-sided limits at every
+/// breakpoint.
+pub fn fine_peaks(robot: &Robot<f64>, plan: &GatePlan<f64>) -> [f64; 4] {
     let total = plan.duration();
     let mut ends = vec![0.0, total];
     plan.for_each_breakpoint(|t| {
@@ -75,25 +76,28 @@ pub fn fine_peaks(robot: &Robot<f64>, plan: &GatePlan<f64>) -> (f64, f64) {
         }
     });
     ends.sort_by(f64::total_cmp);
-    let (mut qd, mut qdd) = (0.0f64, 0.0f64);
+    let mut peaks = [0.0f64; 4];
     let mut at = |t: f64| {
-        let s = plan.state(t);
-        let j = robot
-            .joint_state(&s.pose, &s.velocity, &s.acceleration)
+        let (s, jerk) = plan.state_with_jerk(t);
+        let m = robot
+            .arm_motion(&s.pose, &s.velocity, &s.acceleration, &jerk)
             .unwrap();
-        qd = qd.max(j.qd.amax());
-        qdd = qdd.max(j.qdd.amax());
+        let values = [m.joints.qd, m.joints.qdd, m.qddd, m.torques.motor];
+        for (p, v) in peaks.iter_mut().zip(values) {
+            *p = p.max(v.amax());
+        }
     };
     for w in ends.windows(2) {
         let len = w[1] - w[0];
         let n = ((640.0 * len / total).ceil() as usize).max(40);
-        for i in 0..n {
+        at(w[0] + len * 1e-10);
+        for i in 1..n {
             at(w[0] + len * i as f64 / n as f64);
         }
         at(w[1] - len * 1e-10);
     }
     at(total);
-    (qd, qdd)
+    peaks
 }
 
 /// The README's Rust example, compiled and run as a doctest.

@@ -246,6 +246,7 @@ fn planning_and_streaming_name_their_parameters() {
         arms: ArmLimits {
             qd_max: 100.0,
             qdd_max: 10.0,
+            ..ArmLimits::default()
         },
         clearance: None,
     };

@@ -176,18 +176,18 @@ fn arm_peaks_find_short_legs_inside_long_plans() {
             continue;
         };
         checked += 1;
-        let (qd, qdd) = fine_peaks(&robot, &plan);
+        let fine = fine_peaks(&robot, &plan);
         let [t1, t2, t3] = legs.durations();
-        assert!(
-            p.qd >= qd * 0.995 && p.qd <= qd * 1.005,
-            "T {t1} {t2} {t3}: qd {} vs {qd}",
-            p.qd
-        );
-        assert!(
-            p.qdd >= qdd * 0.995 && p.qdd <= qdd * 1.005,
-            "T {t1} {t2} {t3}: qdd {} vs {qdd}",
-            p.qdd
-        );
+        let ours = [p.qd, p.qdd, p.qddd, p.torque];
+        for (name, (ours, fine)) in ["qd", "qdd", "qddd", "torque"]
+            .iter()
+            .zip(ours.iter().zip(fine))
+        {
+            assert!(
+                *ours >= fine * 0.995 && *ours <= fine * 1.005,
+                "T {t1} {t2} {t3}: {name} {ours} vs {fine}"
+            );
+        }
     }
 }
 
@@ -199,6 +199,7 @@ fn constrained_is_the_smallest_feasible_grid_point() {
             arms: ArmLimits {
                 qd_max: 20.0,
                 qdd_max,
+                ..ArmLimits::default()
             },
             clearance: None,
         };
@@ -253,6 +254,7 @@ fn clearance_is_exact_and_kept_in_the_guarded_region() {
         arms: ArmLimits {
             qd_max: 100.0,
             qdd_max: 1e4,
+            ..ArmLimits::default()
         },
         clearance: Some(clearance),
     };
@@ -287,6 +289,7 @@ fn limits_no_k_mix_keeps_are_errors_naming_the_limit() {
         arms: ArmLimits {
             qd_max: 20.0,
             qdd_max: 50.0,
+            ..ArmLimits::default()
         },
         clearance: None,
     };
@@ -302,6 +305,7 @@ fn limits_no_k_mix_keeps_are_errors_naming_the_limit() {
         arms: ArmLimits {
             qd_max: 1.0,
             qdd_max: 1000.0,
+            ..ArmLimits::default()
         },
         clearance: None,
     };
@@ -315,6 +319,7 @@ fn limits_no_k_mix_keeps_are_errors_naming_the_limit() {
         arms: ArmLimits {
             qd_max: -1.0,
             qdd_max: 1000.0,
+            ..ArmLimits::default()
         },
         clearance: None,
     };
@@ -346,14 +351,17 @@ fn the_fastest_feasible_acceleration_touches_its_binding_limit() {
         ArmLimits {
             qd_max: 20.0,
             qdd_max: 1000.0,
+            ..ArmLimits::default()
         },
         ArmLimits {
             qd_max: 12.0,
             qdd_max: 1000.0,
+            ..ArmLimits::default()
         },
         ArmLimits {
             qd_max: 30.0,
             qdd_max: 400.0,
+            ..ArmLimits::default()
         },
     ] {
         let f = fastest(&robot, &legs.gate, &spec, 0.73, &limits).unwrap();
@@ -371,7 +379,7 @@ fn the_fastest_feasible_acceleration_touches_its_binding_limit() {
                 (used_a - 1.0).abs() < 0.005 && used_v <= 1.0 + 1e-6,
                 "{used_v} {used_a}"
             ),
-            Limit::Clearance => panic!("clearance cannot bind here"),
+            other => panic!("{other} cannot bind here"),
         }
     }
     let limited = GateSpec {

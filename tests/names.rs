@@ -115,6 +115,7 @@ fn serde_names_are_the_tables_names() {
             arms: ArmLimits {
                 qd_max: 3.0,
                 qdd_max: 40.0,
+                ..ArmLimits::default()
             },
             clearance: None,
         }),

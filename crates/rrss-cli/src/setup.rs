@@ -177,6 +177,7 @@ pub fn build_rule(ctx: &Ctx, choice: KmixChoice, args: &LimitArgs) -> RuleSetup 
     let arms = ArmLimits {
         qd_max: args.qd_max.unwrap_or(file.qd_max),
         qdd_max: args.qdd_max.unwrap_or(file.qdd_max),
+        ..file
     };
     let from_file = |key: &str, v: f64, unit: &str| {
         format!("[arm_limits] {key} = {v} {unit} of {}", ctx.origin)
@@ -228,6 +229,7 @@ impl Explain {
                 Limit::ArmVelocity => self.limits.as_ref().map(|l| l.qd.clone()),
                 Limit::ArmAcceleration => self.limits.as_ref().map(|l| l.qdd.clone()),
                 Limit::Clearance => self.clearance_z.map(|z| format!("--clearance-z {z} m")),
+                Limit::ArmJerk | Limit::MotorTorque => None,
             };
         }
         let param = e.param()?;

@@ -123,6 +123,10 @@ pub enum Limit {
     ArmVelocity,
     /// Peak active-arm angular acceleration (rad/s^2).
     ArmAcceleration,
+    /// Peak active-arm angular jerk (rad/s^3).
+    ArmJerk,
+    /// Peak motor torque (N m).
+    MotorTorque,
     /// Obstacle clearance height (m).
     Clearance,
 }
@@ -135,6 +139,8 @@ impl Limit {
         Param::new(match self {
             Limit::ArmVelocity => "qd_max",
             Limit::ArmAcceleration => "qdd_max",
+            Limit::ArmJerk => "qddd_max",
+            Limit::MotorTorque => "torque_max",
             Limit::Clearance => "z_min",
         })
     }
@@ -145,6 +151,8 @@ impl fmt::Display for Limit {
         f.write_str(match self {
             Limit::ArmVelocity => "arm angular velocity limit",
             Limit::ArmAcceleration => "arm angular acceleration limit",
+            Limit::ArmJerk => "arm angular jerk limit",
+            Limit::MotorTorque => "motor torque limit",
             Limit::Clearance => "obstacle clearance",
         })
     }

@@ -418,7 +418,7 @@ pub fn constrained<T: Real>(
             let t = plan.starts()[corner] + offset;
             if t > T::zero() && t < plan.duration() {
                 if let Ok(m) = arm_maxima(robot, &plan, t) {
-                    if let Some((limit, _)) = violation(Some(limits), &m, t) {
+                    if let Some(limit) = violation(limits, &m) {
                         last = Error::Infeasible { limit };
                         continue;
                     }

@@ -67,7 +67,7 @@
 //! friction power), and at rest the torques balance gravity by virtual
 //! work.
 
-use super::jacobian::JointLevel;
+use super::jacobian::{JointLevel, JointState};
 use super::Robot;
 use crate::real::Real;
 use crate::Error;
@@ -98,7 +98,38 @@ impl<T: Real> Default for Torques<T> {
     }
 }
 
+/// Everything of the arms at one instant of a trajectory: angles and
+/// their first three derivatives, and the torques.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmMotion<T> {
+    /// Arm angles, angular velocities and accelerations.
+    pub joints: JointState<T>,
+    /// Arm angular jerks (rad/s^3).
+    pub qddd: Vector4<T>,
+    /// Arm and motor torques and motor speeds.
+    pub torques: Torques<T>,
+}
+
 impl<T: Real> Robot<T> {
+    /// [`Robot::joint_jerk`] and [`Robot::inverse_dynamics`] of a pose `x`
+    /// with velocity `xd`, acceleration `xdd` and jerk `xddd` (m, rad and
+    /// their derivatives), the kinematics solved once.
+    pub fn arm_motion(
+        &self,
+        x: &Vector4<T>,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+        xddd: &Vector4<T>,
+    ) -> Result<ArmMotion<T>, Error> {
+        let level = self.joint_level(x, xd, xdd)?;
+        let qddd = self.joint_jerk_of(&level, xd, xdd, xddd)?;
+        Ok(ArmMotion {
+            joints: level.state,
+            qddd,
+            torques: self.torques(&level, xd, xdd)?,
+        })
+    }
+
     /// Arm and motor torques for a pose `x`, velocity `xd` and
     /// acceleration `xdd` (m, rad and their derivatives; see the module
     /// docs for the model), with the robot's [`Robot::dynamics`].

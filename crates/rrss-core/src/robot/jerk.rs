@@ -25,7 +25,7 @@
 //! the part without the unknown, `alpha''' = (q.Q + 3 q'.q'') / (l1 q.u_a)`,
 //! and `l1 q.u_a = l1 q.(v x u)` is the denominator of eq. (5).
 
-use super::jacobian::{Chain, JointState};
+use super::jacobian::{Chain, JointLevel, JointState};
 use super::Robot;
 use crate::real::{c, finite_vector, Real};
 use crate::Error;
@@ -45,6 +45,17 @@ impl<T: Real> Robot<T> {
         xddd: &Vector4<T>,
     ) -> Result<(JointState<T>, Vector4<T>), Error> {
         let level = self.joint_level(x, xd, xdd)?;
+        Ok((level.state, self.joint_jerk_of(&level, xd, xdd, xddd)?))
+    }
+
+    /// The arms' jerks at a solved joint level.
+    pub(super) fn joint_jerk_of(
+        &self,
+        level: &JointLevel<T>,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+        xddd: &Vector4<T>,
+    ) -> Result<Vector4<T>, Error> {
         finite_vector(xddd, "jerk")?;
         let state = level.state;
         let mut jerk = Vector4::zeros();
@@ -54,7 +65,7 @@ impl<T: Real> Robot<T> {
                 return Err(Error::SerialSingularity { chain: i as u8 + 1 });
             }
         }
-        Ok((state, jerk))
+        Ok(jerk)
     }
 
     /// alpha''' of one chain with its rates `ad`, `add` (module docs).

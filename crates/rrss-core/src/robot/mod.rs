@@ -19,7 +19,7 @@ pub mod jacobian;
 pub mod jerk;
 
 pub use bodies::{Bodies, Dynamics, Motor};
-pub use dynamics::Torques;
+pub use dynamics::{ArmMotion, Torques};
 pub use forward::ForwardOptions;
 pub use geometry::{Branch, Geometry, Robot, RobotLimits};
 pub use jacobian::{Conditioning, JointState};
