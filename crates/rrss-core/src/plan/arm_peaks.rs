@@ -314,7 +314,7 @@ fn for_each_sample<T: Real, E>(
             continue;
         }
         let count =
-            |x: T| nalgebra::try_convert::<T, f64>(x).map_or(0, |x| x.ceil().min(1e6) as usize);
+            |x: T| nalgebra::try_convert::<T, f64>(x.ceil()).map_or(0, |x| x.min(1e6) as usize);
         let by_share = count(len / total * c(GRID as f64));
         let by_feature = feature_time(plan, (a + b) * c(0.5))
             .map_or(0, |tau| count(len / tau * c(PER_FEATURE as f64)));
