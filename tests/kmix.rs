@@ -178,7 +178,7 @@ fn arm_peaks_find_short_legs_inside_long_plans() {
         checked += 1;
         let fine = fine_peaks(&robot, &plan);
         let [t1, t2, t3] = legs.durations();
-        let ours = [p.qd, p.qdd, p.qddd, p.torque];
+        let ours = [p.qd, p.qdd, p.qddd.unwrap().value, p.torque.unwrap().value];
         for (name, (ours, fine)) in ["qd", "qdd", "qddd", "torque"]
             .iter()
             .zip(ours.iter().zip(fine))
@@ -205,6 +205,9 @@ fn constrained_is_the_smallest_feasible_grid_point() {
         };
         let sel = kmix::constrained(&robot, &legs, &cons, DEFAULT_DK).unwrap();
         let k = sel.plan.k_mix();
+        // The choice's scan (qd and qdd only) finds the peaks of the full one.
+        let full = arm_peaks(&robot, &sel.plan).unwrap();
+        assert_eq!((sel.peaks.qd, sel.peaks.qdd), (full.qd, full.qdd));
         assert!(k > 0.0 && k < 1.0, "{qdd_max}: {k}");
         let (qd, qdd) = sampled_peaks(&robot, &sel.plan, FINE);
         assert!(
@@ -392,4 +395,113 @@ fn the_fastest_feasible_acceleration_touches_its_binding_limit() {
             .to_string()
             .contains("v_max")
     );
+}
+
+/// The plan of `f` with every acceleration of its spec scaled by `more`.
+fn scaled_plan(f: &rrss_core::Fastest<f64>, more: f64) -> GatePlan<f64> {
+    let spec = f.spec.scaled(more);
+    GatePlan::new(
+        GateLegs::plan(&f.plan.legs().gate, &spec).unwrap(),
+        f.plan.k_mix(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_fastest_acceleration_under_jerk_and_torque_limits_is_exact_to_half_a_percent() {
+    // On random robots (masses, motors, friction), moves and laws: the
+    // plan keeps every limit on a ten times finer sampling, and 0.5 % more
+    // acceleration breaks the binding one.
+    let mut rng = Rng::new(83);
+    let mut bound_by = [0usize; 4];
+    for case in 0..40 {
+        let base = rrss_core::Dynamics::<f64>::default();
+        let mut dynamics = base;
+        dynamics.bodies.payload_mass = rng.range(0.0, 1.0);
+        dynamics.bodies.arm_mass = base.bodies.arm_mass * rng.range(0.5, 2.0);
+        dynamics.motor.gear_ratio = rng.range(5.0, 30.0);
+        dynamics.motor.viscous = rng.range(0.0, 2e-4);
+        dynamics.motor.coulomb = rng.range(0.0, 0.02);
+        let robot = Robot::default().with_dynamics(dynamics).unwrap();
+        let law = Law::from_name(LAW_NAMES[(rng.unit() * 7.0) as usize]).unwrap();
+        let spec = GateSpec::uniform(law, 25.0);
+        let mut gate = GateMove::standard(-0.45);
+        gate.place.y = rng.range(-0.05, 0.05);
+        gate.lift = rng.range(0.01, 0.04);
+        let legs = GateLegs::plan(&gate, &spec).unwrap();
+        let k = rng.range(legs.k_mix_min(), 1.0);
+        let reference = GatePlan::new(legs, k).unwrap();
+        let Ok(p) = arm_peaks(&robot, &reference) else {
+            continue;
+        };
+        // Limits around the reference's peaks, so that any may bind.
+        let limits = ArmLimits {
+            qd_max: p.qd * rng.range(1.0, 3.0),
+            qdd_max: p.qdd * rng.range(1.0, 6.0),
+            qddd_max: Some(p.qddd.unwrap().value * rng.range(1.0, 8.0)),
+            torque_max: Some(p.torque.unwrap().value * rng.range(0.8, 4.0)),
+        };
+        let f = match fastest(&robot, &gate, &spec, k, &limits) {
+            Ok(f) => f,
+            Err(e) => {
+                // Only a limit below the holding torque is refused.
+                assert!(e.to_string().contains("torque_max"), "case {case}: {e}");
+                continue;
+            }
+        };
+        bound_by[[
+            Limit::ArmVelocity,
+            Limit::ArmAcceleration,
+            Limit::ArmJerk,
+            Limit::MotorTorque,
+        ]
+        .iter()
+        .position(|l| *l == f.binding)
+        .unwrap()] += 1;
+        let max = [
+            limits.qd_max,
+            limits.qdd_max,
+            limits.qddd_max.unwrap(),
+            limits.torque_max.unwrap(),
+        ];
+        let fine = fine_peaks(&robot, &f.plan);
+        for q in 0..4 {
+            assert!(
+                fine[q] <= max[q] * (1.0 + 1e-6),
+                "case {case}: quantity {q}: {} > {}",
+                fine[q],
+                max[q]
+            );
+        }
+        let q = match f.binding {
+            Limit::ArmVelocity => 0,
+            Limit::ArmAcceleration => 1,
+            Limit::ArmJerk => 2,
+            _ => 3,
+        };
+        let more = fine_peaks(&robot, &scaled_plan(&f, 1.005));
+        assert!(
+            more[q] > max[q],
+            "case {case}: 0.5 % more keeps {:?}: {} <= {}",
+            f.binding,
+            more[q],
+            max[q]
+        );
+    }
+    assert!(
+        bound_by.iter().all(|&n| n > 0),
+        "not every limit bound: {bound_by:?}"
+    );
+}
+
+#[test]
+fn a_torque_limit_below_the_weight_is_refused() {
+    let (robot, legs) = standard_legs();
+    let spec = GateSpec::uniform(Law::corrected345(), 25.0);
+    let limits = ArmLimits {
+        torque_max: Some(0.01),
+        ..ArmLimits::default()
+    };
+    let e = fastest(&robot, &legs.gate, &spec, 0.73, &limits).unwrap_err();
+    assert_eq!(e.param().map(|p| p.name), Some("torque_max"), "{e}");
 }

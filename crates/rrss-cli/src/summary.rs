@@ -239,11 +239,7 @@ fn zero_peaks() -> ArmPeaks<f64> {
         qdd: 0.0,
         qdd_chain: 1,
         qdd_time: 0.0,
-        qddd: 0.0,
-        qddd_chain: 1,
-        qddd_time: 0.0,
-        torque: 0.0,
-        torque_chain: 1,
-        torque_time: 0.0,
+        qddd: None,
+        torque: None,
     }
 }

@@ -3,71 +3,55 @@
 //! derivatives (eq. 4-6, [`Robot::joint_jerk`]) and the inverse dynamics
 //! ([`Robot::inverse_dynamics`]), never from differenced angles.
 //!
-//! ## Where the samples go
-//! The breakpoints of the legs (segment starts and ends, shifted by each
-//! leg's start) cut the plan into pieces inside which every leg is one
-//! closed-form segment, so the arm quantities are smooth there; at the
-//! breakpoints they may have kinks (and, for the constant-acceleration
-//! law, jumps). Every piece is sampled on its own, with the most of
-//! * `MIN_PER_PIECE` intervals,
-//! * its share of `GRID` intervals over the plan (`ceil(GRID len / T)`),
-//! * `PER_FEATURE` intervals per feature time of the segments moving in
-//!   it (a quarter period of a harmonic, the duration over the degree of
-//!   an acceleration polynomial: [`crate::motion::Segment::feature_time`]),
-//!
-//! the one-sided limits at both its ends included. So a short leg
-//! inside a long plan is sampled as densely as a long one (a fixed grid
-//! over the plan once missed the peak of a short lift inside a long
-//! traverse: 9.3 rad/s^2 where the true peak was 1,935), and a whole 3-4-5
-//! or cycloidal leg in one segment gets samples for each of its bumps.
-//!
-//! ## Finding the peaks between samples
-//! At every sample the arms' angles come with their first three
-//! derivatives (analytic, [`Robot::joint_jerk`]), so each chain's `|qd|`
-//! and `|qdd|` come with their slopes, `sign(qd) qdd` and
-//! `sign(qdd) qddd`. A local maximum between two samples shows as a slope
-//! that changes from rising to falling, whatever its height at the
-//! samples: such brackets whose linear extrapolation from either end
-//! reaches within half a percent of the largest sample are refined by golden-section
-//! search. Only two local maxima and a minimum between them within one
-//! sample interval could hide (a wiggle shorter than a quarter of the
-//! shortest segment). The jerk's and the torque's slopes are one-sided
+//! The plan is sampled piece by piece ([`super::sampling`]). At every
+//! sample the arms' angles come with their first three derivatives, so
+//! each chain's `|qd|` and `|qdd|` come with their slopes, `sign(qd) qdd`
+//! and `sign(qdd) qddd`; the jerk's and the torque's slopes are one-sided
 //! differences over a ten-thousandth of the sample interval (a second
-//! evaluation per sample). The tests compare every peak with a ten times
-//! finer sampling of every piece (on 3,000 random plans of every law, legs
-//! of 0.5 to 2,000 m/s^2, the worst shortfall was 6e-8).
+//! evaluation per sample, only when they are wanted). A local maximum
+//! between two samples shows as a slope that changes from rising to
+//! falling, whatever its height at the samples: such brackets whose
+//! linear extrapolation from either end may beat the largest sample are
+//! refined by golden-section search. Only two local maxima and a minimum
+//! between them within one sample interval could hide (a wiggle shorter
+//! than a quarter of the shortest segment). Where a motor's speed changes
+//! sign between two samples its Coulomb friction jumps: the torque's
+//! supremum there is taken at the crossing, found by Newton's method.
+//!
+//! The tests compare every peak with a ten times finer sampling of every
+//! piece (on 3,000 random plans of every law, legs of 0.5 to 2,000 m/s^2,
+//! the worst shortfall was 6e-8).
 
 use super::gate::GatePlan;
+use super::sampling::for_each_sample;
 use crate::error::Limit;
 use crate::maximize::golden;
 use crate::real::{c, Real};
-use crate::robot::{ArmMotion, Robot};
+use crate::robot::{ArmMotion, JointState, Robot, Torques};
 use crate::Error;
 use core::cell::Cell;
+use nalgebra::Vector4;
 
-/// Sampling intervals per plan, shared among its pieces by length.
-pub const GRID: usize = 64;
-/// Fewest sampling intervals of any piece between two breakpoints.
-pub const MIN_PER_PIECE: usize = 2;
-/// Sampling intervals per feature time of the moving legs' segments
-/// ([`crate::motion::Segment::feature_time`]).
-pub const PER_FEATURE: usize = 2;
-/// Most breakpoints of a plan: 3 legs of up to 7 segments, plus leg ends.
-const MAX_BREAKS: usize = 3 * (crate::motion::segment::MAX_SEGMENTS + 1);
 /// Brackets of local maxima kept for refinement, per quantity.
 const CANDIDATES: usize = 12;
 /// Golden-section steps per refined peak (brackets shrink to 0.618^12 =
-/// 0.3 % of two sample intervals).
+/// 0.3 % of a sample interval).
 const REFINE_STEPS: usize = 12;
-/// Where a piece's one-sided limits are sampled, as a share of its length
-/// after its start and before its end.
-const ONE_SIDED: f64 = 1e-9;
-/// The step of the one-sided differences that give the jerk's and the
-/// torque's slopes, as a share of the sample interval.
-const DIFFERENCE_STEP: f64 = 1e-4;
+/// Newton steps to the instant where a motor's speed changes sign.
+const COULOMB_STEPS: usize = 12;
 
-/// Peak arm quantities over a plan: for each, the value, the chain
-/// (1..=4) and the time (s).
+/// The largest value of one quantity over a plan and the four chains.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Peak<T> {
+    /// The value (in the quantity's unit).
+    pub value: T,
+    /// Chain (1..=4) where it is reached.
+    pub chain: u8,
+    /// When (s).
+    pub time: T,
+}
+
+/// Peak arm quantities over a plan.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArmPeaks<T> {
     /// Peak |angular velocity| over all arms (rad/s).
@@ -82,35 +66,19 @@ pub struct ArmPeaks<T> {
     pub qdd_chain: u8,
     /// Time of the peak angular acceleration (s).
     pub qdd_time: T,
-    /// Peak |angular jerk| over all arms (rad/s^3), between the instants
-    /// where a law's acceleration jumps (there the jerk is an impulse).
-    pub qddd: T,
-    /// Chain (1..=4) with the peak angular jerk.
-    pub qddd_chain: u8,
-    /// Time of the peak angular jerk (s).
-    pub qddd_time: T,
-    /// Peak |motor torque| over all motors (N m, at the motor shaft).
-    pub torque: T,
-    /// Chain (1..=4) with the peak motor torque.
-    pub torque_chain: u8,
-    /// Time of the peak motor torque (s).
-    pub torque_time: T,
+    /// Peak |angular jerk| over all arms (rad/s^3; between the instants
+    /// where a law's acceleration jumps, where the jerk is an impulse).
+    /// `None` where it was not asked for ([`arm_peaks`] always gives it).
+    pub qddd: Option<Peak<T>>,
+    /// Peak |motor torque| over all motors (N m, at the motor shaft);
+    /// `None` where it was not asked for ([`arm_peaks`] always gives it).
+    pub torque: Option<Peak<T>>,
 }
 
 impl<T: Real> ArmPeaks<T> {
-    /// Peak motor speed (rad/s): the arm's peak velocity through the gear.
+    /// Peak motor speed (rad/s): the arms' peak velocity through the gear.
     pub fn motor_speed(&self, robot: &Robot<T>) -> T {
         self.qd * robot.dynamics().motor.gear_ratio
-    }
-
-    /// The peak of quantity `q` as (value, chain, time).
-    fn peak(&self, q: usize) -> (T, u8, T) {
-        match q {
-            0 => (self.qd, self.qd_chain, self.qd_time),
-            1 => (self.qdd, self.qdd_chain, self.qdd_time),
-            2 => (self.qddd, self.qddd_chain, self.qddd_time),
-            _ => (self.torque, self.torque_chain, self.torque_time),
-        }
     }
 }
 
@@ -173,7 +141,7 @@ impl<T: Real> ArmLimits<T> {
         Ok(())
     }
 
-    /// The limit of each quantity of a scan, with its name.
+    /// The limit of each quantity, in the order of [`Quantities`].
     fn of(&self) -> [(Option<T>, Limit); 4] {
         [
             (Some(self.qd_max), Limit::ArmVelocity),
@@ -182,6 +150,28 @@ impl<T: Real> ArmLimits<T> {
             (self.torque_max, Limit::MotorTorque),
         ]
     }
+
+    /// What a scan against these limits must follow.
+    pub(crate) fn wants(&self) -> Wants {
+        Wants {
+            jerk: self.qddd_max.is_some(),
+            torque: self.torque_max.is_some(),
+        }
+    }
+}
+
+/// Which of the optional quantities a scan follows.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Wants {
+    pub(crate) jerk: bool,
+    pub(crate) torque: bool,
+}
+
+impl Wants {
+    const ALL: Wants = Wants {
+        jerk: true,
+        torque: true,
+    };
 }
 
 /// Either the peaks, or the first limit found violated and when.
@@ -191,48 +181,44 @@ pub(crate) enum Scan<T> {
     Violated(Limit, T),
 }
 
-/// The quantities a scan follows, in the order of [`ArmPeaks::peak`]:
-/// |qd|, |qdd|, |qddd| and |motor torque| of each chain, with their
-/// slopes: analytic for the first two (qdd and qddd), one-sided
-/// differences over `step` (s) to the motion `next` for the others; no
-/// slopes without `next`.
-fn quantities<T: Real>(
-    m: &ArmMotion<T>,
-    next: Option<(&ArmMotion<T>, T)>,
-) -> [[(T, Option<T>); 4]; 4] {
-    let j = &m.joints;
-    let sign = |x: T| if x < T::zero() { -T::one() } else { T::one() };
-    let slope = |now: T, later: Option<T>| {
-        next.and_then(|(_, step)| later.map(|later| (later.abs() - now.abs()) / step))
-    };
-    let have = next.is_some();
-    core::array::from_fn(|i| {
-        let n = next.map(|(n, _)| n);
-        [
-            (j.qd[i].abs(), have.then(|| sign(j.qd[i]) * j.qdd[i])),
-            (j.qdd[i].abs(), have.then(|| sign(j.qdd[i]) * m.qddd[i])),
-            (m.qddd[i].abs(), slope(m.qddd[i], n.map(|n| n.qddd[i]))),
-            (
-                m.torques.motor[i].abs(),
-                slope(m.torques.motor[i], n.map(|n| n.torques.motor[i])),
-            ),
-        ]
-    })
-    .transpose4()
+/// One chain's |qd|, |qdd|, |qddd| and |motor torque| at an instant, in
+/// this order, with their slopes where known.
+type Quantities<T> = [[(T, Option<T>); 4]; 4];
+
+/// The arms at an instant, as far as a scan wants them.
+#[derive(Clone, Copy)]
+struct Arms<T> {
+    joints: JointState<T>,
+    qddd: Vector4<T>,
+    torques: Option<Torques<T>>,
 }
 
-/// Transposing a 4x4 array of per-chain quantities.
-trait Transpose4<V> {
-    fn transpose4(self) -> [[V; 4]; 4];
-}
-
-impl<V: Copy> Transpose4<V> for [[V; 4]; 4] {
-    fn transpose4(self) -> [[V; 4]; 4] {
-        core::array::from_fn(|q| core::array::from_fn(|i| self[i][q]))
+/// The arms at time `t` of `plan`: with the torques only if wanted.
+fn arms_at<T: Real>(
+    robot: &Robot<T>,
+    plan: &GatePlan<T>,
+    t: T,
+    torque: bool,
+) -> Result<Arms<T>, Error> {
+    let (s, jerk) = plan.state_with_jerk(t);
+    if torque {
+        let m = robot.arm_motion(&s.pose, &s.velocity, &s.acceleration, &jerk)?;
+        Ok(Arms {
+            joints: m.joints,
+            qddd: m.qddd,
+            torques: Some(m.torques),
+        })
+    } else {
+        let (joints, qddd) = robot.joint_jerk(&s.pose, &s.velocity, &s.acceleration, &jerk)?;
+        Ok(Arms {
+            joints,
+            qddd,
+            torques: None,
+        })
     }
 }
 
-/// The arms' motion at time `t` of `plan`.
+/// The arms' full motion at time `t` of `plan`.
 pub(crate) fn motion_at<T: Real>(
     robot: &Robot<T>,
     plan: &GatePlan<T>,
@@ -242,97 +228,48 @@ pub(crate) fn motion_at<T: Real>(
     robot.arm_motion(&s.pose, &s.velocity, &s.acceleration, &jerk)
 }
 
-/// The largest of each quantity over the chains at time `t` (values only).
+/// The quantities of `a` (module docs): slopes analytic for |qd| and
+/// |qdd|, one-sided differences over `step` (s) to `next` for the others
+/// (none without `next`); zeros for the quantities not followed.
+fn quantities<T: Real>(a: &Arms<T>, next: Option<(&Arms<T>, T)>) -> Quantities<T> {
+    let j = &a.joints;
+    let sign = |x: T| if x < T::zero() { -T::one() } else { T::one() };
+    let slope = |now: T, later: Option<T>| {
+        next.and_then(|(_, step)| later.map(|l| (l.abs() - now.abs()) / step))
+    };
+    let n = next.map(|(n, _)| n);
+    let torque = |a: &Arms<T>, i: usize| a.torques.map(|t| t.motor[i]);
+    let per_chain: [[(T, Option<T>); 4]; 4] = core::array::from_fn(|i| {
+        let tau = torque(a, i).unwrap_or(T::zero());
+        [
+            (j.qd[i].abs(), Some(sign(j.qd[i]) * j.qdd[i])),
+            (j.qdd[i].abs(), Some(sign(j.qdd[i]) * a.qddd[i])),
+            (a.qddd[i].abs(), slope(a.qddd[i], n.map(|n| n.qddd[i]))),
+            (tau.abs(), slope(tau, n.and_then(|n| torque(n, i)))),
+        ]
+    });
+    core::array::from_fn(|q| core::array::from_fn(|i| per_chain[i][q]))
+}
+
+/// The largest of each quantity over the chains at time `t` (values only;
+/// zero for those not wanted).
 pub(crate) fn arm_maxima<T: Real>(
     robot: &Robot<T>,
     plan: &GatePlan<T>,
     t: T,
+    wants: Wants,
 ) -> Result<[T; 4], Error> {
-    let q = quantities(&motion_at(robot, plan, t)?, None);
+    let q = quantities(&arms_at(robot, plan, t, wants.torque)?, None);
     Ok(q.map(|chains| chains.iter().fold(T::zero(), |m, v| m.max(v.0))))
 }
 
 /// Peak arm velocity, acceleration and jerk and motor torque along `plan`.
 pub fn arm_peaks<T: Real>(robot: &Robot<T>, plan: &GatePlan<T>) -> Result<ArmPeaks<T>, Error> {
-    match scan(robot, plan, None)? {
+    match scan(robot, plan, None, Wants::ALL)? {
         Scan::Peaks(p) => Ok(p),
         // Not reached: without limits nothing is violated.
         Scan::Violated(limit, _) => Err(Error::Infeasible { limit }),
     }
-}
-
-/// The breakpoints of `plan` strictly inside it, sorted, with 0 and the
-/// plan's end: the ends of its pieces; returns how many.
-fn piece_ends<T: Real>(plan: &GatePlan<T>) -> ([T; MAX_BREAKS + 2], usize) {
-    let total = plan.duration();
-    let mut ends = [T::zero(); MAX_BREAKS + 2];
-    let mut n = 1;
-    plan.for_each_breakpoint(|t| {
-        if n <= MAX_BREAKS && t > T::zero() && t < total {
-            ends[n] = t;
-            n += 1;
-        }
-    });
-    ends[n] = total;
-    n += 1;
-    ends[..n].sort_unstable_by(|a, b| a.partial_cmp(b).unwrap_or(core::cmp::Ordering::Equal));
-    (ends, n)
-}
-
-/// The shortest [`crate::motion::Segment::feature_time`] of the legs moving at time `t`
-/// of `plan` (s), or `None` when no leg moves.
-fn feature_time<T: Real>(plan: &GatePlan<T>, t: T) -> Option<T> {
-    let mut shortest: Option<T> = None;
-    for (leg, &start) in plan.legs().legs.iter().zip(plan.starts().iter()) {
-        let (u, segments) = (t - start, leg.profile.segments());
-        if !(u > T::zero() && u < leg.duration()) {
-            continue;
-        }
-        let Some(i) = segments.iter().rposition(|s| u >= s.start) else {
-            continue;
-        };
-        let end = segments.get(i + 1).map_or(leg.duration(), |n| n.start);
-        let tau = segments[i].feature_time(end - segments[i].start);
-        shortest = Some(shortest.map_or(tau, |s| s.min(tau)));
-    }
-    shortest
-}
-
-/// Calls `f(t, step)` for every sample time `t` of `plan` in time order
-/// (see the module docs), with a small step (s) that stays inside the
-/// sample's piece, for a one-sided difference; stops at the first `Err`.
-fn for_each_sample<T: Real, E>(
-    plan: &GatePlan<T>,
-    mut f: impl FnMut(T, T) -> Result<(), E>,
-) -> Result<(), E> {
-    let total = plan.duration();
-    let (ends, n) = piece_ends(plan);
-    for w in ends[..n].windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let len = b - a;
-        if !(len > T::zero()) {
-            continue;
-        }
-        let count =
-            |x: T| nalgebra::try_convert::<T, f64>(x.ceil()).map_or(0, |x| x.min(1e6) as usize);
-        let by_share = count(len / total * c(GRID as f64));
-        let by_feature = feature_time(plan, (a + b) * c(0.5))
-            .map_or(0, |tau| count(len / tau * c(PER_FEATURE as f64)));
-        let k = by_share.max(by_feature).max(MIN_PER_PIECE);
-        // Both one-sided limits at the piece's ends: at a breakpoint itself
-        // a leg that starts there is still at rest, so its right limit
-        // (the constant-acceleration law's full acceleration) is only seen
-        // just after it.
-        let h = len / c(k as f64);
-        let (edge, step) = (len * c(ONE_SIDED), h * c(DIFFERENCE_STEP));
-        f(a + edge, step)?;
-        for i in 1..k {
-            f(a + h * c(i as f64), step)?;
-        }
-        f(b - edge, -step)?;
-    }
-    // The end itself, at rest on the place pose.
-    f(total, -T::zero())
 }
 
 /// A bracket of a local maximum of one chain's quantity: the chain, the
@@ -345,21 +282,24 @@ struct Candidate<T> {
     bracket: (T, T),
 }
 
-/// One chain's quantity at a sample, with its slope (`None` at the end).
-#[derive(Clone, Copy)]
-struct Sample<T> {
-    t: T,
-    value: T,
-    slope: Option<T>,
-}
-
-/// Samples and refines the peaks; with `limits`, stops at the first
-/// sample or refined peak above a limit.
+/// Samples and refines the peaks of what `wants` asks for beside |qd| and
+/// |qdd|; with `limits`, stops at the first sample or refined peak above
+/// a limit (the limits' own optional quantities are then followed too).
 pub(crate) fn scan<T: Real>(
     robot: &Robot<T>,
     plan: &GatePlan<T>,
     limits: Option<&ArmLimits<T>>,
+    wants: Wants,
 ) -> Result<Scan<T>, Error> {
+    let wants = match limits {
+        Some(l) => Wants {
+            jerk: wants.jerk || l.wants().jerk,
+            torque: wants.torque || l.wants().torque,
+        },
+        None => wants,
+    };
+    let followed = [true, true, wants.jerk, wants.torque];
+    let second = wants.jerk || wants.torque;
     let none = Candidate {
         reach: -T::one(),
         chain: 0,
@@ -367,51 +307,57 @@ pub(crate) fn scan<T: Real>(
     };
     let mut best = [(T::zero(), 1u8, T::zero()); 4];
     let mut candidates = [[none; CANDIDATES]; 4];
-    // The sample before this one, of each quantity and chain.
-    let mut previous: Option<[[Sample<T>; 4]; 4]> = None;
+    // The sample before this one: its time, quantities and motor speeds.
+    let mut previous: Option<(T, Quantities<T>, Vector4<T>)> = None;
     let bounds = limits.map(ArmLimits::of);
+    let coulomb = wants.torque && robot.dynamics().motor.coulomb > T::zero();
     let mut violated = None;
     let sampled = for_each_sample(plan, |t, step| {
-        let now = motion_at(robot, plan, t)?;
-        let next = if step != T::zero() {
-            Some((motion_at(robot, plan, t + step)?, step))
+        let now = arms_at(robot, plan, t, wants.torque)?;
+        let next = if second && step != T::zero() {
+            Some((arms_at(robot, plan, t + step, wants.torque)?, step))
         } else {
             None
         };
-        let values = quantities(&now, next.as_ref().map(|(m, s)| (m, *s)));
-        let here = values.map(|chains| chains.map(|(value, slope)| Sample { t, value, slope }));
-        for q in 0..4 {
+        let here = quantities(&now, next.as_ref().map(|(a, s)| (a, *s)));
+        for q in (0..4).filter(|&q| followed[q]) {
             for i in 0..4 {
-                let h = here[q][i];
-                if h.value > best[q].0 {
-                    best[q] = (h.value, i as u8 + 1, t);
+                let (value, slope) = here[q][i];
+                if value > best[q].0 {
+                    best[q] = (value, i as u8 + 1, t);
                 }
-                let Some(before) = previous.map(|w| w[q][i]) else {
+                let Some((t0, before, _)) = &previous else {
                     continue;
                 };
-                let found = match (before.slope, h.slope) {
-                    (Some(d0), Some(d1)) if d0 > T::zero() && d1 < T::zero() => {
-                        let dt = h.t - before.t;
-                        Some((
-                            (before.value + d0 * dt).max(h.value - d1 * dt),
-                            (before.t, h.t),
-                        ))
+                let (v0, d0) = before[q][i];
+                if let (Some(d0), Some(d1)) = (d0, slope) {
+                    if d0 > T::zero() && d1 < T::zero() {
+                        let dt = t - *t0;
+                        let reach = (v0 + d0 * dt).max(value - d1 * dt);
+                        keep_largest(
+                            &mut candidates[q],
+                            Candidate {
+                                reach,
+                                chain: i,
+                                bracket: (*t0, t),
+                            },
+                        );
                     }
-                    _ => None,
-                };
-                if let Some((reach, bracket)) = found {
-                    keep_largest(
-                        &mut candidates[q],
-                        Candidate {
-                            reach,
-                            chain: i,
-                            bracket,
-                        },
-                    );
                 }
             }
         }
-        previous = Some(here);
+        let speed = now.joints.qd * robot.dynamics().motor.gear_ratio;
+        if let (true, Some((t0, _, before))) = (coulomb, &previous) {
+            for i in 0..4 {
+                if before[i] * speed[i] < T::zero() {
+                    let (value, at) = coulomb_peak(robot, plan, i, (*t0, before[i]), t)?;
+                    if value > best[3].0 {
+                        best[3] = (value, i as u8 + 1, at);
+                    }
+                }
+            }
+        }
+        previous = Some((t, here, speed));
         if let Some(b) = &bounds {
             if let Some(q) = (0..4).find(|&q| b[q].0.is_some_and(|l| best[q].0 > l)) {
                 violated = Some((b[q].1, best[q].2));
@@ -425,7 +371,7 @@ pub(crate) fn scan<T: Real>(
     }
     sampled?;
     let failure = Cell::new(None);
-    for q in 0..4 {
+    for q in (0..4).filter(|&q| followed[q]) {
         // The extrapolation from a bracket's ends bounds its peak (where the
         // quantity is concave): only those that may beat the largest sample.
         let floor = best[q].0 * c(0.995);
@@ -433,8 +379,8 @@ pub(crate) fn scan<T: Real>(
             if !(cand.reach >= floor) || !(cand.bracket.1 > cand.bracket.0) {
                 continue;
             }
-            let f = |t: T| match motion_at(robot, plan, t) {
-                Ok(m) => quantities(&m, None)[q][cand.chain].0,
+            let f = |t: T| match arms_at(robot, plan, t, q == 3) {
+                Ok(a) => quantities(&a, None)[q][cand.chain].0,
                 Err(e) => {
                     failure.set(Some(e));
                     T::zero()
@@ -449,26 +395,73 @@ pub(crate) fn scan<T: Real>(
             }
         }
     }
-    let out = ArmPeaks {
+    if let Some(b) = &bounds {
+        if let Some(q) = (0..4).find(|&q| b[q].0.is_some_and(|l| best[q].0 > l)) {
+            return Ok(Scan::Violated(b[q].1, best[q].2));
+        }
+    }
+    let peak = |q: usize| {
+        followed[q].then_some(Peak {
+            value: best[q].0,
+            chain: best[q].1,
+            time: best[q].2,
+        })
+    };
+    Ok(Scan::Peaks(ArmPeaks {
         qd: best[0].0,
         qd_chain: best[0].1,
         qd_time: best[0].2,
         qdd: best[1].0,
         qdd_chain: best[1].1,
         qdd_time: best[1].2,
-        qddd: best[2].0,
-        qddd_chain: best[2].1,
-        qddd_time: best[2].2,
-        torque: best[3].0,
-        torque_chain: best[3].1,
-        torque_time: best[3].2,
-    };
-    if let Some(b) = &bounds {
-        if let Some(q) = (0..4).find(|&q| b[q].0.is_some_and(|l| out.peak(q).0 > l)) {
-            return Ok(Scan::Violated(b[q].1, out.peak(q).2));
+        qddd: peak(2),
+        torque: peak(3),
+    }))
+}
+
+/// Where chain `i`'s motor speed changes sign between `(t0, w0)` and `t1`
+/// its Coulomb friction jumps by twice `tau_c`, and the torque's supremum
+/// there is the larger one-sided limit, `|tau| + tau_c` of the torque
+/// without friction at the crossing. The crossing is found by Newton's
+/// method on the arm velocity (its slope is the acceleration), kept inside
+/// the bracket by bisection. Returns (value, time).
+fn coulomb_peak<T: Real>(
+    robot: &Robot<T>,
+    plan: &GatePlan<T>,
+    i: usize,
+    (mut t0, w0): (T, T),
+    mut t1: T,
+) -> Result<(T, T), Error> {
+    let mut t = (t0 + t1) * c(0.5);
+    let mut m = motion_at(robot, plan, t)?;
+    for _ in 0..COULOMB_STEPS {
+        let (qd, qdd) = (m.joints.qd[i], m.joints.qdd[i]);
+        if qd == T::zero() || !(t1 - t0 > T::zero()) {
+            break;
         }
+        if (qd > T::zero()) == (w0 > T::zero()) {
+            t0 = t;
+        } else {
+            t1 = t;
+        }
+        let newton = t - qd / qdd;
+        t = if newton > t0 && newton < t1 {
+            newton
+        } else {
+            (t0 + t1) * c(0.5)
+        };
+        m = motion_at(robot, plan, t)?;
     }
-    Ok(Scan::Peaks(out))
+    let coulomb = robot.dynamics().motor.coulomb;
+    let speed = m.torques.motor_speed[i];
+    let friction = if speed > T::zero() {
+        coulomb
+    } else if speed < T::zero() {
+        -coulomb
+    } else {
+        T::zero()
+    };
+    Ok(((m.torques.motor[i] - friction).abs() + coulomb, t))
 }
 
 /// Puts `c` among the brackets that reach highest, dropping the lowest.

@@ -417,7 +417,7 @@ pub fn constrained<T: Real>(
         if let Some((corner, offset)) = witness {
             let t = plan.starts()[corner] + offset;
             if t > T::zero() && t < plan.duration() {
-                if let Ok(m) = arm_maxima(robot, &plan, t) {
+                if let Ok(m) = arm_maxima(robot, &plan, t, limits.wants()) {
                     if let Some(limit) = violation(limits, &m) {
                         last = Error::Infeasible { limit };
                         continue;
@@ -425,7 +425,7 @@ pub fn constrained<T: Real>(
                 }
             }
         }
-        match scan(robot, &plan, Some(limits)) {
+        match scan(robot, &plan, Some(limits), limits.wants()) {
             Ok(Scan::Peaks(peaks)) => return Ok(Selection { plan, peaks }),
             Ok(Scan::Violated(limit, t)) => {
                 last = Error::Infeasible { limit };

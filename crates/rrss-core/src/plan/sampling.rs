@@ -1,0 +1,110 @@
+//! Where a plan is sampled to find the arms' peaks ([`mod@super::arm_peaks`])
+//! and the torque a faster plan needs ([`super::scaling`]).
+//!
+//! The breakpoints of the legs (segment starts and ends, shifted by each
+//! leg's start) cut the plan into pieces inside which every leg is one
+//! closed-form segment, so the arm quantities are smooth there; at the
+//! breakpoints they may have kinks (and, for the constant-acceleration
+//! law, jumps). Every piece is sampled on its own, with the most of
+//! * [`MIN_PER_PIECE`] intervals,
+//! * its share of [`GRID`] intervals over the plan (`ceil(GRID len / T)`),
+//! * [`PER_FEATURE`] intervals per feature time of the segments moving in
+//!   it (a quarter period of a harmonic, the duration over the degree of
+//!   an acceleration polynomial: [`crate::motion::Segment::feature_time`]),
+//!
+//! the one-sided limits at both its ends included (at a breakpoint itself
+//! a leg that starts there is still at rest, so its right limit, the
+//! constant-acceleration law's full acceleration, is only seen just after
+//! it). So a short leg inside a long plan is sampled as densely as a long
+//! one (a fixed grid over the plan once missed the peak of a short lift
+//! inside a long traverse: 9.3 rad/s^2 where the true peak was 1,935), and
+//! a whole 3-4-5 or cycloidal leg in one segment gets samples for each of
+//! its bumps.
+
+use super::gate::GatePlan;
+use crate::real::{c, Real};
+
+/// Sampling intervals per plan, shared among its pieces by length.
+pub const GRID: usize = 64;
+/// Fewest sampling intervals of any piece between two breakpoints.
+pub const MIN_PER_PIECE: usize = 2;
+/// Sampling intervals per feature time of the moving legs' segments
+/// ([`crate::motion::Segment::feature_time`]).
+pub const PER_FEATURE: usize = 2;
+/// Most breakpoints of a plan: 3 legs of up to 7 segments, plus leg ends.
+const MAX_BREAKS: usize = 3 * (crate::motion::segment::MAX_SEGMENTS + 1);
+/// Where a piece's one-sided limits are sampled, as a share of its length
+/// after its start and before its end.
+const ONE_SIDED: f64 = 1e-9;
+/// The step of the one-sided differences the callers take, as a share of
+/// the sample interval.
+const DIFFERENCE_STEP: f64 = 1e-4;
+
+/// The breakpoints of `plan` strictly inside it, sorted, with 0 and the
+/// plan's end: the ends of its pieces; returns how many.
+fn piece_ends<T: Real>(plan: &GatePlan<T>) -> ([T; MAX_BREAKS + 2], usize) {
+    let total = plan.duration();
+    let mut ends = [T::zero(); MAX_BREAKS + 2];
+    let mut n = 1;
+    plan.for_each_breakpoint(|t| {
+        if n <= MAX_BREAKS && t > T::zero() && t < total {
+            ends[n] = t;
+            n += 1;
+        }
+    });
+    ends[n] = total;
+    n += 1;
+    ends[..n].sort_unstable_by(|a, b| a.partial_cmp(b).unwrap_or(core::cmp::Ordering::Equal));
+    (ends, n)
+}
+
+/// The shortest [`crate::motion::Segment::feature_time`] of the legs
+/// moving at time `t` of `plan` (s), or `None` when no leg moves.
+fn feature_time<T: Real>(plan: &GatePlan<T>, t: T) -> Option<T> {
+    let mut shortest: Option<T> = None;
+    for (leg, &start) in plan.legs().legs.iter().zip(plan.starts().iter()) {
+        let (u, segments) = (t - start, leg.profile.segments());
+        if !(u > T::zero() && u < leg.duration()) {
+            continue;
+        }
+        let Some(i) = segments.iter().rposition(|s| u >= s.start) else {
+            continue;
+        };
+        let end = segments.get(i + 1).map_or(leg.duration(), |n| n.start);
+        let tau = segments[i].feature_time(end - segments[i].start);
+        shortest = Some(shortest.map_or(tau, |s| s.min(tau)));
+    }
+    shortest
+}
+
+/// Calls `f(t, step)` for every sample time `t` of `plan` in time order
+/// (module docs), with a small signed step (s) that stays inside the
+/// sample's piece, for a one-sided difference (0 at the plan's end, at
+/// rest); stops at the first `Err`.
+pub(crate) fn for_each_sample<T: Real, E>(
+    plan: &GatePlan<T>,
+    mut f: impl FnMut(T, T) -> Result<(), E>,
+) -> Result<(), E> {
+    let total = plan.duration();
+    let (ends, n) = piece_ends(plan);
+    let count = |x: T| nalgebra::try_convert::<T, f64>(x.ceil()).map_or(0, |x| x.min(1e6) as usize);
+    for w in ends[..n].windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = b - a;
+        if !(len > T::zero()) {
+            continue;
+        }
+        let by_share = count(len / total * c(GRID as f64));
+        let by_feature = feature_time(plan, (a + b) * c(0.5))
+            .map_or(0, |tau| count(len / tau * c(PER_FEATURE as f64)));
+        let k = by_share.max(by_feature).max(MIN_PER_PIECE);
+        let h = len / c(k as f64);
+        let (edge, step) = (len * c(ONE_SIDED), h * c(DIFFERENCE_STEP));
+        f(a + edge, step)?;
+        for i in 1..k {
+            f(a + h * c(i as f64), step)?;
+        }
+        f(b - edge, -step)?;
+    }
+    f(total, T::zero())
+}
