@@ -4,6 +4,7 @@
 
 use nalgebra::{Vector3, Vector4};
 use rrss_core::motion::law::LAW_NAMES;
+use rrss_core::plan::MotorDuty;
 use rrss_core::{Bodies, Dynamics, GateLegs, GateMove, GatePlan, GateSpec, Law, Motor, Robot};
 use rrss_tests::{cases, Rng};
 
@@ -390,4 +391,107 @@ fn bad_parameters_are_named() {
     let mut bad = d;
     bad.motor.gear_ratio = f64::NAN;
     assert!(with(bad).contains("gear_ratio"));
+}
+
+#[test]
+fn motor_duty_agrees_with_dense_integration() {
+    // Peak and RMS torque and peak speed of each motor against a dense
+    // sampling written here: the RMS by the trapezoid rule on 20,000
+    // intervals plus both sides of every breakpoint, the peaks by the
+    // maxima of the samples.
+    let mut rng = Rng::new(67);
+    for _ in 0..10 {
+        let (b, tc) = (rng.range(0.0, 1e-4), rng.range(0.0, 0.01));
+        let robot = random_robot(&mut rng, b, tc);
+        let plan = random_plan(&mut rng, &robot);
+        let duty = MotorDuty::of_plan(&robot, &plan).unwrap();
+        let mut times: Vec<f64> = (0..=20_000)
+            .map(|i| plan.duration() * i as f64 / 20_000.0)
+            .collect();
+        // Both sides of every jump, the start and the end included (a law
+        // of constant acceleration starts at full acceleration).
+        times.extend([1e-12, plan.duration() - 1e-12]);
+        plan.for_each_breakpoint(|t| {
+            if t > 0.0 && t < plan.duration() {
+                times.extend([t - 1e-12, t + 1e-12]);
+            }
+        });
+        times.sort_by(f64::total_cmp);
+        let tau = |t: f64| {
+            let s = plan.state(t);
+            robot
+                .inverse_dynamics(&s.pose, &s.velocity, &s.acceleration)
+                .unwrap()
+        };
+        let samples: Vec<_> = times.iter().map(|&t| tau(t)).collect();
+        let mut square = Vector4::zeros();
+        let (mut peak, mut speed) = (Vector4::<f64>::zeros(), Vector4::<f64>::zeros());
+        for (w, s) in times.windows(2).zip(samples.windows(2)) {
+            let (a, b) = (
+                s[0].motor.component_mul(&s[0].motor),
+                s[1].motor.component_mul(&s[1].motor),
+            );
+            square += (a + b) * (0.5 * (w[1] - w[0]));
+        }
+        for s in &samples {
+            peak = peak.sup(&s.motor.abs());
+            speed = speed.sup(&s.motor_speed.abs());
+        }
+        let rms = (square / plan.duration()).map(f64::sqrt);
+        for i in 0..4 {
+            assert!(
+                (duty.rms_torque()[i] - rms[i]).abs() <= 1e-5 * rms[i],
+                "rms {} vs {}",
+                duty.rms_torque()[i],
+                rms[i]
+            );
+            assert!(
+                duty.peak_torque[i] >= peak[i] * (1.0 - 1e-6)
+                    && duty.peak_torque[i] <= peak[i] * 1.005,
+                "peak {i}: {} vs {}",
+                duty.peak_torque[i],
+                peak[i]
+            );
+            assert!(
+                duty.peak_speed[i] >= speed[i] * (1.0 - 1e-6)
+                    && duty.peak_speed[i] <= speed[i] * 1.005
+            );
+        }
+        // The use of the motor's ratings.
+        let m = robot.dynamics().motor;
+        let u = duty.use_of(&m);
+        assert!((u.rms_torque - duty.rms_torque() / m.rated_torque).amax() < 1e-15);
+        assert!((u.peak_torque - duty.peak_torque / m.peak_torque).amax() < 1e-15);
+        assert!((u.speed - duty.peak_speed / m.max_speed).amax() < 1e-15);
+    }
+}
+
+#[test]
+fn a_cycle_duty_joins_moves_and_dwells() {
+    let mut rng = Rng::new(71);
+    let robot = Robot::default();
+    let (a, b) = (random_plan(&mut rng, &robot), random_plan(&mut rng, &robot));
+    let (da, db) = (
+        MotorDuty::of_plan(&robot, &a).unwrap(),
+        MotorDuty::of_plan(&robot, &b).unwrap(),
+    );
+    let hold = robot
+        .inverse_dynamics(&a.legs().gate.place, &Vector4::zeros(), &Vector4::zeros())
+        .unwrap()
+        .motor;
+    let cycle = da.then(&MotorDuty::rest(hold, 0.2)).then(&db);
+    assert!((cycle.duration - (a.duration() + 0.2 + b.duration())).abs() < 1e-15);
+    let expected =
+        (da.torque_squared + hold.component_mul(&hold) * 0.2 + db.torque_squared) / cycle.duration;
+    assert!((cycle.rms_torque() - expected.map(f64::sqrt)).amax() < 1e-15);
+    for i in 0..4 {
+        let peak = da.peak_torque[i].max(db.peak_torque[i]).max(hold[i].abs());
+        assert_eq!(cycle.peak_torque[i], peak);
+        if db.peak_torque[i] > da.peak_torque[i].max(hold[i].abs()) {
+            assert_eq!(
+                cycle.peak_torque_time[i],
+                a.duration() + 0.2 + db.peak_torque_time[i]
+            );
+        }
+    }
 }

@@ -32,8 +32,8 @@ use crate::Error;
 use core::cell::Cell;
 use nalgebra::Vector4;
 
-/// Brackets of local maxima kept for refinement, per quantity.
-const CANDIDATES: usize = 12;
+/// Brackets of local maxima kept for refinement, per quantity and chain.
+const CANDIDATES: usize = 4;
 /// Golden-section steps per refined peak (brackets shrink to 0.618^12 =
 /// 0.3 % of a sample interval).
 const REFINE_STEPS: usize = 12;
@@ -156,29 +156,59 @@ impl<T: Real> ArmLimits<T> {
         Wants {
             jerk: self.qddd_max.is_some(),
             torque: self.torque_max.is_some(),
+            per_chain: false,
         }
     }
 }
 
-/// Which of the optional quantities a scan follows.
+/// Which of the optional quantities a scan follows, and whether it
+/// refines every chain's peak or only those that may be the largest.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Wants {
     pub(crate) jerk: bool,
     pub(crate) torque: bool,
+    pub(crate) per_chain: bool,
 }
 
 impl Wants {
     const ALL: Wants = Wants {
         jerk: true,
         torque: true,
+        per_chain: false,
     };
 }
 
-/// Either the peaks, or the first limit found violated and when.
+/// Either the peaks (over the chains, and of each chain as (value,
+/// time) per quantity and chain), or the first limit found violated and
+/// when.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Scan<T> {
-    Peaks(ArmPeaks<T>),
+    Peaks(ArmPeaks<T>, [[(T, T); 4]; 4]),
     Violated(Limit, T),
+}
+
+/// The largest value so far of each quantity and chain, and when.
+#[derive(Clone, Copy)]
+struct Bests<T>([[(T, T); 4]; 4]);
+
+impl<T: Real> Bests<T> {
+    /// Keeps `value` at time `t` if it beats quantity `q`'s best on chain `i`.
+    fn offer(&mut self, q: usize, i: usize, value: T, t: T) {
+        if value > self.0[q][i].0 {
+            self.0[q][i] = (value, t);
+        }
+    }
+
+    /// Quantity `q`'s largest value over the chains, its chain (1..=4) and time.
+    fn over_chains(&self, q: usize) -> (T, u8, T) {
+        let mut out = (self.0[q][0].0, 1, self.0[q][0].1);
+        for (i, &(v, t)) in self.0[q].iter().enumerate().skip(1) {
+            if v > out.0 {
+                out = (v, i as u8 + 1, t);
+            }
+        }
+        out
+    }
 }
 
 /// One chain's |qd|, |qdd|, |qddd| and |motor torque| at an instant, in
@@ -266,19 +296,18 @@ pub(crate) fn arm_maxima<T: Real>(
 /// Peak arm velocity, acceleration and jerk and motor torque along `plan`.
 pub fn arm_peaks<T: Real>(robot: &Robot<T>, plan: &GatePlan<T>) -> Result<ArmPeaks<T>, Error> {
     match scan(robot, plan, None, Wants::ALL)? {
-        Scan::Peaks(p) => Ok(p),
+        Scan::Peaks(p, _) => Ok(p),
         // Not reached: without limits nothing is violated.
         Scan::Violated(limit, _) => Err(Error::Infeasible { limit }),
     }
 }
 
-/// A bracket of a local maximum of one chain's quantity: the chain, the
-/// sample times around it, and how high it may reach (the larger linear
-/// extrapolation from its ends).
+/// A bracket of a local maximum of one chain's quantity: the sample times
+/// around it, and how high it may reach (the larger linear extrapolation
+/// from its ends).
 #[derive(Clone, Copy)]
 struct Candidate<T> {
     reach: T,
-    chain: usize,
     bracket: (T, T),
 }
 
@@ -295,6 +324,7 @@ pub(crate) fn scan<T: Real>(
         Some(l) => Wants {
             jerk: wants.jerk || l.wants().jerk,
             torque: wants.torque || l.wants().torque,
+            per_chain: wants.per_chain,
         },
         None => wants,
     };
@@ -302,15 +332,19 @@ pub(crate) fn scan<T: Real>(
     let second = wants.jerk || wants.torque;
     let none = Candidate {
         reach: -T::one(),
-        chain: 0,
         bracket: (T::zero(), T::zero()),
     };
-    let mut best = [(T::zero(), 1u8, T::zero()); 4];
-    let mut candidates = [[none; CANDIDATES]; 4];
+    let mut best = Bests([[(T::zero(), T::zero()); 4]; 4]);
+    let mut candidates = [[[none; CANDIDATES]; 4]; 4];
     // The sample before this one: its time, quantities and motor speeds.
     let mut previous: Option<(T, Quantities<T>, Vector4<T>)> = None;
     let bounds = limits.map(ArmLimits::of);
     let coulomb = wants.torque && robot.dynamics().motor.coulomb > T::zero();
+    let over = |best: &Bests<T>| {
+        let b = bounds.as_ref()?;
+        let q = (0..4).find(|&q| b[q].0.is_some_and(|l| best.over_chains(q).0 > l))?;
+        Some((b[q].1, best.over_chains(q).2))
+    };
     let mut violated = None;
     let sampled = for_each_sample(plan, |t, step| {
         let now = arms_at(robot, plan, t, wants.torque)?;
@@ -323,9 +357,7 @@ pub(crate) fn scan<T: Real>(
         for q in (0..4).filter(|&q| followed[q]) {
             for i in 0..4 {
                 let (value, slope) = here[q][i];
-                if value > best[q].0 {
-                    best[q] = (value, i as u8 + 1, t);
-                }
+                best.offer(q, i, value, t);
                 let Some((t0, before, _)) = &previous else {
                     continue;
                 };
@@ -335,10 +367,9 @@ pub(crate) fn scan<T: Real>(
                         let dt = t - *t0;
                         let reach = (v0 + d0 * dt).max(value - d1 * dt);
                         keep_largest(
-                            &mut candidates[q],
+                            &mut candidates[q][i],
                             Candidate {
                                 reach,
-                                chain: i,
                                 bracket: (*t0, t),
                             },
                         );
@@ -351,18 +382,14 @@ pub(crate) fn scan<T: Real>(
             for i in 0..4 {
                 if before[i] * speed[i] < T::zero() {
                     let (value, at) = coulomb_peak(robot, plan, i, (*t0, before[i]), t)?;
-                    if value > best[3].0 {
-                        best[3] = (value, i as u8 + 1, at);
-                    }
+                    best.offer(3, i, value, at);
                 }
             }
         }
         previous = Some((t, here, speed));
-        if let Some(b) = &bounds {
-            if let Some(q) = (0..4).find(|&q| b[q].0.is_some_and(|l| best[q].0 > l)) {
-                violated = Some((b[q].1, best[q].2));
-                return Err(Error::Infeasible { limit: b[q].1 });
-            }
+        if let Some(found) = over(&best) {
+            violated = Some(found);
+            return Err(Error::Infeasible { limit: found.0 });
         }
         Ok(())
     });
@@ -372,66 +399,93 @@ pub(crate) fn scan<T: Real>(
     sampled?;
     let failure = Cell::new(None);
     for q in (0..4).filter(|&q| followed[q]) {
-        // The extrapolation from a bracket's ends bounds its peak (where the
-        // quantity is concave): only those that may beat the largest sample.
-        let floor = best[q].0 * c(0.995);
-        for cand in candidates[q] {
-            if !(cand.reach >= floor) || !(cand.bracket.1 > cand.bracket.0) {
-                continue;
-            }
-            let f = |t: T| match arms_at(robot, plan, t, q == 3) {
-                Ok(a) => quantities(&a, None)[q][cand.chain].0,
-                Err(e) => {
-                    failure.set(Some(e));
-                    T::zero()
-                }
+        for (i, kept) in candidates[q].iter().enumerate() {
+            // The extrapolation from a bracket's ends bounds its peak (where
+            // the quantity is concave): only those that may beat the largest
+            // sample (of the chain, or over the chains).
+            let target = if wants.per_chain {
+                best.0[q][i].0
+            } else {
+                best.over_chains(q).0
             };
-            let (value, at) = golden(&f, cand.bracket.0, cand.bracket.1, REFINE_STEPS);
-            if let Some(e) = failure.get() {
-                return Err(e);
-            }
-            if value > best[q].0 {
-                best[q] = (value, cand.chain as u8 + 1, at);
+            for cand in kept {
+                if !(cand.reach >= target * c(0.995)) || !(cand.bracket.1 > cand.bracket.0) {
+                    continue;
+                }
+                let f = |t: T| match arms_at(robot, plan, t, q == 3) {
+                    Ok(a) => quantities(&a, None)[q][i].0,
+                    Err(e) => {
+                        failure.set(Some(e));
+                        T::zero()
+                    }
+                };
+                let (value, at) = golden(&f, cand.bracket.0, cand.bracket.1, REFINE_STEPS);
+                if let Some(e) = failure.get() {
+                    return Err(e);
+                }
+                best.offer(q, i, value, at);
             }
         }
     }
-    if let Some(b) = &bounds {
-        if let Some(q) = (0..4).find(|&q| b[q].0.is_some_and(|l| best[q].0 > l)) {
-            return Ok(Scan::Violated(b[q].1, best[q].2));
-        }
+    if let Some(found) = over(&best) {
+        return Ok(Scan::Violated(found.0, found.1));
     }
     let peak = |q: usize| {
-        followed[q].then_some(Peak {
-            value: best[q].0,
-            chain: best[q].1,
-            time: best[q].2,
-        })
+        let (value, chain, time) = best.over_chains(q);
+        followed[q].then_some(Peak { value, chain, time })
     };
-    Ok(Scan::Peaks(ArmPeaks {
-        qd: best[0].0,
-        qd_chain: best[0].1,
-        qd_time: best[0].2,
-        qdd: best[1].0,
-        qdd_chain: best[1].1,
-        qdd_time: best[1].2,
-        qddd: peak(2),
-        torque: peak(3),
-    }))
+    let [qd, qdd] = [0, 1].map(|q| best.over_chains(q));
+    Ok(Scan::Peaks(
+        ArmPeaks {
+            qd: qd.0,
+            qd_chain: qd.1,
+            qd_time: qd.2,
+            qdd: qdd.0,
+            qdd_chain: qdd.1,
+            qdd_time: qdd.2,
+            qddd: peak(2),
+            torque: peak(3),
+        },
+        best.0,
+    ))
 }
 
 /// Where chain `i`'s motor speed changes sign between `(t0, w0)` and `t1`
 /// its Coulomb friction jumps by twice `tau_c`, and the torque's supremum
 /// there is the larger one-sided limit, `|tau| + tau_c` of the torque
-/// without friction at the crossing. The crossing is found by Newton's
-/// method on the arm velocity (its slope is the acceleration), kept inside
-/// the bracket by bisection. Returns (value, time).
+/// without friction at the crossing ([`speed_crossing`]). Returns (value,
+/// time).
 fn coulomb_peak<T: Real>(
+    robot: &Robot<T>,
+    plan: &GatePlan<T>,
+    i: usize,
+    start: (T, T),
+    t1: T,
+) -> Result<(T, T), Error> {
+    let (t, m) = speed_crossing(robot, plan, i, start, t1)?;
+    let coulomb = robot.dynamics().motor.coulomb;
+    let speed = m.torques.motor_speed[i];
+    let friction = if speed > T::zero() {
+        coulomb
+    } else if speed < T::zero() {
+        -coulomb
+    } else {
+        T::zero()
+    };
+    Ok(((m.torques.motor[i] - friction).abs() + coulomb, t))
+}
+
+/// The instant between `(t0, w0)` and `t1` where chain `i`'s speed, of
+/// sign `w0` at `t0` and of the other sign at `t1`, crosses zero, with
+/// the arms' motion there: Newton's method on the arm velocity (its slope
+/// is the acceleration), kept inside the bracket by bisection.
+pub(crate) fn speed_crossing<T: Real>(
     robot: &Robot<T>,
     plan: &GatePlan<T>,
     i: usize,
     (mut t0, w0): (T, T),
     mut t1: T,
-) -> Result<(T, T), Error> {
+) -> Result<(T, ArmMotion<T>), Error> {
     let mut t = (t0 + t1) * c(0.5);
     let mut m = motion_at(robot, plan, t)?;
     for _ in 0..COULOMB_STEPS {
@@ -452,16 +506,7 @@ fn coulomb_peak<T: Real>(
         };
         m = motion_at(robot, plan, t)?;
     }
-    let coulomb = robot.dynamics().motor.coulomb;
-    let speed = m.torques.motor_speed[i];
-    let friction = if speed > T::zero() {
-        coulomb
-    } else if speed < T::zero() {
-        -coulomb
-    } else {
-        T::zero()
-    };
-    Ok(((m.torques.motor[i] - friction).abs() + coulomb, t))
+    Ok((t, m))
 }
 
 /// Puts `c` among the brackets that reach highest, dropping the lowest.

@@ -426,7 +426,7 @@ pub fn constrained<T: Real>(
             }
         }
         match scan(robot, &plan, Some(limits), limits.wants()) {
-            Ok(Scan::Peaks(peaks)) => return Ok(Selection { plan, peaks }),
+            Ok(Scan::Peaks(peaks, _)) => return Ok(Selection { plan, peaks }),
             Ok(Scan::Violated(limit, t)) => {
                 last = Error::Infeasible { limit };
                 let [_, t21, t32] = plan.starts();

@@ -1,15 +1,18 @@
 //! Planning a pick-and-place move (paper section 4): the gate path with
 //! interpolation superposition ([`gate`]), the arms' peaks along it
-//! ([`arm_peaks`](mod@arm_peaks), sampled by [`sampling`]), the choice of the overlap k_mix ([`kmix`]) and the
-//! fastest feasible acceleration ([`scaling`]).
+//! ([`arm_peaks`](mod@arm_peaks), sampled by [`sampling`]), the choice of
+//! the overlap k_mix ([`kmix`]), the fastest feasible acceleration
+//! ([`scaling`]), and what a move asks of the motors ([`duty`]).
 
 pub mod arm_peaks;
+pub mod duty;
 pub mod gate;
 pub mod kmix;
 pub mod sampling;
 pub mod scaling;
 
 pub use arm_peaks::{arm_peaks, ArmLimits, ArmPeaks, Peak};
+pub use duty::{DutyUse, MotorDuty};
 pub use gate::{CartesianState, GateLegs, GateMove, GatePlan, GateSpec, Leg, LegLimit, LegSpec};
 pub use kmix::{Clearance, Constraints, KMix, KMixRule, Selection, SweepRow};
 pub use scaling::{fastest, Fastest};
