@@ -5,7 +5,9 @@
 use nalgebra::{Vector3, Vector4};
 use rrss_core::motion::law::LAW_NAMES;
 use rrss_core::plan::MotorDuty;
-use rrss_core::{Bodies, Dynamics, GateLegs, GateMove, GatePlan, GateSpec, Law, Motor, Robot};
+use rrss_core::{
+    Bodies, Drive, Dynamics, GateLegs, GateMove, GatePlan, GateSpec, Law, Motor, Robot,
+};
 use rrss_tests::{cases, Rng};
 
 /// The arm direction u_i and its first two time derivatives, from the
@@ -77,9 +79,10 @@ fn energy_and_rate(
         rate += inertia * ud.dot(&udd) + g * moment * ud.z;
         e += 0.5 * b.fork_inertia * thd * thd;
         rate += b.fork_inertia * thd * thdd;
-        let w = m.gear_ratio * j.qd[i];
+        let gear = robot.drive().gear_ratio;
+        let w = gear * j.qd[i];
         e += 0.5 * m.rotor_inertia * w * w;
-        rate += m.rotor_inertia * w * m.gear_ratio * j.qdd[i];
+        rate += m.rotor_inertia * w * gear * j.qdd[i];
     }
     (e, rate)
 }
@@ -142,14 +145,18 @@ fn random_robot(rng: &mut Rng, viscous: f64, coulomb: f64) -> Robot<f64> {
         gravity: 9.80665,
     };
     let motor = Motor {
-        gear_ratio: d.motor.gear_ratio * k(),
         rotor_inertia: d.motor.rotor_inertia * k(),
         viscous,
         coulomb,
         ..d.motor
     };
+    let drive = Drive {
+        gear_ratio: Drive::<f64>::default().gear_ratio * k(),
+        ..Drive::default()
+    };
     Robot::default()
         .with_dynamics(Dynamics { bodies, motor })
+        .and_then(|r| r.with_drive(drive))
         .unwrap()
 }
 
@@ -311,7 +318,7 @@ fn at_rest_the_torques_balance_gravity_by_virtual_work() {
             "virtual work {work} J vs dV {dv} J at {x:?}"
         );
         // At rest the motors see the arm torque through the gear only.
-        let g = robot.dynamics().motor.gear_ratio;
+        let g = robot.drive().gear_ratio;
         assert!((tau.motor - tau.arm / g).amax() <= 1e-15 * tau.arm.amax());
         assert_eq!(tau.motor_speed, zero);
     }
@@ -389,8 +396,20 @@ fn bad_parameters_are_named() {
     bad.motor.peak_torque = 1.0;
     assert!(with(bad).contains("peak_torque"));
     let mut bad = d;
-    bad.motor.gear_ratio = f64::NAN;
-    assert!(with(bad).contains("gear_ratio"));
+    bad.motor.rotor_inertia = f64::NAN;
+    assert!(with(bad).contains("rotor_inertia"));
+    let drive = Drive {
+        gear_ratio: -1.0,
+        ..Drive::default()
+    };
+    let e = Robot::<f64>::default().with_drive(drive).unwrap_err();
+    assert!(e.to_string().contains("gear_ratio"), "{e}");
+    let drive = Drive {
+        sign: [1, -1, 2, 1],
+        ..Drive::default()
+    };
+    let e = Robot::<f64>::default().with_drive(drive).unwrap_err();
+    assert!(e.to_string().contains("sign"), "{e}");
 }
 
 #[test]

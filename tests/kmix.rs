@@ -419,10 +419,16 @@ fn the_fastest_acceleration_under_jerk_and_torque_limits_is_exact_to_half_a_perc
         let mut dynamics = base;
         dynamics.bodies.payload_mass = rng.range(0.0, 1.0);
         dynamics.bodies.arm_mass = base.bodies.arm_mass * rng.range(0.5, 2.0);
-        dynamics.motor.gear_ratio = rng.range(5.0, 30.0);
+        let drive = rrss_core::Drive {
+            gear_ratio: rng.range(5.0, 30.0),
+            ..rrss_core::Drive::default()
+        };
         dynamics.motor.viscous = rng.range(0.0, 2e-4);
         dynamics.motor.coulomb = rng.range(0.0, 0.02);
-        let robot = Robot::default().with_dynamics(dynamics).unwrap();
+        let robot = Robot::default()
+            .with_dynamics(dynamics)
+            .and_then(|r| r.with_drive(drive))
+            .unwrap();
         let law = Law::from_name(LAW_NAMES[(rng.unit() * 7.0) as usize]).unwrap();
         let spec = GateSpec::uniform(law, 25.0);
         let mut gate = GateMove::standard(-0.45);

@@ -69,8 +69,12 @@ fn robot_fills_a_partial_file() {
     let text = String::from_utf8(a.get_output().stdout.clone()).unwrap();
     let c = Config::from_toml(&text, "stdout").unwrap();
     assert_eq!(c.drive.gear_ratio, 7.5);
-    assert_eq!(c.drive.sign, [1.0, -1.0, 1.0, -1.0]);
-    assert_eq!(c.robot, Robot::default());
+    assert_eq!(c.drive.sign, [1, -1, 1, -1]);
+    // Everything else is the default robot's.
+    assert_eq!(
+        c.robot.with_drive(rrss_core::Drive::default()).unwrap(),
+        Robot::default()
+    );
 }
 
 const MOVES_CSV: &str = "\

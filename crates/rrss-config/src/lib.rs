@@ -1,8 +1,8 @@
 //! # rrss-config
 //!
 //! The robot file of rrss: one TOML file with the robot's dimensions,
-//! joint limits, arm limits and drive table, shared by the `rrss`
-//! command-line tool and the Python module.
+//! joint limits, arm limits, drives, motors and masses, shared by the
+//! `rrss` command-line tool and the Python module.
 //!
 //! ```toml
 //! [geometry]          # m, rad (the paper's symbols; rrss_core::Geometry)
@@ -26,25 +26,42 @@
 //! qd_max = 15.0
 //! qdd_max = 150.0
 //!
-//! [drive]             # per axis 1..4: sign (+1/-1) and zero offset (rad)
+//! [drive]             # rrss_core::Drive: gear, encoder, per axis 1..4 sign (+1/-1) and zero (rad)
 //! counts_per_rev = 1048576
 //! gear_ratio = 10.0
 //! sign = [1, 1, 1, 1]
 //! zero_offset = [0.0, 0.0, 0.0, 0.0]
+//!
+//! [motor]             # rrss_core::Motor: kg m^2, N m, rad/s, N m s/rad, N m
+//! rotor_inertia = 0.00003
+//! rated_torque = 1.27
+//! peak_torque = 3.8
+//! max_speed = 314.1592653589793
+//! viscous = 0.0
+//! coulomb = 0.0
+//!
+//! [bodies]            # rrss_core::Bodies: kg, kg m^2, m, share, m/s^2
+//! platform_mass = 0.25
+//! platform_inertia = 0.00045
+//! payload_mass = 0.1
+//! arm_mass = 0.3
+//! arm_com = 0.1
+//! arm_inertia = 0.005
+//! fork_inertia = 0.002
+//! rod_mass = 0.08
+//! rod_platform_share = 0.5
+//! gravity = 9.80665
 //! ```
 //!
-//! The first three tables are the core's own types, read and written
-//! through their serde form (rrss-core's `serde` feature); the file
-//! layout, the defaults of the drive and the drive table are this
+//! Every table is one of the core's own types, read and written through
+//! its serde form (rrss-core's `serde` feature); the file layout is this
 //! crate's. Every table and every key is optional; a missing one takes
-//! the default of the core's `Default` impls (and, for the drive, a
-//! 20-bit encoder behind a 10:1 gear, signs +1, offsets 0). Unknown keys
-//! are errors. Values are checked by the core
-//! ([`rrss_core::Geometry::validate`], [`rrss_core::RobotLimits::validate`],
-//! [`rrss_core::ArmLimits::validate`]), whose errors name the parameter,
-//! which is the key, and by [`DriveTable`] itself; every error names the
-//! file, the line and column (from the TOML parser's spans), the key
-//! (`table.key`) and the reason.
+//! the default of the core's `Default` impls. `[arm_limits]` may also
+//! set `qddd_max` (rad/s^3) and `torque_max` (N m at the motor shaft),
+//! unset by default. Unknown keys are errors. Values are checked by the
+//! core (the `validate` of each type), whose errors name the parameter,
+//! which is the key; every error names the file, the line and column
+//! (from the TOML parser's spans), the key (`table.key`) and the reason.
 //!
 //! ```
 //! let cfg = rrss_config::Config::from_toml("[geometry]\nl2 = 0.5\n", "inline").unwrap();
@@ -58,171 +75,22 @@
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 
-use nalgebra::Vector4;
-use rrss_core::{ArmLimits, Branch, Geometry, Robot, RobotLimits};
+use rrss_core::{ArmLimits, Bodies, Branch, Dynamics, Geometry, Motor, Robot, RobotLimits};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
-/// Counts per encoder revolution of the default drive: a 20-bit encoder.
-pub const DEFAULT_COUNTS_PER_REV: u64 = 1 << 20;
-/// Gear ratio of the default drive (motor turns per arm turn).
-pub const DEFAULT_GEAR_RATIO: f64 = 10.0;
-
-/// The `[drive]` table: how arm angles become drive counts.
-///
-/// `counts_i = sign_i * (alpha_i - zero_offset_i) * gear_ratio * counts_per_rev / (2 pi)`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct DriveTable {
-    /// Encoder counts per motor revolution (> 0).
-    pub counts_per_rev: u64,
-    /// Motor revolutions per arm revolution (> 0).
-    pub gear_ratio: f64,
-    /// Counting direction of axes 1..4: +1 or -1.
-    pub sign: [i64; 4],
-    /// Arm angle of axes 1..4 at count 0 (rad).
-    pub zero_offset: [f64; 4],
-}
-
-impl Default for DriveTable {
-    fn default() -> Self {
-        DriveTable {
-            counts_per_rev: DEFAULT_COUNTS_PER_REV,
-            gear_ratio: DEFAULT_GEAR_RATIO,
-            sign: [1; 4],
-            zero_offset: [0.0; 4],
-        }
-    }
-}
-
-impl DriveTable {
-    /// Checks the table and returns the drive, or the key (field) at
-    /// fault and why.
-    pub fn to_drive(&self) -> Result<Drive, (&'static str, String)> {
-        let bad = |key: &'static str, why: String| Err((key, why));
-        if self.counts_per_rev == 0 {
-            return bad(
-                "counts_per_rev",
-                "counts_per_rev must be greater than zero".into(),
-            );
-        }
-        if !self.gear_ratio.is_finite() {
-            return bad(
-                "gear_ratio",
-                "gear_ratio must be finite (got NaN or infinity)".into(),
-            );
-        }
-        if self.gear_ratio <= 0.0 {
-            return bad("gear_ratio", "gear_ratio must be greater than zero".into());
-        }
-        let mut sign = [1.0; 4];
-        for (i, &s) in self.sign.iter().enumerate() {
-            if s != 1 && s != -1 {
-                return bad(
-                    "sign",
-                    format!("sign of axis {} must be 1 or -1 (got {s})", i + 1),
-                );
-            }
-            sign[i] = s as f64;
-        }
-        for (i, o) in self.zero_offset.iter().enumerate() {
-            if !o.is_finite() {
-                return bad(
-                    "zero_offset",
-                    format!(
-                        "zero_offset of axis {} must be finite (got NaN or infinity)",
-                        i + 1
-                    ),
-                );
-            }
-        }
-        Ok(Drive {
-            counts_per_rev: self.counts_per_rev,
-            gear_ratio: self.gear_ratio,
-            sign,
-            zero_offset: self.zero_offset,
-        })
-    }
-}
-
-/// A checked drive table: converts arm angles (rad) into drive counts.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Drive {
-    /// Encoder counts per motor revolution.
-    pub counts_per_rev: u64,
-    /// Motor revolutions per arm revolution.
-    pub gear_ratio: f64,
-    /// Counting direction of each axis, +1.0 or -1.0.
-    pub sign: [f64; 4],
-    /// Arm angle at count 0 of each axis (rad).
-    pub zero_offset: [f64; 4],
-}
-
-impl Default for Drive {
-    fn default() -> Self {
-        // The default table is valid.
-        DriveTable::default().to_drive().unwrap_or(Drive {
-            counts_per_rev: DEFAULT_COUNTS_PER_REV,
-            gear_ratio: DEFAULT_GEAR_RATIO,
-            sign: [1.0; 4],
-            zero_offset: [0.0; 4],
-        })
-    }
-}
-
-impl Drive {
-    /// Counts per radian of arm motion of `axis` (0..4), sign included.
-    #[inline]
-    pub fn counts_per_rad(&self, axis: usize) -> f64 {
-        self.sign[axis] * self.gear_ratio * self.counts_per_rev as f64 / core::f64::consts::TAU
-    }
-
-    /// Drive position of `axis` (0..4) at arm angle `alpha` (rad), in
-    /// counts, not rounded:
-    /// `sign * (alpha - zero_offset) * gear_ratio * counts_per_rev / (2 pi)`.
-    #[inline]
-    pub fn counts(&self, axis: usize, alpha: f64) -> f64 {
-        self.sign[axis]
-            * (alpha - self.zero_offset[axis])
-            * self.gear_ratio
-            * self.counts_per_rev as f64
-            / core::f64::consts::TAU
-    }
-
-    /// Drive position of `axis` rounded to the nearest whole count.
-    #[inline]
-    pub fn counts_rounded(&self, axis: usize, alpha: f64) -> i64 {
-        self.counts(axis, alpha).round() as i64
-    }
-
-    /// A rate of `axis` (rad/s or rad/s^2) in counts/s or counts/s^2
-    /// (sign and gear applied, no offset).
-    #[inline]
-    pub fn rate(&self, axis: usize, rate: f64) -> f64 {
-        self.counts_per_rad(axis) * rate
-    }
-
-    /// Arm angle (rad) of `axis` at drive position `counts`.
-    #[inline]
-    pub fn angle(&self, axis: usize, counts: f64) -> f64 {
-        counts / self.counts_per_rad(axis) + self.zero_offset[axis]
-    }
-
-    /// Drive positions of all four axes, rounded to whole counts.
-    pub fn positions(&self, alpha: &Vector4<f64>) -> [i64; 4] {
-        core::array::from_fn(|i| self.counts_rounded(i, alpha[i]))
-    }
-}
+/// The drive table as the CLI and Python use it: the core's [`rrss_core::Drive`]
+/// in f64.
+pub type Drive = rrss_core::Drive<f64>;
 
 /// A robot file as written, every key present (missing ones filled with
 /// the defaults), not yet checked for physical sense.
 ///
-/// The first three tables are the core's own types (their serde form,
-/// feature `serde` of rrss-core: one key per field, named as the field);
-/// the drive table is this crate's.
+/// Every table is one of the core's own types (their serde form, feature
+/// `serde` of rrss-core: one key per field, named as the field).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RobotFile {
@@ -234,8 +102,15 @@ pub struct RobotFile {
     /// `[arm_limits]`: arm velocity (rad/s) and acceleration (rad/s^2)
     /// limits of the constrained k_mix rule.
     pub arm_limits: ArmLimits<f64>,
-    /// `[drive]`.
-    pub drive: DriveTable,
+    /// `[drive]`: gear, encoder counts per motor turn, counting direction
+    /// and zero of each axis.
+    pub drive: Drive,
+    /// `[motor]`: the servo motors' ratings, rotor inertia and friction
+    /// (N m, rad/s, kg m^2).
+    pub motor: Motor<f64>,
+    /// `[bodies]`: masses (kg), inertias (kg m^2), the arms' centre of
+    /// mass (m), the rods' share lumped at the platform, gravity (m/s^2).
+    pub bodies: Bodies<f64>,
 }
 
 /// What went wrong with a robot file.
@@ -466,18 +341,24 @@ impl RobotFile {
         };
         self.geometry.validate().map_err(|e| core("geometry", e))?;
         self.limits.validate().map_err(|e| core("limits", e))?;
-        let robot = Robot::try_new(self.geometry, self.limits).map_err(|e| core("geometry", e))?;
+        self.drive.validate().map_err(|e| core("drive", e))?;
+        self.motor.validate().map_err(|e| core("motor", e))?;
+        self.bodies.validate().map_err(|e| core("bodies", e))?;
+        let dynamics = Dynamics {
+            bodies: self.bodies,
+            motor: self.motor,
+        };
+        let robot = Robot::try_new(self.geometry, self.limits)
+            .and_then(|r| r.with_dynamics(dynamics))
+            .and_then(|r| r.with_drive(self.drive))
+            .map_err(|e| core("geometry", e))?;
         let arm_limits = self.arm_limits;
         arm_limits.validate().map_err(|e| core("arm_limits", e))?;
-        let drive = self
-            .drive
-            .to_drive()
-            .map_err(|(k, m)| invalid("drive", Some(k), m))?;
         Ok(Config {
             file: *self,
             robot,
             arm_limits,
-            drive,
+            drive: self.drive,
         })
     }
 
@@ -501,7 +382,16 @@ impl RobotFile {
                     Some("# Arm angular velocity (rad/s) and acceleration (rad/s^2) limits of the constrained k_mix rule.")
                 }
                 "[drive]" => Some(
-                    "# counts = sign * (alpha - zero_offset) * gear_ratio * counts_per_rev / (2 pi), per axis 1..4.",
+                    "# counts = sign * (alpha - zero_offset) * gear_ratio * counts_per_rev / (2 pi), per axis 1..4;\n\
+                     # gear_ratio is motor turns per arm turn.",
+                ),
+                "[motor]" => Some(
+                    "# Each servo motor: rotor inertia (kg m^2), rated and peak torque (N m), highest speed (rad/s),\n\
+                     # viscous (N m s/rad) and Coulomb (N m) friction at the shaft. Illustrative: a 400 W class servo.",
+                ),
+                "[bodies]" => Some(
+                    "# Masses (kg) and inertias (kg m^2) of the moving bodies, the arm's centre of mass along it (m),\n\
+                     # the share of the rod mass lumped at the platform, gravity along -z (m/s^2). Illustrative.",
                 ),
                 _ => None,
             };
@@ -586,7 +476,14 @@ mod tests {
     #[test]
     fn default_toml_round_trips_exactly() {
         let text = default_toml();
-        for table in ["[geometry]", "[limits]", "[arm_limits]", "[drive]"] {
+        for table in [
+            "[geometry]",
+            "[limits]",
+            "[arm_limits]",
+            "[drive]",
+            "[motor]",
+            "[bodies]",
+        ] {
             assert!(text.contains(table), "{text}");
         }
         assert!(text.contains("branch = \"elbow-out\""), "{text}");
@@ -610,7 +507,7 @@ mod tests {
         assert_eq!(g.l2, 0.5);
         assert_eq!(g.r1, Geometry::<f64>::default().r1);
         assert_eq!(c.robot.limits().branch, Branch::ElbowIn);
-        assert_eq!(c.drive.sign, [1.0, -1.0, 1.0, -1.0]);
+        assert_eq!(c.drive.sign, [1, -1, 1, -1]);
         assert_eq!(c.drive.gear_ratio, 5.0);
         assert_eq!(c.drive.zero_offset, [0.0; 4]);
     }
@@ -760,8 +657,9 @@ mod tests {
                 seen += 1;
             }
         }
-        // 7 + 6 + 2 + 4 keys.
-        assert_eq!(seen, 19);
+        // geometry 7, limits 6, arm_limits 2 (the optional jerk and torque
+        // limits are not written by default), drive 4, motor 6, bodies 10.
+        assert_eq!(seen, 35);
     }
 
     #[test]
@@ -846,28 +744,47 @@ mod tests {
 
     #[test]
     fn drive_counts_follow_the_formula() {
-        let d = DriveTable {
+        let d = Drive {
             counts_per_rev: 4096,
             gear_ratio: 7.5,
             sign: [1, -1, 1, -1],
             zero_offset: [0.1, -0.2, 0.0, 0.3],
-        }
-        .to_drive()
-        .unwrap();
+        };
+        d.validate().unwrap();
         let tau = core::f64::consts::TAU;
         for axis in 0..4 {
+            let sign = f64::from(d.sign[axis]);
             for alpha in [-1.0, -0.1, 0.0, 0.25, 1.3] {
-                let want = d.sign[axis] * (alpha - d.zero_offset[axis]) * 7.5 * 4096.0 / tau;
+                let want = sign * (alpha - d.zero_offset[axis]) * 7.5 * 4096.0 / tau;
                 assert_eq!(d.counts(axis, alpha), want);
-                assert_eq!(d.counts_rounded(axis, alpha), want.round() as i64);
                 assert!((d.angle(axis, d.counts(axis, alpha)) - alpha).abs() < 1e-12);
-                assert!((d.rate(axis, 2.0) - 2.0 * d.sign[axis] * 7.5 * 4096.0 / tau).abs() < 1e-9);
+                assert!((d.rate(axis, 2.0) - 2.0 * sign * 7.5 * 4096.0 / tau).abs() < 1e-9);
             }
         }
         // Default: 2^20 counts/rev, 10:1, so a quarter turn of the arm is 2.5 * 2^20 counts.
         let d = Drive::default();
-        assert_eq!(d.counts_rounded(0, core::f64::consts::FRAC_PI_2), 2_621_440);
-        let q = Vector4::new(0.0, core::f64::consts::PI, -core::f64::consts::PI, 0.5);
-        assert_eq!(d.positions(&q), [0, 5_242_880, -5_242_880, 834_430]);
+        assert_eq!(
+            d.counts(0, core::f64::consts::FRAC_PI_2).round(),
+            2_621_440.0
+        );
+        assert_eq!(d.counts(1, -core::f64::consts::PI).round(), -5_242_880.0);
+    }
+
+    #[test]
+    fn the_dynamic_tables_reach_the_robot() {
+        let text = "[motor]\npeak_torque = 5.0\n[bodies]\npayload_mass = 0.5\n[drive]\ngear_ratio = 12.0\n";
+        let c = Config::from_toml(text, "robot.toml").unwrap();
+        assert_eq!(c.robot.dynamics().motor.peak_torque, 5.0);
+        assert_eq!(c.robot.dynamics().bodies.payload_mass, 0.5);
+        assert_eq!(c.robot.drive().gear_ratio, 12.0);
+        assert_eq!(c.drive.gear_ratio, 12.0);
+        let e = err("[motor]\npeak_torque = 0.5\n");
+        assert_eq!(e.key(), Some("motor.peak_torque"), "{e}");
+        let e = err("[bodies]\nrod_platform_share = 2.0\n");
+        assert_eq!(e.key(), Some("bodies.rod_platform_share"), "{e}");
+        let e = err("[drive]\nsign = [1, 1, 3, 1]\n");
+        assert_eq!(e.key(), Some("drive.sign"), "{e}");
+        let e = err("[arm_limits]\ntorque_max = -1.0\n");
+        assert_eq!(e.key(), Some("arm_limits.torque_max"), "{e}");
     }
 }

@@ -56,7 +56,7 @@ pub use plan::{
 };
 pub use real::Real;
 pub use robot::{
-    Bodies, Branch, Conditioning, Dynamics, ForwardOptions, Geometry, JointState, Motor, Robot,
-    RobotLimits, Torques,
+    Bodies, Branch, Conditioning, Drive, Dynamics, ForwardOptions, Geometry, JointState, Motor,
+    Robot, RobotLimits, Torques,
 };
 pub use stream::{Cycle, Setpoint, Setpoints, Trajectory};

@@ -78,7 +78,7 @@ pub struct ArmPeaks<T> {
 impl<T: Real> ArmPeaks<T> {
     /// Peak motor speed (rad/s): the arms' peak velocity through the gear.
     pub fn motor_speed(&self, robot: &Robot<T>) -> T {
-        self.qd * robot.dynamics().motor.gear_ratio
+        self.qd * robot.drive().gear_ratio
     }
 }
 
@@ -377,7 +377,7 @@ pub(crate) fn scan<T: Real>(
                 }
             }
         }
-        let speed = now.joints.qd * robot.dynamics().motor.gear_ratio;
+        let speed = now.joints.qd * robot.drive().gear_ratio;
         if let (true, Some((t0, _, before))) = (coulomb, &previous) {
             for i in 0..4 {
                 if before[i] * speed[i] < T::zero() {

@@ -60,7 +60,7 @@ impl<T: Real> MotorDuty<T> {
             // Not reached: without limits nothing is violated.
             return Err(Error::NoConvergence);
         };
-        let gear = robot.dynamics().motor.gear_ratio;
+        let gear = robot.drive().gear_ratio;
         let mut torque_squared = Vector4::zeros();
         // Three-point Gauss-Legendre on every sample interval.
         let node: T = c(0.774_596_669_241_483_4); // sqrt(3/5)

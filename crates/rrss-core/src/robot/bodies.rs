@@ -7,8 +7,19 @@ use crate::Error;
 /// Masses and inertias of the moving bodies (kg, kg m^2, m, m/s^2).
 ///
 /// [`Bodies::default`] is illustrative, plausible for the default robot's
-/// size; the prototype's masses are not published.
+/// size; the prototype's masses are not published. With the `serde`
+/// feature it is a table of its fields (missing ones take the default's
+/// values, unknown ones are errors).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        default,
+        deny_unknown_fields,
+        bound(deserialize = "T: Real + serde::Deserialize<'de>")
+    )
+)]
 pub struct Bodies<T> {
     /// Moving platform, without the payload (kg).
     pub platform_mass: T,
@@ -85,13 +96,23 @@ impl<T: Real> Bodies<T> {
     }
 }
 
-/// A servo motor behind a gear, one per arm (SI: N m, rad/s, kg m^2).
+/// A servo motor, one per arm (SI: N m, rad/s, kg m^2; its gear is the
+/// drive's, [`super::Drive::gear_ratio`]).
 ///
-/// [`Motor::default`] is an illustrative 400 W class servo.
+/// [`Motor::default`] is an illustrative 400 W class servo. With the
+/// `serde` feature it is a table of its fields (missing ones take the
+/// default's values, unknown ones are errors).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        default,
+        deny_unknown_fields,
+        bound(deserialize = "T: Real + serde::Deserialize<'de>")
+    )
+)]
 pub struct Motor<T> {
-    /// Motor turns per arm turn (> 0).
-    pub gear_ratio: T,
     /// Rotor inertia about its axis (kg m^2).
     pub rotor_inertia: T,
     /// Rated (continuous) torque at the motor shaft (N m, > 0): the
@@ -108,11 +129,10 @@ pub struct Motor<T> {
 }
 
 impl<T: Real> Default for Motor<T> {
-    /// Gear 10, rotor 3e-5 kg m^2, 1.27 N m rated, 3.8 N m peak, 3000 rpm,
-    /// no friction (a 400 W class servo; illustrative).
+    /// Rotor 3e-5 kg m^2, 1.27 N m rated, 3.8 N m peak, 3000 rpm, no
+    /// friction (a 400 W class servo; illustrative).
     fn default() -> Self {
         Motor {
-            gear_ratio: c(10.0),
             rotor_inertia: c(3e-5),
             rated_torque: c(1.27),
             peak_torque: c(3.8),
@@ -126,7 +146,6 @@ impl<T: Real> Default for Motor<T> {
 impl<T: Real> Motor<T> {
     /// Checks the parameters.
     pub fn validate(&self) -> Result<(), Error> {
-        positive(self.gear_ratio, "gear_ratio")?;
         non_negative(self.rotor_inertia, "rotor_inertia")?;
         positive(self.rated_torque, "rated_torque")?;
         positive(self.peak_torque, "peak_torque")?;
@@ -143,7 +162,8 @@ impl<T: Real> Motor<T> {
     }
 }
 
-/// The dynamic model of a robot: its bodies and its motors.
+/// The dynamic model of a robot: its bodies and its motors (the gear
+/// between them and the arms is the robot's [`super::Drive`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dynamics<T> {
     /// Masses and inertias.

@@ -24,7 +24,7 @@
 //!   platform point P'_i, with the share `s` (default 1/2); the rods' own
 //!   rotation is neglected;
 //! * a **motor** behind a gear of ratio `G` (motor turns per arm turn,
-//!   efficiency 1) whose rotor, of inertia `I_r` about its axis, spins at
+//!   efficiency 1, [`super::Drive::gear_ratio`]) whose rotor, of inertia `I_r` about its axis, spins at
 //!   `G alpha'` relative to the fork: energy `I_r (G alpha')^2 / 2`;
 //!   optional viscous (`b`) and Coulomb (`tau_c`) friction at the motor.
 //!
@@ -197,7 +197,7 @@ impl<T: Real> Robot<T> {
         let demand = Vector4::new(force.x, force.y, force.z, moment_z / r2);
         let w = solve_transposed(&k.jx, &demand).ok_or(Error::ParallelSingularity)?;
         let mut out = Torques::default();
-        let gear = m.gear_ratio;
+        let gear = self.drive().gear_ratio;
         for i in 0..4 {
             let tau = q_alpha[i] + k.den[i] * w[i];
             let speed = gear * k.state.qd[i];

@@ -1,6 +1,7 @@
 //! The robot's dimensions and limits (paper section 2, Fig. 2).
 
 use super::bodies::Dynamics;
+use super::drive::Drive;
 use crate::real::{c, finite, positive, Real};
 use crate::Error;
 use nalgebra::Vector3;
@@ -151,13 +152,14 @@ impl<T: Real> Geometry<T> {
 }
 
 /// Validated robot: geometry, assembly branch, joint limits and
-/// singularity margins, its dynamic model, with the constant vectors of
-/// eq. (1) cached.
+/// singularity margins, its dynamic model and drives, with the constant
+/// vectors of eq. (1) cached.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Robot<T> {
     geometry: Geometry<T>,
     limits: RobotLimits<T>,
     dynamics: Dynamics<T>,
+    drive: Drive<T>,
     /// x and y of a_i, O to A'_i (m; z is 0), one entry per chain.
     pub(crate) anchor_x: [T; 4],
     pub(crate) anchor_y: [T; 4],
@@ -257,8 +259,9 @@ impl<T: Real> Default for Robot<T> {
 
 impl<T: Real> Robot<T> {
     /// Validates geometry and limits and caches the constant vectors; the
-    /// dynamic model is the illustrative [`Dynamics::default`] (see
-    /// [`Robot::with_dynamics`]).
+    /// dynamic model is the illustrative [`Dynamics::default`] and the
+    /// drives [`Drive::default`] (see [`Robot::with_dynamics`] and
+    /// [`Robot::with_drive`]).
     pub fn try_new(geometry: Geometry<T>, limits: RobotLimits<T>) -> Result<Self, Error> {
         geometry.validate()?;
         limits.validate()?;
@@ -284,6 +287,7 @@ impl<T: Real> Robot<T> {
             geometry: g,
             limits,
             dynamics: Dynamics::default(),
+            drive: Drive::default(),
             anchor_x,
             anchor_y,
             platform_x,
@@ -321,6 +325,18 @@ impl<T: Real> Robot<T> {
     pub fn with_dynamics(mut self, dynamics: Dynamics<T>) -> Result<Self, Error> {
         dynamics.validate()?;
         self.dynamics = dynamics;
+        Ok(self)
+    }
+
+    /// The drives: gear, encoder and counting direction of each arm.
+    pub fn drive(&self) -> &Drive<T> {
+        &self.drive
+    }
+
+    /// The same robot with the drives `drive`, once validated.
+    pub fn with_drive(mut self, drive: Drive<T>) -> Result<Self, Error> {
+        drive.validate()?;
+        self.drive = drive;
         Ok(self)
     }
 }

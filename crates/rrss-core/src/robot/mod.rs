@@ -3,14 +3,15 @@
 //! Jacobian and the arm velocity and acceleration maps ([`jacobian`]),
 //! the arms' jerk ([`jerk`]),
 //! the forward kinematics ([`forward`]), the inverse dynamics
-//! ([`dynamics`], with its parameters in [`bodies`]) and many poses at
-//! once ([`block`]).
+//! ([`dynamics`], with its parameters in [`bodies`] and the gears and
+//! encoders in [`drive`]) and many poses at once ([`block`]).
 //!
 //! This side knows nothing of motion laws or plans: it maps poses and
 //! their derivatives to arm angles and theirs.
 
 pub mod block;
 pub mod bodies;
+pub mod drive;
 pub mod dynamics;
 pub mod forward;
 pub mod geometry;
@@ -19,6 +20,7 @@ pub mod jacobian;
 pub mod jerk;
 
 pub use bodies::{Bodies, Dynamics, Motor};
+pub use drive::Drive;
 pub use dynamics::{ArmMotion, Torques};
 pub use forward::ForwardOptions;
 pub use geometry::{Branch, Geometry, Robot, RobotLimits};

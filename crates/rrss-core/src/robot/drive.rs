@@ -1,0 +1,116 @@
+//! The drive train of each arm: the gear between motor and arm, and how
+//! arm angles become encoder counts for the drives.
+
+use crate::real::{c, positive, Real};
+use crate::Error;
+
+/// Gear, encoder resolution, counting direction and zero of the four
+/// drives:
+/// `counts_i = sign_i (alpha_i - zero_offset_i) gear_ratio counts_per_rev / (2 pi)`.
+///
+/// With the `serde` feature it is a table of its fields; missing fields
+/// take the default's values, unknown fields are errors. Values are not
+/// checked on the way in: call [`Drive::validate`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        default,
+        deny_unknown_fields,
+        bound(deserialize = "T: Real + serde::Deserialize<'de>")
+    )
+)]
+pub struct Drive<T> {
+    /// Encoder counts per motor revolution (> 0).
+    pub counts_per_rev: u64,
+    /// Motor revolutions per arm revolution (> 0).
+    pub gear_ratio: T,
+    /// Counting direction of axes 1..4: +1 or -1.
+    pub sign: [i8; 4],
+    /// Arm angle of axes 1..4 at count 0 (rad).
+    pub zero_offset: [T; 4],
+}
+
+impl<T: Real> Default for Drive<T> {
+    /// A 20-bit encoder behind a 10:1 gear, signs +1, offsets 0.
+    fn default() -> Self {
+        Drive {
+            counts_per_rev: 1 << 20,
+            gear_ratio: c(10.0),
+            sign: [1; 4],
+            zero_offset: [T::zero(); 4],
+        }
+    }
+}
+
+impl<T: Real> Drive<T> {
+    /// Checks the table.
+    pub fn validate(&self) -> Result<(), Error> {
+        if self.counts_per_rev == 0 {
+            return Err(Error::NotPositive {
+                param: crate::Param::new("counts_per_rev"),
+            });
+        }
+        positive(self.gear_ratio, "gear_ratio")?;
+        const SIGN: [&str; 4] = [
+            "of axis 1 must be 1 or -1",
+            "of axis 2 must be 1 or -1",
+            "of axis 3 must be 1 or -1",
+            "of axis 4 must be 1 or -1",
+        ];
+        const OFFSET: [&str; 4] = [
+            "of axis 1 must be finite (got NaN or infinity)",
+            "of axis 2 must be finite (got NaN or infinity)",
+            "of axis 3 must be finite (got NaN or infinity)",
+            "of axis 4 must be finite (got NaN or infinity)",
+        ];
+        for axis in 0..4 {
+            let s = self.sign[axis];
+            if s != 1 && s != -1 {
+                return Err(Error::out_of_range("sign", SIGN[axis]));
+            }
+            if !self.zero_offset[axis].is_finite() {
+                return Err(Error::out_of_range("zero_offset", OFFSET[axis]));
+            }
+        }
+        Ok(())
+    }
+
+    /// Counts per radian of arm motion of `axis` (0..4), sign included.
+    #[inline]
+    pub fn counts_per_rad(&self, axis: usize) -> T {
+        c::<T>(f64::from(self.sign[axis])) * self.gear_ratio * self.counts_per_rev_t() / T::two_pi()
+    }
+
+    /// Drive position of `axis` (0..4) at arm angle `alpha` (rad), in
+    /// counts, not rounded:
+    /// `sign * (alpha - zero_offset) * gear_ratio * counts_per_rev / (2 pi)`.
+    #[inline]
+    pub fn counts(&self, axis: usize, alpha: T) -> T {
+        c::<T>(f64::from(self.sign[axis]))
+            * (alpha - self.zero_offset[axis])
+            * self.gear_ratio
+            * self.counts_per_rev_t()
+            / T::two_pi()
+    }
+
+    /// A rate of `axis` (rad/s or rad/s^2) in counts/s or counts/s^2
+    /// (sign and gear applied, no offset).
+    #[inline]
+    pub fn rate(&self, axis: usize, rate: T) -> T {
+        self.counts_per_rad(axis) * rate
+    }
+
+    /// Arm angle (rad) of `axis` at drive position `counts`.
+    #[inline]
+    pub fn angle(&self, axis: usize, counts: T) -> T {
+        counts / self.counts_per_rad(axis) + self.zero_offset[axis]
+    }
+
+    /// The encoder resolution in the scalar type.
+    #[inline]
+    fn counts_per_rev_t(&self) -> T {
+        c(self.counts_per_rev as f64)
+    }
+}
