@@ -5,7 +5,8 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Vector4;
 use rrss_core::kmix::{self, Constraints, KMix, SweepRow, DEFAULT_DK};
-use rrss_core::stream::setpoints::{positions_at, setpoint_at, Setpoint, Setpoints};
+use rrss_core::lanes::Separate;
+use rrss_core::stream::{Columns, Positions, Setpoint, Setpoints};
 use rrss_core::{ArmLimits, GateLegs, GateMove, GatePlan, GateSpec, Law, Real, Robot};
 use std::hint::black_box;
 
@@ -35,42 +36,58 @@ fn bench_scalar<T: Real>(c: &mut Criterion, tag: &str) {
         });
     }
     let plan = GatePlan::new(GateLegs::plan(&mv, &spec).unwrap(), nalgebra::convert(0.73)).unwrap();
-    let dt: T = nalgebra::convert(0.0005);
+    let at_2khz = Setpoints::new(&robot, &plan, nalgebra::convert(0.0005)).unwrap();
     let n = 600u32;
     c.bench_function(&format!("setpoint/positions/{tag}"), |b| {
         let mut i = 0u32;
         b.iter(|| {
             i = (i + 1) % n;
-            positions_at(&robot, &plan, black_box(dt * nalgebra::convert(i as f64)))
+            at_2khz.at::<Positions<T>>(black_box(i))
         })
     });
     c.bench_function(&format!("setpoint/full/{tag}"), |b| {
         let mut i = 0u32;
         b.iter(|| {
             i = (i + 1) % n;
-            setpoint_at(&robot, &plan, black_box(dt * nalgebra::convert(i as f64)))
+            at_2khz.at::<Setpoint<T>>(black_box(i))
         })
     });
     // The whole move at 0.1 ms through the block path, one iteration per
     // move; criterion's throughput line gives the time per setpoint.
     let stream = Setpoints::new(&robot, &plan, nalgebra::convert(1e-4)).unwrap();
     let count = stream.count_total() as usize;
-    let (mut t, mut poses, mut q) = (
-        vec![T::zero(); count],
-        vec![Vector4::zeros(); count],
-        vec![Vector4::zeros(); count],
-    );
+    let column = || vec![Vector4::<T>::zeros(); count];
+    let mut t = vec![T::zero(); count];
+    let (mut pose, mut velocity, mut acceleration) = (column(), column(), column());
+    let (mut q, mut qd, mut qdd) = (column(), column(), column());
     let mut group = c.benchmark_group(format!("setpoint/positions-block/{tag}"));
     group.throughput(Throughput::Elements(count as u64));
     group.bench_function("standard-move-0.1ms", |b| {
-        b.iter(|| stream.positions_into(0, black_box(&mut t), &mut poses, &mut q))
+        b.iter(|| {
+            let out = Columns::Positions {
+                t: black_box(&mut t),
+                pose: &mut pose,
+                q: &mut q,
+            };
+            stream.fill(0, out, Separate)
+        })
     });
     group.finish();
-    let mut full = vec![Setpoint::default(); count];
     let mut group = c.benchmark_group(format!("setpoint/full-block/{tag}"));
     group.throughput(Throughput::Elements(count as u64));
     group.bench_function("standard-move-0.1ms", |b| {
-        b.iter(|| stream.setpoints_into(0, black_box(&mut full)))
+        b.iter(|| {
+            let out = Columns::Full {
+                t: black_box(&mut t),
+                pose: &mut pose,
+                velocity: &mut velocity,
+                acceleration: &mut acceleration,
+                q: &mut q,
+                qd: &mut qd,
+                qdd: &mut qdd,
+            };
+            stream.fill(0, out, Separate)
+        })
     });
     group.finish();
 }

@@ -1,16 +1,17 @@
-//! The block paths (`Robot::inverse_many`, `Profile::positions`,
-//! `GatePlan::poses`, `Setpoints::positions_into`) against the one-at-a-time
-//! functions they speed up: the same values bit for bit, the same errors,
-//! at the same index.
+//! The block paths (`Robot::inverse_many`, `Profile::positions`, the
+//! trajectories' `pose_block` and `state_block`, `Setpoints::fill`)
+//! against the one-at-a-time functions they speed up (`Robot::inverse`,
+//! `Profile::position`, `Trajectory::pose` and `state`, `Setpoints::at`
+//! and the iterator): the same values bit for bit, the same errors, at
+//! the same index.
 
 use nalgebra::Vector4;
-use rrss_core::lanes::Fused;
-use rrss_core::lanes::BLOCK;
+use rrss_core::lanes::{Fused, MulAdd, Separate, BLOCK};
 use rrss_core::motion::law::LAW_NAMES;
-use rrss_core::stream::setpoints::setpoint_at;
+use rrss_core::stream::{Columns, Positions};
 use rrss_core::{Cycle, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Profile, Real, Robot};
-use rrss_core::{Setpoint, Setpoints, Trajectory};
-use rrss_tests::{cases, standard_legs, Rng};
+use rrss_core::{Move, Sequence, Setpoint, Setpoints, Trajectory};
+use rrss_tests::{cases, standard_legs, three_moves, Rng};
 
 /// Bitwise equality of two vectors (NaN equal to NaN of the same bits).
 fn same<T: Real + Into<f64>>(a: &Vector4<T>, b: &Vector4<T>) -> bool {
@@ -150,75 +151,221 @@ fn profile_positions_are_position_bit_for_bit() {
     }
 }
 
-#[test]
-fn gate_and_cycle_poses_are_pose_bit_for_bit() {
+/// The standard move and its way back overlapped by `k_mix`, as a cycle
+/// with `dwell` (s) at each end.
+fn standard_cycle(k_mix: f64, dwell: f64) -> Cycle<f64> {
     let (_, legs) = standard_legs();
-    let mut rng = Rng::new(9);
-    for k_mix in [0.0, 0.5, 0.73, 1.0] {
-        let plan = GatePlan::new(legs, k_mix).unwrap();
-        let back_legs = GateLegs::plan(
-            &GateMove {
-                pick: legs.gate.place,
-                place: legs.gate.pick,
-                lift: legs.gate.lift,
-            },
-            &GateSpec::uniform(Law::corrected345(), 25.0),
-        )
-        .unwrap();
-        let cycle = Cycle::try_new(plan, GatePlan::new(back_legs, k_mix).unwrap(), 0.05).unwrap();
-        let d = Trajectory::duration(&cycle);
-        for _ in 0..50 {
-            let n = 1 + (rng.unit() * 100.0) as usize;
-            let (t0, dt) = (rng.range(-0.01, d), rng.log_range(1e-6, 1e-2));
-            let t: Vec<f64> = (0..n).map(|i| t0 + i as f64 * dt).collect();
-            let mut poses = vec![Vector4::repeat(f64::NAN); n];
-            plan.poses(&t, &mut poses);
-            for (&t, x) in t.iter().zip(&poses) {
-                assert!(same(x, &plan.pose(t)), "k_mix {k_mix} t {t}");
-            }
-            cycle.poses(&t, &mut poses);
-            for (&t, x) in t.iter().zip(&poses) {
-                assert!(same(x, &cycle.pose(t)), "cycle t {t}");
-            }
+    let spec = GateSpec::uniform(Law::corrected345(), 25.0);
+    let back = GateLegs::plan(&legs.gate.reversed(), &spec).unwrap();
+    let forward = GatePlan::new(legs, k_mix).unwrap();
+    Cycle::try_new(forward, GatePlan::new(back, k_mix).unwrap(), dwell).unwrap()
+}
+
+/// The moves of `three_moves` with `dwells` (s) after them.
+fn three_move_sequence<T: Real>(dwells: [f64; 3]) -> Vec<Move<T>> {
+    three_moves::<T>()
+        .into_iter()
+        .zip(dwells)
+        .map(|(p, d)| Move::new(p, nalgebra::convert(d)))
+        .collect()
+}
+
+/// `path.pose_block` and `path.state_block` of the blocks of `t` (the
+/// last padded with its last time) against `pose` and `state` time by
+/// time.
+fn check_blocks<P: Trajectory<f64>>(path: &P, t: &[f64], what: &str) {
+    for chunk in t.chunks(BLOCK) {
+        let times: [f64; BLOCK] = std::array::from_fn(|k| chunk[k.min(chunk.len() - 1)]);
+        let mut poses = [[f64::NAN; BLOCK]; 4];
+        path.pose_block(&times, &mut poses);
+        let [x, xd, xdd] = path.state_block(&times);
+        let lane =
+            |b: &[[f64; BLOCK]; 4], k: usize| Vector4::new(b[0][k], b[1][k], b[2][k], b[3][k]);
+        for (k, &t) in times.iter().enumerate() {
+            let s = path.state(t);
+            assert!(
+                same(&lane(&poses, k), &path.pose(t)),
+                "{what}: pose at t {t}"
+            );
+            assert!(same(&lane(&x, k), &s.pose), "{what}: state at t {t}");
+            assert!(
+                same(&lane(&xd, k), &s.velocity),
+                "{what}: velocity at t {t}"
+            );
+            assert!(
+                same(&lane(&xdd, k), &s.acceleration),
+                "{what}: acceleration at t {t}"
+            );
+            assert!(
+                same(&s.pose, &path.pose(t)),
+                "{what}: pose vs state at t {t}"
+            );
         }
     }
 }
 
 #[test]
-fn positions_into_is_the_stream_bit_for_bit() {
-    let (robot, legs) = standard_legs();
-    let plan = GatePlan::new(legs, 0.73).unwrap();
-    let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
-    let n = stream.count_total();
-    let mut rng = Rng::new(3);
-    let mut ranges = vec![(0, n), (n - 1, n), (0, 1), (n, n)];
-    for _ in 0..50 {
-        let a = (rng.unit() * n as f64) as u32;
-        let b = (a + (rng.unit() * 200.0) as u32).min(n);
-        ranges.push((a, b));
-    }
-    for (a, b) in ranges {
-        let len = (b - a) as usize;
-        let (mut t, mut poses, mut q) = (
-            vec![0.0; len],
-            vec![Vector4::zeros(); len],
-            vec![Vector4::zeros(); len],
-        );
-        stream
-            .positions_into(a, &mut t, &mut poses, &mut q)
-            .unwrap();
-        for (k, i) in (a..b).enumerate() {
-            let (ti, xi, qi) = stream.positions(i).unwrap();
-            assert_eq!(t[k].to_bits(), ti.to_bits());
-            assert!(same(&poses[k], &xi) && same(&q[k], &qi), "setpoint {i}");
+fn plan_cycle_and_sequence_blocks_are_pose_and_state_bit_for_bit() {
+    let (_, legs) = standard_legs();
+    let mut rng = Rng::new(9);
+    let mut moves = three_move_sequence::<f64>([0.05, 0.0, 0.02]);
+    let seq = Sequence::new(&mut moves).unwrap();
+    let joins: Vec<f64> = seq.moves().iter().map(|m| m.start()).collect();
+    for k_mix in [0.0, 0.5, 0.73, 1.0] {
+        let plan = GatePlan::new(legs, k_mix).unwrap();
+        let cycle = standard_cycle(k_mix, 0.05);
+        let t_back = plan.duration() + 0.05;
+        for _ in 0..50 {
+            let n = 1 + (rng.unit() * 100.0) as usize;
+            let dt = rng.log_range(1e-6, 1e-2);
+            // Anywhere, and across the joins of the cycle and the
+            // sequence (blocks that hold two moves).
+            for t0 in [
+                rng.range(-0.01, seq.duration()),
+                t_back - rng.unit() * 16.0 * dt,
+                joins[1 + (rng.unit() * 2.0) as usize] - rng.unit() * 16.0 * dt,
+            ] {
+                let mut t: Vec<f64> = (0..n).map(|i| t0 + i as f64 * dt).collect();
+                check_blocks(&plan, &t, &format!("plan, k_mix {k_mix}"));
+                check_blocks(&cycle, &t, "cycle");
+                check_blocks(&seq, &t, "sequence");
+                // Unsorted, with NaN lanes.
+                t.reverse();
+                t[n / 2] = f64::NAN;
+                check_blocks(&cycle, &t, "cycle, NaN");
+                check_blocks(&seq, &t, "sequence, NaN");
+            }
         }
     }
+}
+
+/// What a fill returned, and what it wrote.
+type Filled<X> = (Result<(), (u32, Error)>, X);
+
+/// Positions-only columns: t, pose, q.
+type PositionColumns<T> = (Vec<T>, Vec<Vector4<T>>, Vec<Vector4<T>>);
+
+/// Positions-only setpoints `a..b` of `stream` through `fill` with
+/// `arithmetic`: the outcome and the columns t, pose, q.
+fn fill_positions<T: Real, P: Trajectory<T>, M: MulAdd>(
+    stream: &Setpoints<'_, T, P>,
+    (a, b): (u32, u32),
+    arithmetic: M,
+) -> Filled<PositionColumns<T>> {
+    let len = (b - a) as usize;
+    let junk = T::max_value().unwrap();
+    let v = Vector4::repeat(junk);
+    let (mut t, mut pose, mut q) = (vec![junk; len], vec![v; len], vec![v; len]);
+    let out = Columns::Positions {
+        t: &mut t,
+        pose: &mut pose,
+        q: &mut q,
+    };
+    let r = stream.fill(a, out, arithmetic);
+    (r, (t, pose, q))
+}
+
+/// Full-state setpoints `a..b` of `stream` through `fill`: the outcome
+/// and the columns gathered into setpoints.
+fn fill_full<T: Real, P: Trajectory<T>>(
+    stream: &Setpoints<'_, T, P>,
+    (a, b): (u32, u32),
+) -> Filled<Vec<Setpoint<T>>> {
+    let len = (b - a) as usize;
+    let junk = T::max_value().unwrap();
+    let mut t = vec![junk; len];
+    let mut c: [Vec<Vector4<T>>; 6] = std::array::from_fn(|_| vec![Vector4::repeat(junk); len]);
+    let [pose, velocity, acceleration, q, qd, qdd] = &mut c;
+    let out = Columns::Full {
+        t: &mut t,
+        pose,
+        velocity,
+        acceleration,
+        q,
+        qd,
+        qdd,
+    };
+    let r = stream.fill(a, out, Separate);
+    let [pose, velocity, acceleration, q, qd, qdd] = &c;
+    let setpoints = (0..len)
+        .map(|k| Setpoint {
+            t: t[k],
+            cartesian: rrss_core::CartesianState {
+                pose: pose[k],
+                velocity: velocity[k],
+                acceleration: acceleration[k],
+            },
+            joints: rrss_core::JointState {
+                q: q[k],
+                qd: qd[k],
+                qdd: qdd[k],
+            },
+        })
+        .collect();
+    (r, setpoints)
+}
+
+/// Ranges of a stream of `n` setpoints: all, the ends, an empty one at
+/// the end, and random ones.
+fn ranges(n: u32, rng: &mut Rng) -> Vec<(u32, u32)> {
+    let mut ranges = vec![(0, n), (n - 1, n), (0, 1), (n, n)];
+    for _ in 0..40 {
+        let a = (rng.unit() * n as f64) as u32;
+        ranges.push((a, (a + (rng.unit() * 200.0) as u32).min(n)));
+    }
+    ranges
+}
+
+/// The positions-only `fill` of ranges of `stream` against `at`.
+fn check_fill_positions<T: Real + Into<f64>, P: Trajectory<T>>(
+    stream: &Setpoints<'_, T, P>,
+    rng: &mut Rng,
+    what: &str,
+) {
+    for (a, b) in ranges(stream.count_total(), rng) {
+        let (r, (t, poses, q)) = fill_positions(stream, (a, b), Separate);
+        r.unwrap();
+        for (k, i) in (a..b).enumerate() {
+            let p: Positions<T> = stream.at(i).unwrap();
+            assert_eq!(t[k].into().to_bits(), p.t.into().to_bits(), "{what}: t {i}");
+            assert!(
+                same(&poses[k], &p.pose) && same(&q[k], &p.q),
+                "{what}: setpoint {i}"
+            );
+        }
+    }
+}
+
+#[test]
+fn positions_fill_is_at_bit_for_bit() {
+    let (robot, legs) = standard_legs();
+    let mut rng = Rng::new(3);
+    let plan = GatePlan::new(legs, 0.73).unwrap();
+    let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
+    check_fill_positions(&stream, &mut rng, "plan");
     // The last setpoint is the place pose at rest.
-    let mut last = ([0.0], [Vector4::zeros()], [Vector4::zeros()]);
-    stream
-        .positions_into(n - 1, &mut last.0, &mut last.1, &mut last.2)
-        .unwrap();
-    assert_eq!(last.1[0], legs.gate.place);
+    let n = stream.count_total();
+    let (r, (_, pose, _)) = fill_positions(&stream, (n - 1, n), Separate);
+    r.unwrap();
+    assert_eq!(pose[0], legs.gate.place);
+    let cycle = standard_cycle(0.73, 0.03);
+    check_fill_positions(
+        &Setpoints::new(&robot, &cycle, 1e-4).unwrap(),
+        &mut rng,
+        "cycle",
+    );
+    let mut moves = three_move_sequence::<f64>([0.0, 0.01, 0.05]);
+    let seq = Sequence::new(&mut moves).unwrap();
+    check_fill_positions(
+        &Setpoints::new(&robot, &seq, 1e-4).unwrap(),
+        &mut rng,
+        "sequence",
+    );
+    let robot32 = Robot::<f32>::default();
+    let mut moves32 = three_move_sequence::<f32>([0.0, 0.01, 0.05]);
+    let seq32 = Sequence::new(&mut moves32).unwrap();
+    let stream32 = Setpoints::new(&robot32, &seq32, 1e-4).unwrap();
+    check_fill_positions(&stream32, &mut rng, "f32 sequence");
 }
 
 /// A move that leaves the default robot's workspace partway.
@@ -233,54 +380,49 @@ fn leaving_the_workspace() -> GatePlan<f64> {
 }
 
 #[test]
-fn positions_into_errors_name_the_first_failing_setpoint() {
+fn positions_fill_errors_name_the_first_failing_setpoint() {
     let robot = Robot::<f64>::default();
     let (_, legs) = standard_legs();
     let plan = GatePlan::new(legs, 0.73).unwrap();
     let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
     let n = stream.count_total();
-    let (mut t, mut poses, mut q) = (
+    let (mut t, mut pose, mut q) = (
         vec![0.0; 10],
         vec![Vector4::zeros(); 10],
         vec![Vector4::zeros(); 9],
     );
-    let e = stream
-        .positions_into(0, &mut t, &mut poses, &mut q)
-        .unwrap_err();
-    assert_eq!(e, (0, Error::BufferTooSmall { needed: 10 }));
-    let e = stream
-        .positions_into(n - 5, &mut t, &mut poses, &mut q[..])
-        .unwrap_err();
+    let mut out = |first| {
+        let out = Columns::Positions {
+            t: &mut t,
+            pose: &mut pose,
+            q: &mut q,
+        };
+        stream.fill(first, out, Separate)
+    };
+    assert_eq!(out(0), Err((0, Error::BufferTooSmall { needed: 10 })));
+    let e = out(n - 5).unwrap_err();
     assert!(matches!(e, (_, Error::OutOfRange("first", _))), "{e:?}");
     // A move that leaves the workspace partway: the index is the first
-    // setpoint that `positions` refuses, with its error, and the entries
-    // before it are filled.
+    // setpoint that `at` refuses, with its error, and the entries before
+    // it are filled.
     let plan = leaving_the_workspace();
     let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
-    let n = stream.count_total() as usize;
-    let first = (0..n as u32)
-        .find(|&i| stream.positions(i).is_err())
-        .unwrap();
+    let n = stream.count_total();
+    let at = |i| stream.at::<Positions<f64>>(i);
+    let first = (0..n).find(|&i| at(i).is_err()).unwrap();
     assert!(first > 100, "the move should start inside the workspace");
-    let (mut t, mut poses, mut q) = (
-        vec![0.0; n],
-        vec![Vector4::zeros(); n],
-        vec![Vector4::zeros(); n],
-    );
-    let (i, e) = stream
-        .positions_into(0, &mut t, &mut poses, &mut q)
-        .unwrap_err();
+    let (r, (_, poses, q)) = fill_positions(&stream, (0, n), Separate);
+    let (i, e) = r.unwrap_err();
     assert_eq!(i, first);
-    assert_eq!(Err(e), stream.positions(first).map(|_| ()));
+    assert_eq!(Err(e), at(first).map(|_| ()));
     for k in 0..first {
-        let (_, x, a) = stream.positions(k).unwrap();
-        assert!(same(&poses[k as usize], &x) && same(&q[k as usize], &a));
+        let p = at(k).unwrap();
+        assert!(same(&poses[k as usize], &p.pose) && same(&q[k as usize], &p.q));
     }
     // Fused: the same first failing setpoint and error.
-    let (i, e) = stream
-        .positions_into_with::<Fused>(0, &mut t, &mut poses, &mut q)
-        .unwrap_err();
-    assert_eq!((i, Err(e)), (first, stream.positions(first).map(|_| ())));
+    let (r, _) = fill_positions(&stream, (0, n), Fused);
+    let (i, e) = r.unwrap_err();
+    assert_eq!((i, Err(e)), (first, at(first).map(|_| ())));
 }
 
 /// The largest difference between two vectors' components.
@@ -289,38 +431,26 @@ fn largest_difference(a: &Vector4<f64>, b: &Vector4<f64>) -> f64 {
 }
 
 #[test]
-fn fused_positions_are_the_stream_to_a_few_ulp() {
+fn fused_positions_are_at_to_a_few_ulp() {
     // `Fused` runs here through the C library's `fma`, correctly rounded:
-    // the bits of a hardware fused multiply-add.
+    // the bits of a hardware fused multiply-add. It changes the inverse
+    // kinematics alone: the times and poses are the same bits.
     let (robot, legs) = standard_legs();
     let mut differs = false;
     for k_mix in [0.0, 0.5, 0.73, 1.0] {
         let plan = GatePlan::new(legs, k_mix).unwrap();
         let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
-        let n = stream.count_total() as usize;
-        let (mut t, mut poses, mut q) = (
-            vec![0.0; n],
-            vec![Vector4::zeros(); n],
-            vec![Vector4::zeros(); n],
-        );
-        stream
-            .positions_into_with::<Fused>(0, &mut t, &mut poses, &mut q)
-            .unwrap();
-        let (mut pose_error, mut q_error, mut scale) = (0.0f64, 0.0f64, 0.0f64);
+        let (r, (t, poses, q)) = fill_positions(&stream, (0, stream.count_total()), Fused);
+        r.unwrap();
+        let mut q_error = 0.0f64;
         for (i, ((&t, x), a)) in t.iter().zip(&poses).zip(&q).enumerate() {
-            let (ti, xi, qi) = stream.positions(i as u32).unwrap();
-            assert_eq!(t.to_bits(), ti.to_bits(), "time {i}");
-            pose_error = pose_error.max(largest_difference(x, &xi));
-            q_error = q_error.max(largest_difference(a, &qi));
-            scale = scale.max(xi.amax());
-            differs |= !(same(x, &xi) && same(a, &qi));
+            let p: Positions<f64> = stream.at(i as u32).unwrap();
+            assert_eq!(t.to_bits(), p.t.to_bits(), "time {i}");
+            assert!(same(x, &p.pose), "pose {i}");
+            q_error = q_error.max(largest_difference(a, &p.q));
+            differs |= !same(a, &p.q);
         }
-        // A few units in the last place of the coordinates (m) and of the
-        // arm angles (rad, up to pi).
-        assert!(
-            pose_error <= 4.0 * f64::EPSILON * scale,
-            "k_mix {k_mix}: pose {pose_error:e} m"
-        );
+        // A few units in the last place of the arm angles (rad, up to pi).
         assert!(
             q_error <= 8.0 * f64::EPSILON * std::f64::consts::PI,
             "k_mix {k_mix}: q {q_error:e} rad"
@@ -345,35 +475,30 @@ fn same_setpoint<T: Real + Into<f64>>(a: &Setpoint<T>, b: &Setpoint<T>) -> bool 
         && same(&ja.qdd, &jb.qdd)
 }
 
-/// `setpoints_into` over ranges of the stream against the iterator's
-/// setpoints (`setpoint_at`).
-fn check_setpoints_into<T: Real + Into<f64>, P: Trajectory<T> + Clone>(
+/// The full-state `fill` over ranges of the stream against the
+/// iterator's setpoints and `at`.
+fn check_fill_full<T: Real + Into<f64>, P: Trajectory<T> + Clone>(
     stream: &Setpoints<'_, T, P>,
     rng: &mut Rng,
 ) {
-    let n = stream.count_total();
-    let mut ranges = vec![(0, n), (n - 1, n), (0, 1), (n, n)];
-    for _ in 0..30 {
-        let a = (rng.unit() * n as f64) as u32;
-        ranges.push((a, (a + (rng.unit() * 100.0) as u32).min(n)));
-    }
     let all: Vec<Setpoint<T>> = stream.clone().map(Result::unwrap).collect();
-    for (a, b) in ranges {
-        let mut out = vec![Setpoint::default(); (b - a) as usize];
-        stream.setpoints_into(a, &mut out).unwrap();
+    for (a, b) in ranges(stream.count_total(), rng) {
+        let (r, out) = fill_full(stream, (a, b));
+        r.unwrap();
         for (i, s) in (a..b).zip(&out) {
             assert!(same_setpoint(s, &all[i as usize]), "setpoint {i}");
+            assert!(same_setpoint(s, &stream.at(i).unwrap()), "setpoint {i}");
         }
     }
 }
 
 #[test]
-fn setpoints_into_is_the_stream_bit_for_bit() {
+fn full_state_fill_is_the_stream_bit_for_bit() {
     let (robot, legs) = standard_legs();
     let mut rng = Rng::new(21);
     for k_mix in [0.0, 0.73, 1.0] {
         let plan = GatePlan::new(legs, k_mix).unwrap();
-        check_setpoints_into(&Setpoints::new(&robot, &plan, 1e-4).unwrap(), &mut rng);
+        check_fill_full(&Setpoints::new(&robot, &plan, 1e-4).unwrap(), &mut rng);
     }
     // A turning move (every lane its own platform angle), in f32 too.
     let turning = GateMove {
@@ -383,7 +508,7 @@ fn setpoints_into_is_the_stream_bit_for_bit() {
     };
     let spec = GateSpec::uniform(Law::corrected345(), 25.0);
     let plan = GatePlan::new(GateLegs::plan(&turning, &spec).unwrap(), 0.5).unwrap();
-    check_setpoints_into(&Setpoints::new(&robot, &plan, 1e-4).unwrap(), &mut rng);
+    check_fill_full(&Setpoints::new(&robot, &plan, 1e-4).unwrap(), &mut rng);
     let robot32 = Robot::<f32>::default();
     let turning32 = GateMove {
         pick: turning.pick.cast(),
@@ -392,11 +517,20 @@ fn setpoints_into_is_the_stream_bit_for_bit() {
     };
     let spec32 = GateSpec::uniform(Law::corrected345(), 25.0f32);
     let plan32 = GatePlan::new(GateLegs::plan(&turning32, &spec32).unwrap(), 0.5).unwrap();
-    check_setpoints_into(&Setpoints::new(&robot32, &plan32, 1e-4).unwrap(), &mut rng);
+    check_fill_full(&Setpoints::new(&robot32, &plan32, 1e-4).unwrap(), &mut rng);
+    // A cycle and a sequence (blocks across their joins).
+    let cycle = standard_cycle(0.73, 0.03);
+    check_fill_full(&Setpoints::new(&robot, &cycle, 1e-4).unwrap(), &mut rng);
+    let mut moves = three_move_sequence::<f64>([0.0, 0.01, 0.05]);
+    let seq = Sequence::new(&mut moves).unwrap();
+    check_fill_full(&Setpoints::new(&robot, &seq, 1e-4).unwrap(), &mut rng);
+    let mut moves32 = three_move_sequence::<f32>([0.0, 0.01, 0.05]);
+    let seq32 = Sequence::new(&mut moves32).unwrap();
+    check_fill_full(&Setpoints::new(&robot32, &seq32, 1e-4).unwrap(), &mut rng);
 }
 
 #[test]
-fn setpoints_into_errors_name_the_first_failing_setpoint() {
+fn full_state_fill_errors_name_the_first_failing_setpoint() {
     let robot = Robot::<f64>::default();
     let plan = leaving_the_workspace();
     let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
@@ -406,14 +540,30 @@ fn setpoints_into_errors_name_the_first_failing_setpoint() {
         .enumerate()
         .find_map(|(i, s)| s.err().map(|e| (i as u32, e)))
         .unwrap();
-    let mut out = vec![Setpoint::default(); n as usize];
-    assert_eq!(stream.setpoints_into(0, &mut out), Err((first, error)));
+    let (r, out) = fill_full(&stream, (0, n));
+    assert_eq!(r, Err((first, error)));
     for (i, s) in out.iter().enumerate().take(first as usize) {
-        let expected = setpoint_at(&robot, &plan, stream.time(i as u32)).unwrap();
-        assert!(same_setpoint(s, &expected), "setpoint {i}");
+        assert!(
+            same_setpoint(s, &stream.at(i as u32).unwrap()),
+            "setpoint {i}"
+        );
     }
-    assert!(matches!(
-        stream.setpoints_into(n - 3, &mut out[..4]),
-        Err((_, Error::OutOfRange("first", _)))
-    ));
+    let (r, _) = fill_full(&stream, (n - 3, n + 1));
+    assert!(matches!(r, Err((_, Error::OutOfRange("first", _)))));
+    // Every column must be as long as `t`.
+    let (mut t, mut v) = (vec![0.0; 4], vec![Vector4::zeros(); 4]);
+    let mut short = vec![Vector4::zeros(); 3];
+    let out = Columns::Full {
+        t: &mut t,
+        pose: &mut v.clone(),
+        velocity: &mut v.clone(),
+        acceleration: &mut v,
+        q: &mut [Vector4::zeros(); 4],
+        qd: &mut short,
+        qdd: &mut [Vector4::zeros(); 4],
+    };
+    assert_eq!(
+        stream.fill(0, out, Separate),
+        Err((0, Error::BufferTooSmall { needed: 4 }))
+    );
 }

@@ -65,3 +65,26 @@ pub fn sampled_peaks(robot: &Robot<f64>, plan: &GatePlan<f64>, dt: f64) -> (f64,
 /// The README's Rust example, compiled and run as a doctest.
 #[doc = include_str!("../README.md")]
 pub struct ReadmeExamples;
+
+/// Three gate moves that follow each other on the default robot: the
+/// standard move A to B, then B to C (across and up, turning 0.1 rad)
+/// and C back to A, each at 25 m/s^2 with the 345-corrected trapezoid
+/// and k_mix 0.73, in the scalar type `T`.
+pub fn three_moves<T: rrss_core::Real>() -> Vec<GatePlan<T>> {
+    let c = |x: f64| -> T { nalgebra::convert(x) };
+    let p = |x: f64, y: f64, z: f64, th: f64| nalgebra::Vector4::new(c(x), c(y), c(z), c(th));
+    let (a, b) = (p(-0.15, 0.0, -0.45, 0.0), p(0.15, 0.0, -0.45, 0.0));
+    let cc = p(0.05, 0.1, -0.43, 0.1);
+    let spec = GateSpec::uniform(Law::corrected345(), c(25.0));
+    [(a, b, 0.025), (b, cc, 0.03), (cc, a, 0.01)]
+        .into_iter()
+        .map(|(pick, place, lift)| {
+            let gate = GateMove {
+                pick,
+                place,
+                lift: c(lift),
+            };
+            GatePlan::new(GateLegs::plan(&gate, &spec).unwrap(), c(0.73)).unwrap()
+        })
+        .collect()
+}

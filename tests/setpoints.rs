@@ -1,11 +1,12 @@
 //! The setpoint stream and the pick-and-place cycle.
 
 use nalgebra::Vector4;
-use rrss_core::stream::setpoints::{positions_at, setpoint_at};
+use rrss_core::stream::{join_tolerance, Positions, Setpoint};
 use rrss_core::{
-    Cycle, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Robot, Setpoints, Trajectory,
+    Cycle, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Move, Robot, Sequence, Setpoints,
+    Trajectory,
 };
-use rrss_tests::standard_legs;
+use rrss_tests::{standard_legs, three_moves};
 
 #[test]
 fn the_stream_is_periodic_and_lands_on_the_place_pose_at_rest() {
@@ -39,12 +40,22 @@ fn stream_random_access_and_positions_agree() {
     let stream = Setpoints::new(&robot, &plan, dt).unwrap();
     for (i, s) in stream.clone().enumerate() {
         let s = s.unwrap();
-        assert_eq!(s, setpoint_at(&robot, &plan, s.t).unwrap());
-        let (t, pose, q) = stream.positions(i as u32).unwrap();
-        assert_eq!((t, pose), (s.t, s.cartesian.pose));
-        assert!((q - s.joints.q).amax() < 1e-15);
-        assert_eq!(positions_at(&robot, &plan, t).unwrap(), (pose, q));
+        let i = i as u32;
+        assert_eq!(s, stream.at::<Setpoint<f64>>(i).unwrap());
+        // The plan's state and the robot's joint state at t_i = i dt.
+        assert_eq!(s.t, dt * i as f64);
+        let c = plan.state(s.t);
+        assert_eq!(s.cartesian, c);
+        let j = robot.joint_state(&c.pose, &c.velocity, &c.acceleration);
+        assert_eq!(s.joints, j.unwrap());
+        let p: Positions<f64> = stream.at(i).unwrap();
+        assert_eq!((p.t, p.pose), (s.t, s.cartesian.pose));
+        assert!((p.q - s.joints.q).amax() < 1e-15);
+        assert_eq!(p.q, robot.inverse(&plan.pose(p.t)).unwrap());
     }
+    // Past the end: at rest at the place pose.
+    let past: Positions<f64> = stream.at(stream.count_total() + 10).unwrap();
+    assert_eq!(past.pose, legs.gate.place);
 }
 
 #[test]
@@ -172,4 +183,202 @@ fn bad_periods_and_unreachable_paths_are_errors() {
         }
         other => panic!("expected a chain error, got {other:?}"),
     }
+}
+
+/// The moves of `plans` with `dwells` (s) after them, and their start
+/// times summed here from the durations.
+fn moves_and_starts(plans: &[GatePlan<f64>], dwells: &[f64]) -> (Vec<Move<f64>>, Vec<f64>) {
+    let moves = plans
+        .iter()
+        .zip(dwells)
+        .map(|(&p, &d)| Move::new(p, d))
+        .collect();
+    let mut starts = vec![0.0];
+    for (p, d) in plans.iter().zip(dwells) {
+        starts.push(starts.last().unwrap() + (p.duration() + d));
+    }
+    (moves, starts)
+}
+
+#[test]
+fn a_sequence_is_its_moves_one_after_another_with_rests_between() {
+    let plans = three_moves::<f64>();
+    let dwells = [0.05, 0.0, 0.1];
+    let (mut moves, starts) = moves_and_starts(&plans, &dwells);
+    let seq = Sequence::new(&mut moves).unwrap();
+    assert_eq!(seq.duration(), starts[3]);
+    for (m, &start) in seq.moves().iter().zip(&starts) {
+        assert_eq!(m.start(), start);
+    }
+    let n = 4000;
+    for k in 0..=n {
+        let t = -0.01 + (seq.duration() + 0.02) * k as f64 / n as f64;
+        let s = seq.state(t);
+        assert_eq!(
+            seq.pose(t).map(f64::to_bits),
+            s.pose.map(f64::to_bits),
+            "t {t}"
+        );
+        // The move running at t, shifted by its start: exactly its state.
+        let i = (0..3).rev().find(|&i| t >= starts[i]).unwrap_or(0);
+        assert_eq!(seq.move_at(t), i, "t {t}");
+        assert_eq!(s, plans[i].state(t - starts[i]), "t {t}");
+        // In a dwell: at rest at the move's place pose.
+        let move_end = starts[i] + plans[i].duration();
+        if t >= move_end {
+            let place = plans[i].legs().gate.place;
+            assert_eq!(
+                (s.pose, s.velocity, s.acceleration),
+                (place, Vector4::zeros(), Vector4::zeros())
+            );
+        }
+    }
+    // Before the start at the first pick pose, after the end at the last place.
+    assert_eq!(seq.state(-1.0).pose, plans[0].legs().gate.pick);
+    assert_eq!(
+        seq.state(seq.duration() + 1.0).pose,
+        plans[2].legs().gate.place
+    );
+    assert_eq!(seq.state(seq.duration() + 1.0).velocity, Vector4::zeros());
+}
+
+#[test]
+fn a_sequence_is_continuous_at_the_joins() {
+    // Both sides of every join tend to the same pose at rest: within
+    // J h^3 / 3 in pose, J h^2 / 2 in velocity and J h in acceleration of
+    // it at time h from the join, with J a bound on the jerk (the sum of
+    // the legs' peak jerks).
+    let plans = three_moves::<f64>();
+    let jerk: f64 = plans
+        .iter()
+        .flat_map(|p| p.legs().legs)
+        .map(|l| l.profile.peaks().j.unwrap() * l.direction.amax())
+        .fold(0.0, f64::max)
+        * 3.0;
+    for dwells in [[0.0; 3], [0.02, 0.0, 0.3]] {
+        let (mut moves, starts) = moves_and_starts(&plans, &dwells);
+        let seq = Sequence::new(&mut moves).unwrap();
+        for (i, &join) in starts.iter().enumerate().skip(1).take(2) {
+            for h in [1e-3, 1e-4, 1e-5] {
+                let (before, after) = (seq.state(join - h), seq.state(join + h));
+                let rounding = 1e-15;
+                assert!(
+                    (before.pose - after.pose).amax() <= jerk * h.powi(3) / 3.0 + rounding,
+                    "join {i}, h {h}: pose {:?} vs {:?}",
+                    before.pose,
+                    after.pose
+                );
+                for s in [before, after] {
+                    assert!(
+                        s.velocity.amax() <= jerk * h * h / 2.0 + rounding,
+                        "join {i}, h {h}"
+                    );
+                    assert!(
+                        s.acceleration.amax() <= jerk * h + rounding,
+                        "join {i}, h {h}"
+                    );
+                }
+            }
+            let at = seq.state(join);
+            assert_eq!(at.pose, plans[i].legs().gate.pick);
+            assert_eq!(
+                (at.velocity, at.acceleration),
+                (Vector4::zeros(), Vector4::zeros())
+            );
+        }
+    }
+}
+
+#[test]
+fn sequences_are_checked_when_made() {
+    let plans = three_moves::<f64>();
+    let (mut moves, _) = moves_and_starts(&plans, &[0.0, 0.1, 0.0]);
+    assert!(Sequence::new(&mut moves).is_ok());
+    for (bad, error) in [
+        (-1e-3, Error::Negative("dwell")),
+        (f64::NAN, Error::NonFinite("dwell")),
+        (f64::INFINITY, Error::NonFinite("dwell")),
+    ] {
+        let mut m = moves.clone();
+        m[1].dwell = bad;
+        assert_eq!(Sequence::new(&mut m).unwrap_err(), (1, error));
+    }
+    assert!(matches!(
+        Sequence::<f64>::new(&mut []),
+        Err((0, Error::OutOfRange("moves", _)))
+    ));
+    // Out of order: the second move does not start where the first ends.
+    let mut m = vec![moves[0], moves[2], moves[1]];
+    assert!(matches!(
+        Sequence::new(&mut m),
+        Err((1, Error::OutOfRange("pick", _)))
+    ));
+    // A move whose pick is off by more than the tolerance, and one off by
+    // less (accepted).
+    let spec = GateSpec::uniform(Law::corrected345(), 25.0);
+    let tol = join_tolerance::<f64>();
+    assert_eq!(tol, 1e-9);
+    assert_eq!(join_tolerance::<f32>(), 16.0 * f32::EPSILON);
+    for (off, ok) in [(3.0 * tol, false), (0.5 * tol, true)] {
+        let mut gate = plans[1].legs().gate;
+        gate.pick.y += off;
+        let shifted = GatePlan::new(GateLegs::plan(&gate, &spec).unwrap(), 0.73).unwrap();
+        let mut m = vec![moves[0], Move::new(shifted, 0.0)];
+        assert_eq!(Sequence::new(&mut m).is_ok(), ok, "off by {off}");
+    }
+}
+
+#[test]
+fn a_sequence_streams_like_its_moves() {
+    let (robot, _) = standard_legs();
+    let plans = three_moves::<f64>();
+    let (mut moves, starts) = moves_and_starts(&plans, &[0.05, 0.0, 0.0]);
+    let seq = Sequence::new(&mut moves).unwrap();
+    let dt = 5e-4;
+    let stream = Setpoints::new(&robot, &seq, dt).unwrap();
+    assert_eq!(
+        stream.count_total() as usize,
+        (seq.duration() / dt).ceil() as usize + 1
+    );
+    for (i, s) in stream.clone().enumerate() {
+        let s = s.unwrap();
+        let m = seq.move_at(s.t);
+        let c = plans[m].state(s.t - starts[m]);
+        assert_eq!(s.cartesian, c);
+        let p: Positions<f64> = stream.at(i as u32).unwrap();
+        assert_eq!(p.q, robot.inverse(&c.pose).unwrap());
+    }
+    assert_eq!(stream.first_failure(), None);
+}
+
+#[test]
+fn the_first_failure_is_the_streams_first_error() {
+    let robot = Robot::<f64>::default();
+    let far = GateMove {
+        pick: Vector4::new(0.0, 0.0, -0.45, 0.0),
+        place: Vector4::new(0.7, 0.0, -0.45, 0.0),
+        lift: 0.025,
+    };
+    let legs = GateLegs::plan(&far, &GateSpec::uniform(Law::corrected345(), 25.0)).unwrap();
+    let plan = GatePlan::new(legs, 1.0).unwrap();
+    let stream = Setpoints::new(&robot, &plan, 1e-4).unwrap();
+    let f = stream.first_failure().unwrap();
+    let (i, e) = stream
+        .clone()
+        .enumerate()
+        .find_map(|(i, s)| s.err().map(|e| (i as u32, e)))
+        .unwrap();
+    assert!(i > 0);
+    assert_eq!((f.index, f.error), (i, e));
+    assert_eq!(f.t, stream.time(i));
+    assert_eq!(f.pose, plan.state(f.t).pose);
+    let s = plan.state(f.t);
+    assert_eq!(
+        robot.joint_state(&s.pose, &s.velocity, &s.acceleration),
+        Err(e)
+    );
+    let before = plan.state(stream.time(i - 1));
+    assert!(robot
+        .joint_state(&before.pose, &before.velocity, &before.acceleration)
+        .is_ok());
 }

@@ -5,7 +5,9 @@
 //! `x0..z0`, `x1..z1` required, the others optional, an empty cell takes
 //! the default) or TOML (`[[move]]` tables with `from`, `to`, `lift`,
 //! `descent`, `dwell`; `from` may be left out after the first move).
-//! Every move must start where the previous one ended.
+//! Every move must start where the previous one ended (to
+//! [`rrss_core::stream::join_tolerance`]); the plans run one after another
+//! as the core's [`Sequence`].
 
 use crate::args::MovesArgs;
 use crate::plan::{check_json, report, write_setpoints};
@@ -14,15 +16,11 @@ use crate::summary::{MoveSummary, Summary};
 use anyhow::{anyhow, Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use nalgebra::Vector4;
-use rrss_core::plan::gate::CartesianState;
-use rrss_core::Trajectory;
-use rrss_core::{GateMove, GatePlan};
+use rrss_core::stream::join_tolerance;
+use rrss_core::{GateMove, Move, Sequence, Trajectory};
 use serde::Deserialize;
 use std::io::IsTerminal;
 use std::path::Path;
-
-/// How far (m, rad) a move may start from the previous move's end.
-const JOIN_TOLERANCE: f64 = 1e-9;
 
 /// One move as written in the file; `line` is for messages.
 #[derive(Clone, Debug)]
@@ -177,40 +175,6 @@ pub fn read(path: &Path) -> Result<Vec<MoveSpec>> {
     Ok(moves)
 }
 
-/// Moves one after another, each followed by its dwell.
-pub struct Chain {
-    /// (start time, plan, dwell after it).
-    pub parts: Vec<(f64, GatePlan<f64>, f64)>,
-    pub duration: f64,
-}
-
-impl Chain {
-    pub fn new(parts: Vec<(GatePlan<f64>, f64)>) -> Self {
-        let mut t = 0.0;
-        let mut out = Vec::with_capacity(parts.len());
-        for (plan, dwell) in parts {
-            out.push((t, plan, dwell));
-            t += plan.duration() + dwell;
-        }
-        Chain {
-            parts: out,
-            duration: t,
-        }
-    }
-}
-
-impl Trajectory<f64> for Chain {
-    fn duration(&self) -> f64 {
-        self.duration
-    }
-    fn state(&self, t: f64) -> CartesianState<f64> {
-        // The last part starting at or before t (the first for t < 0).
-        let i = self.parts.partition_point(|p| p.0 <= t).saturating_sub(1);
-        let (start, plan, _) = &self.parts[i];
-        plan.state(t - start)
-    }
-}
-
 pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
     check_json(&args.output)?;
     let specs = read(&args.file)?;
@@ -224,7 +188,7 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
     }
     let default_lift = GateMove::standard(ctx.robot().limits().work_plane_z).lift;
     let mut prev: Option<Vector4<f64>> = None;
-    let mut parts = Vec::with_capacity(specs.len());
+    let mut moves = Vec::with_capacity(specs.len());
     let mut summaries = Vec::with_capacity(specs.len());
     let mut t = 0.0;
     for m in &specs {
@@ -232,7 +196,7 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
         let pick = match (m.from, prev) {
             (Some(f), Some(p)) => {
                 let f = Vector4::from(f);
-                if (f - p).abs().max() > JOIN_TOLERANCE {
+                if (f - p).abs().max() > join_tolerance::<f64>() {
                     return Err(anyhow!(
                         "{}: from {} is not where the previous move ends, {}: the setpoints would jump",
                         m.label,
@@ -289,10 +253,11 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
             })?;
         summaries.push(MoveSummary::new(&planned, t, dwell));
         t += planned.sel.plan.duration() + dwell;
-        parts.push((planned.sel.plan, dwell));
+        moves.push(Move::new(planned.sel.plan, dwell));
         prev = Some(place);
     }
-    let chain = Chain::new(parts);
+    let sequence =
+        Sequence::new(&mut moves).map_err(|(i, e)| anyhow!("{}: {e}", specs[i].label))?;
     let progress = if std::io::stderr().is_terminal() {
         let pb = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
         if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} setpoints {eta}") {
@@ -308,7 +273,7 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
         limits: Some(rule.names.clone()),
         clearance_z: args.kmix.limits.clearance_z,
     };
-    let output = write_setpoints(ctx, &chain, &args.output, &explain, &progress)?;
+    let output = write_setpoints(ctx, &sequence, &args.output, &explain, &progress)?;
     progress.finish_and_clear();
     let summary = Summary::new(
         "moves",
@@ -317,7 +282,7 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
         &rule,
         args.kmix.kmix.name(),
         summaries,
-        chain.duration,
+        sequence.duration(),
         None,
         output,
     );

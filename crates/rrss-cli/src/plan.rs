@@ -38,7 +38,7 @@ pub fn write_setpoints<P: Trajectory<f64>>(
         .buffer_capacity(BUFFER)
         .from_writer(sink);
     table.write_header(&mut w)?;
-    let rows = table.write_path(&mut w, robot, path, &stream, progress)?;
+    let rows = table.write_path(&mut w, &stream, progress)?;
     w.flush()?;
     let sink = w.into_inner().map_err(|e| anyhow!("{}", e.error()))?;
     sink.finish()?;

@@ -8,7 +8,9 @@ use nalgebra::Vector4;
 use rrss_config::Config;
 use rrss_core::error::Limit;
 use rrss_core::kmix::{self, Clearance, Constraints, KMix, Selection, SweepRow};
-use rrss_core::{ArmLimits, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, LegSpec};
+use rrss_core::{
+    ArmLimits, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, LegSpec, Setpoints,
+};
 use std::path::Path;
 
 /// The robot and where it came from.
@@ -340,18 +342,13 @@ pub fn plan_move(
 /// failure was then a limit alone).
 fn first_failure(robot: &rrss_core::Robot<f64>, legs: &GateLegs<f64>) -> Option<String> {
     let plan = GatePlan::new(*legs, 1.0).ok()?;
-    let n = (plan.duration() / 1e-4).ceil() as usize;
-    (0..=n).find_map(|i| {
-        let t = (i as f64 * 1e-4).min(plan.duration());
-        let s = plan.state(t);
-        let e = robot
-            .joint_state(&s.pose, &s.velocity, &s.acceleration)
-            .err()?;
-        Some(format!(
-            "on the unblended gate (k_mix = 1) the path first fails at t = {t:.4} s, pose {}: {e}",
-            pose_str(&s.pose)
-        ))
-    })
+    let f = Setpoints::new(robot, &plan, 1e-4).ok()?.first_failure()?;
+    Some(format!(
+        "on the unblended gate (k_mix = 1) the path first fails at t = {:.4} s, pose {}: {}",
+        f.t.min(plan.duration()),
+        pose_str(&f.pose),
+        f.error
+    ))
 }
 
 /// A command's move, laws and k_mix rule from its flags, with the move

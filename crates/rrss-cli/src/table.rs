@@ -9,8 +9,7 @@ use anyhow::{anyhow, Result};
 use indicatif::ProgressBar;
 use nalgebra::Vector4;
 use rrss_config::Drive;
-use rrss_core::Robot;
-use rrss_core::{Setpoints, Trajectory};
+use rrss_core::{Positions, Setpoint, Setpoints, Trajectory};
 use std::io::Write;
 
 /// Column layout of a setpoint file.
@@ -111,13 +110,10 @@ impl Table {
         Ok(())
     }
 
-    /// Writes every setpoint of `stream` (drawn from `path`); returns
-    /// the number of rows.
+    /// Writes every setpoint of `stream`; returns the number of rows.
     pub fn write_path<P: Trajectory<f64>, W: Write>(
         &mut self,
         w: &mut csv::Writer<W>,
-        robot: &Robot<f64>,
-        path: &P,
         stream: &Setpoints<'_, f64, P>,
         progress: &ProgressBar,
     ) -> Result<u64> {
@@ -131,7 +127,7 @@ impl Table {
         for i in 0..n {
             match self.state {
                 StateCols::Positions => {
-                    let (t, pose, q) = stream.positions(i).map_err(|e| at(i, e))?;
+                    let Positions { t, pose, q } = stream.at(i).map_err(|e| at(i, e))?;
                     self.float(w, t)?;
                     for k in 0..4 {
                         self.float(w, pose[k])?;
@@ -139,10 +135,8 @@ impl Table {
                     self.angles(w, &q)?;
                 }
                 StateCols::Full => {
-                    let t = stream.time(i);
-                    let sp = rrss_core::stream::setpoints::setpoint_at(robot, path, t)
-                        .map_err(|e| at(i, e))?;
-                    self.float(w, t)?;
+                    let sp: Setpoint<f64> = stream.at(i).map_err(|e| at(i, e))?;
+                    self.float(w, sp.t)?;
                     for k in 0..4 {
                         self.float(w, sp.cartesian.pose[k])?;
                     }

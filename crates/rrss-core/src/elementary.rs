@@ -27,10 +27,13 @@
 //! `x < 0`, and the sign of `y`.
 //!
 //! ## Multiply-adds
-//! The polynomials' steps go through a [`MulAdd`]: [`Separate`] (as
-//! written, what every one-at-a-time function uses) or
-//! [`crate::lanes::Fused`] for the block paths compiled with FMA. Both are
-//! within 2 ulp of `std` (the tests check both).
+//! [`atan2`] and [`sin_cos`] evaluate as written (what every one-pose
+//! function uses). The block solver of the inverse kinematics
+//! ([`crate::robot::block`]) calls [`atan2_with`] and
+//! [`sin_cos_kernel_with`] instead, whose polynomials' steps go through a
+//! [`MulAdd`]: [`Separate`] (the same bits) or [`crate::lanes::Fused`]
+//! (one rounding per step, in code compiled with FMA). Both are within
+//! 2 ulp of `std` (the tests check both).
 
 // The coefficients are printed as in fdlibm, to more digits than f64 holds.
 #![allow(clippy::excessive_precision)]
@@ -67,11 +70,16 @@ const TAN_PI_8: f64 = 0.414_213_562_373_095_048_8;
 
 /// Angle of the point `(x, y)` in `(-pi, pi]` (rad), as `f64::atan2`;
 /// 0 for the origin. Branch-free: the compiler evaluates many calls side
-/// by side in SIMD registers (the four chains of one pose, or a block of
-/// poses).
-/// `M` evaluates the polynomial's multiply-adds.
+/// by side in SIMD registers (the four chains of one pose).
 #[inline(always)]
-pub(crate) fn atan2<T: Real, M: MulAdd>(y: T, x: T) -> T {
+pub(crate) fn atan2<T: Real>(y: T, x: T) -> T {
+    atan2_with::<T, Separate>(y, x)
+}
+
+/// [`atan2`] with the polynomial's multiply-adds evaluated by `M` (the
+/// block solver's, a block of poses side by side).
+#[inline(always)]
+pub(crate) fn atan2_with<T: Real, M: MulAdd>(y: T, x: T) -> T {
     let zero = T::zero();
     let (ax, ay) = (x.abs(), y.abs());
     let steep = ay > ax;
@@ -188,7 +196,7 @@ pub(crate) fn sin_cos<T: Real>(theta: T) -> (T, T) {
         let k = (theta * c(core::f64::consts::FRAC_2_PI) + magic) - magic;
         (k, (theta - k * c(pio2_1)) - k * c(pio2_1t))
     };
-    let (sin, cos) = sin_cos_kernel::<T, Separate>(r);
+    let (sin, cos) = sin_cos_kernel_with::<T, Separate>(r);
     let quadrant = k.truncate_to_i32() & 3;
     match quadrant {
         0 => (sin, cos),
@@ -198,12 +206,12 @@ pub(crate) fn sin_cos<T: Real>(theta: T) -> (T, T) {
     }
 }
 
-/// `(sin(r), cos(r))` for `|r| <= pi/4` (rad), with no reduction: what
-/// [`sin_cos`] returns there, bit for bit, and branch-free, so that a
-/// block of angles is evaluated side by side. `M` evaluates the
-/// polynomials' multiply-adds.
+/// `(sin(r), cos(r))` for `|r| <= pi/4` (rad), with no reduction:
+/// branch-free, so that a block of angles is evaluated side by side. `M`
+/// evaluates the polynomials' multiply-adds; with [`Separate`] this is
+/// what [`sin_cos`] returns there, bit for bit.
 #[inline(always)]
-pub(crate) fn sin_cos_kernel<T: Real, M: MulAdd>(r: T) -> (T, T) {
+pub(crate) fn sin_cos_kernel_with<T: Real, M: MulAdd>(r: T) -> (T, T) {
     let terms = if T::default_epsilon() > c(1e-10) {
         4
     } else {
@@ -221,7 +229,7 @@ pub(crate) fn sin_cos_kernel<T: Real, M: MulAdd>(r: T) -> (T, T) {
 
 #[cfg(test)]
 mod tests {
-    use super::{atan2, sin_cos, sin_cos_kernel};
+    use super::{atan2_with, sin_cos, sin_cos_kernel_with};
     use crate::lanes::{Fused, MulAdd, Separate};
 
     #[test]
@@ -253,9 +261,9 @@ mod tests {
         let ulps = |a: f64, b: f64| (a - b).abs() / f64::EPSILON;
         for i in 0..100_001 {
             let r = (i as f64 / 50_000.0 - 1.0) * core::f64::consts::FRAC_PI_4;
-            let ((s, c), (rs, rc)) = (sin_cos_kernel::<_, Fused>(r), r.sin_cos());
+            let ((s, c), (rs, rc)) = (sin_cos_kernel_with::<_, Fused>(r), r.sin_cos());
             assert!(ulps(s, rs) <= 2.0 && ulps(c, rc) <= 2.0, "r {r}");
-            let (s, c) = sin_cos_kernel::<_, Fused>(r as f32);
+            let (s, c) = sin_cos_kernel_with::<_, Fused>(r as f32);
             let (rs, rc) = (r as f32).sin_cos();
             assert!((s - rs).abs() <= 2.0 * f32::EPSILON && (c - rc).abs() <= 2.0 * f32::EPSILON);
         }
@@ -271,12 +279,12 @@ mod tests {
                 let phi = -core::f64::consts::PI
                     + 2.0 * core::f64::consts::PI * (i as f64 + 0.5) / n as f64;
                 let (y, x) = (r * phi.sin(), r * phi.cos());
-                let (ours, reference) = (atan2::<_, M>(y, x), y.atan2(x));
+                let (ours, reference) = (atan2_with::<_, M>(y, x), y.atan2(x));
                 worst = worst.max(
                     (ours - reference).abs()
                         / (reference.abs() * f64::EPSILON).max(f64::MIN_POSITIVE),
                 );
-                let ours32 = atan2::<_, M>(y as f32, x as f32);
+                let ours32 = atan2_with::<_, M>(y as f32, x as f32);
                 assert!(
                     (ours32 - (y as f32).atan2(x as f32)).abs()
                         <= 2.0 * f32::EPSILON * ours32.abs().max(1e-30)
@@ -294,7 +302,7 @@ mod tests {
             (0.0, 0.0),
         ] {
             assert!(
-                (atan2::<_, M>(y, x) - f64::atan2(y, x)).abs() <= 4.0 * f64::EPSILON,
+                (atan2_with::<_, M>(y, x) - f64::atan2(y, x)).abs() <= 4.0 * f64::EPSILON,
                 "({y}, {x})"
             );
         }

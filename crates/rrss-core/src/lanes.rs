@@ -3,9 +3,9 @@
 //!
 //! A block is [`BLOCK`] values of one quantity (one per setpoint or pose);
 //! the block paths of the motion laws ([`crate::motion::Profile::positions`]),
-//! of the gate ([`crate::plan::GatePlan::pose_block`]), of the inverse
-//! kinematics ([`crate::robot::Robot::inverse_many`]) and of the stream
-//! ([`crate::stream::Setpoints::positions_into`]) all use this layout.
+//! of the trajectories ([`crate::stream::Trajectory::pose_block`]), of the
+//! inverse kinematics ([`crate::robot::Robot::inverse_many`]) and of the
+//! stream ([`crate::stream::Setpoints::fill`]) all use this layout.
 
 use crate::real::Real;
 use nalgebra::Vector4;
@@ -26,10 +26,12 @@ pub(crate) fn lanes<V>(f: impl Fn(usize) -> V) -> [V; 4] {
     [f(0), f(1), f(2), f(3)]
 }
 
-/// How the block paths evaluate their multiply-adds `a * b + c` (the
-/// terms of eq. (4), the polynomials of the arm angles' `atan2` and the
-/// platform angle's `sin_cos`, the motion laws' Horner scheme, the sum of
-/// the gate legs): [`Separate`] or [`Fused`].
+/// How the block solver of the inverse kinematics evaluates its
+/// multiply-adds `a * b + c` (the terms of eq. (4), the polynomials of the
+/// arm angles' `atan2` and the platform angle's `sin_cos`) in a
+/// positions-only [`crate::stream::Setpoints::fill`]: [`Separate`] or
+/// [`Fused`]. Everything else (the motion laws, the one-pose functions,
+/// the full state) is evaluated as written.
 pub trait MulAdd {
     /// `a * b + c`.
     fn mul_add<T: Real>(a: T, b: T, c: T) -> T;
@@ -37,8 +39,8 @@ pub trait MulAdd {
     fn mul_sub<T: Real>(a: T, b: T, c: T) -> T;
 }
 
-/// `a * b + c` rounded twice, as written: the same bits on every target
-/// (the default, and what the one-at-a-time functions do).
+/// `a * b + c` rounded twice, as written: the same bits on every target,
+/// those of the one-at-a-time functions.
 #[derive(Clone, Copy, Debug)]
 pub struct Separate;
 

@@ -19,8 +19,8 @@
 //!   superposition, the arms' peaks along it, the choice of the overlap
 //!   `k_mix` and the fastest feasible acceleration: motion laws and robot
 //!   together.
-//! * [`stream`]: the fixed-period setpoint stream for the drives and
-//!   whole cycles.
+//! * [`stream`]: the fixed-period setpoint stream for the drives, whole
+//!   cycles and sequences of moves.
 //! * At the root: the scalar type ([`real`]), the block layout of the
 //!   side-by-side paths ([`lanes`]), the error ([`error`]).
 //!
@@ -56,4 +56,4 @@ pub use plan::{
 };
 pub use real::Real;
 pub use robot::{Branch, Conditioning, ForwardOptions, Geometry, JointState, Robot, RobotLimits};
-pub use stream::{Cycle, Setpoint, Setpoints, Trajectory};
+pub use stream::{Columns, Cycle, Move, Positions, Sequence, Setpoint, Setpoints, Trajectory};

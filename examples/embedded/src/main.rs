@@ -47,8 +47,7 @@ use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
 use nalgebra::Vector4;
 use plan::{plan_constrained, plan_fixed, plan_turning, report, stream, ReportError, TURN};
-use rrss_core::stream::setpoints::setpoint_at;
-use rrss_core::{CartesianState, GatePlan, Real, Robot, Setpoint};
+use rrss_core::{CartesianState, GatePlan, Positions, Real, Robot, Setpoint};
 
 // ---------------------------------------------------------------- output
 
@@ -244,22 +243,15 @@ type Stream<'a, T> = rrss_core::Setpoints<'a, T, GatePlan<T>>;
 /// servo interrupt (kept out of line so that the measured code is the
 /// code such a call gets).
 #[inline(never)]
-fn positions_once<T: Real>(
-    sp: &Stream<'_, T>,
-    i: u32,
-) -> Result<(T, Vector4<T>, Vector4<T>), rrss_core::Error> {
-    sp.positions(i)
+fn positions_once<T: Real>(sp: &Stream<'_, T>, i: u32) -> Result<Positions<T>, rrss_core::Error> {
+    sp.at(i)
 }
 
 /// One full-state setpoint (pose, velocity, acceleration and the joint
-/// angles, velocities and accelerations) at time `t`.
+/// angles, velocities and accelerations), setpoint `i` of the stream.
 #[inline(never)]
-fn full_once<T: Real>(
-    robot: &Robot<T>,
-    plan: &GatePlan<T>,
-    t: T,
-) -> Result<Setpoint<T>, rrss_core::Error> {
-    setpoint_at(robot, plan, t)
+fn full_once<T: Real>(sp: &Stream<'_, T>, i: u32) -> Result<Setpoint<T>, rrss_core::Error> {
+    sp.at(i)
 }
 
 /// The pose alone at time `t`: the motion-law part of a setpoint.
@@ -400,7 +392,7 @@ fn run<T: Real + LowerExp>(
         )?;
         let (ticks, r) = clock.ticks(|| {
             for i in 0..n {
-                black_box(full_once(black_box(&robot), black_box(plan), sp.time(i))?);
+                black_box(full_once(black_box(&sp), i)?);
             }
             Ok::<(), rrss_core::Error>(())
         });
@@ -427,7 +419,7 @@ fn run<T: Real + LowerExp>(
             });
             let (tf, _) = clock.ticks(|| {
                 for _ in 0..WORST_REPS {
-                    black_box(full_once(black_box(&robot), black_box(plan), sp.time(i)).ok());
+                    black_box(full_once(black_box(&sp), black_box(i)).ok());
                 }
             });
             if tp > worst[0].0 {
@@ -460,7 +452,7 @@ fn run<T: Real + LowerExp>(
                 black_box(positions_once(black_box(&sp), i).ok());
             }));
             deepest[1] = deepest[1].max(stack_use(PAINT_SETPOINT, || {
-                black_box(full_once(black_box(&robot), black_box(plan), sp.time(i)).ok());
+                black_box(full_once(black_box(&sp), black_box(i)).ok());
             }));
         }
         writeln!(
@@ -679,7 +671,7 @@ fn profile<T: Real>(
                 out,
                 timed,
                 format_args!("{tag} full/{name} setpoint {i}"),
-                || black_box(full_once(black_box(&robot), black_box(plan), black_box(t))),
+                || black_box(full_once(black_box(&sp), black_box(i))),
             )?;
         }
     }

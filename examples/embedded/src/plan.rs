@@ -13,10 +13,9 @@ use core::fmt::{self, LowerExp, Write};
 
 use nalgebra::Vector4;
 use rrss_core::kmix::{self, DEFAULT_DK};
-use rrss_core::stream::setpoints::setpoint_at;
 use rrss_core::{
-    ArmLimits, Constraints, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Real, Robot,
-    Setpoints,
+    ArmLimits, Constraints, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, Positions, Real,
+    Robot, Setpoint, Setpoints,
 };
 
 /// Setpoint period (s): a 2 kHz stream.
@@ -135,7 +134,7 @@ where
     )?;
     let mut sum = Checksum::default();
     for i in 0..n {
-        let (t, pose, q) = sp.positions(i)?;
+        let Positions { t, pose, q } = sp.at(i)?;
         for k in 0..4 {
             let a = to_f64(q[k]);
             sum.sum += a;
@@ -154,7 +153,7 @@ where
         )?;
     }
     for (which, i) in [("first", 0), ("middle", n / 2), ("last", n - 1)] {
-        let s = setpoint_at(robot, plan, sp.time(i))?;
+        let s: Setpoint<T> = sp.at(i)?;
         writeln!(
             w,
             "full {} {} {} {} {:e} pose {} vel {} acc {} q {} qd {} qdd {}",

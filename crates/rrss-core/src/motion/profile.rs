@@ -3,7 +3,6 @@
 use super::law::Law;
 use super::segment::{locate, Builder, MotionState, Segment, MAX_SEGMENTS};
 use crate::lanes::BLOCK;
-use crate::lanes::{MulAdd, Separate};
 use crate::real::{c, non_negative, positive, Real};
 use crate::Error;
 
@@ -201,14 +200,6 @@ impl<T: Real> Profile<T> {
     /// polynomial evaluated for all times side by side.
     #[inline(always)]
     pub fn positions(&self, t: &[T], s: &mut [T]) {
-        self.positions_with::<Separate>(t, s)
-    }
-
-    /// [`Profile::positions`] with the multiply-adds of the one-segment
-    /// polynomial evaluated by `M` ([`crate::lanes::Fused`]: within a few
-    /// ulp of `position`, not bit for bit).
-    #[inline(always)]
-    pub fn positions_with<M: MulAdd>(&self, t: &[T], s: &mut [T]) {
         let zero = T::zero();
         if let Some(rest) = self.resting(t) {
             s.fill(rest);
@@ -231,7 +222,7 @@ impl<T: Real> Profile<T> {
                     s.fill(p[top]);
                     for &ck in p[..top].iter().rev() {
                         for (s, &u) in s.iter_mut().zip(&u) {
-                            *s = M::mul_add(*s, u, ck);
+                            *s = *s * u + ck;
                         }
                     }
                 }

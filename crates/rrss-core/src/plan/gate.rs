@@ -20,7 +20,7 @@
 //! The descent must not start before the lift ends, `t32 >= T1`, so
 //! `k_mix >= 1 - T2 / (T1 + T3)` (eq. 19 for `T1 = T3`), and `k_mix >= 0`.
 
-use crate::lanes::{MulAdd, PoseBlock, BLOCK};
+use crate::lanes::{PoseBlock, BLOCK};
 use crate::motion::{Law, Profile};
 use crate::real::{c, finite_vector, non_negative, positive, Real};
 use crate::Error;
@@ -357,10 +357,9 @@ impl<T: Real> GatePlan<T> {
 
     /// [`GatePlan::pose`] at each of the [`BLOCK`] times `t` (s), into
     /// `block`: the same values, bit for bit, evaluated leg by leg for the
-    /// whole block (`M` evaluates the multiply-adds of the motion laws'
-    /// polynomials, see [`Profile::positions_with`]).
+    /// whole block (see [`Profile::positions`]).
     #[inline(always)]
-    pub fn pose_block<M: MulAdd>(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
+    pub fn pose_block(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
         let gate = &self.legs.gate;
         // From the pick pose, plus each leg's displacement in the order
         // of `pose`.
@@ -370,10 +369,10 @@ impl<T: Real> GatePlan<T> {
         let mut s = [T::zero(); BLOCK];
         for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
             let local = t.map(|t| t - start);
-            leg.profile.positions_with::<M>(&local, &mut s);
+            leg.profile.positions(&local, &mut s);
             for (c, &d) in block.iter_mut().zip(leg.direction.iter()) {
                 for (a, &s) in c.iter_mut().zip(&s) {
-                    *a = M::mul_add(d, s, *a);
+                    *a += d * s;
                 }
             }
         }

@@ -11,12 +11,13 @@
 //! pose in the order of [`Robot::inverse`] only when one fails. The
 //! arithmetic is the same, operation for operation (Rust never contracts
 //! `a * b + c` into a fused multiply-add), so the angles are bit for bit
-//! those of [`Robot::inverse`]. The setpoint stream's block path
-//! ([`crate::stream::Setpoints::positions_into_with`]) solves its
-//! blocks here as they come from the motion laws, and can evaluate the
-//! multiply-adds fused instead ([`crate::lanes::MulAdd`]); the full-state
-//! one ([`crate::stream::Setpoints::setpoints_into`]) adds the arm
-//! velocities and accelerations of [`Robot::joint_state`] the same way.
+//! those of [`Robot::inverse`]. The setpoint stream's block fill
+//! ([`crate::stream::Setpoints::fill`]) solves its blocks here as they
+//! come from the motion laws: positions only through the solver of
+//! [`Robot::inverse_many`], which can evaluate the multiply-adds fused
+//! instead ([`crate::lanes::MulAdd`], the one place they are not as
+//! written), and the full state adding the arm velocities and
+//! accelerations of [`Robot::joint_state`] the same way.
 //!
 //! The block functions are `#[inline(always)]`: a caller compiled for a
 //! wider SIMD unit than the target's baseline (the AVX2 and AVX-512
@@ -26,7 +27,7 @@
 use super::inverse::PoseTerms;
 use super::jacobian::{parallel_measure, JointState};
 use super::Robot;
-use crate::elementary::{atan2, sin_cos, sin_cos_kernel};
+use crate::elementary::{atan2, atan2_with, sin_cos, sin_cos_kernel_with};
 use crate::lanes::{lane, MulAdd, PoseBlock, Separate, BLOCK};
 use crate::real::Real;
 use crate::Error;
@@ -43,7 +44,7 @@ fn sin_cos_block<T: Real, M: MulAdd>(theta: &[T; BLOCK], st: &mut [T; BLOCK], ct
         .fold(true, |ok, &th| ok & (th.abs() <= T::frac_pi_4()));
     if small {
         for k in 0..BLOCK {
-            (st[k], ct[k]) = sin_cos_kernel::<T, M>(theta[k]);
+            (st[k], ct[k]) = sin_cos_kernel_with::<T, M>(theta[k]);
         }
     } else {
         for k in 0..BLOCK {
@@ -132,7 +133,7 @@ impl<T: Real> Robot<T> {
         let (mut d2, mut alpha) = ([[zero; BLOCK]; 4], [[zero; BLOCK]; 4]);
         let [x, y, z, _] = block;
         for k in 0..BLOCK {
-            let terms = self.pose_terms::<M>(Vector3::new(x[k], y[k], z[k]), st[k], ct[k]);
+            let terms = self.pose_terms_with::<M>(Vector3::new(x[k], y[k], z[k]), st[k], ct[k]);
             self.chain_at::<M, 0>(k, &terms, &mut d2, &mut alpha);
             self.chain_at::<M, 1>(k, &terms, &mut d2, &mut alpha);
             self.chain_at::<M, 2>(k, &terms, &mut d2, &mut alpha);
@@ -198,8 +199,7 @@ impl<T: Real> Robot<T> {
             rows: [zero; 4],
         };
         for k in 0..BLOCK {
-            let terms =
-                self.pose_terms::<Separate>(Vector3::new(x[0][k], x[1][k], x[2][k]), st[k], ct[k]);
+            let terms = self.pose_terms(Vector3::new(x[0][k], x[1][k], x[2][k]), st[k], ct[k]);
             let (xd, xdd) = (lane(xd, k), lane(xdd, k));
             self.chain_rates_at::<0>(k, &terms, x[2][k], &xd, &xdd, &mut r);
             self.chain_rates_at::<1>(k, &terms, x[2][k], &xd, &xdd, &mut r);
@@ -248,8 +248,8 @@ impl<T: Real> Robot<T> {
         xdd: &Vector4<T>,
         r: &mut ChainRates<T>,
     ) {
-        let c = self.chain_closure::<Separate>(I, terms);
-        let alpha = atan2::<T, Separate>(c.rs, c.rc);
+        let c = self.chain_closure(I, terms);
+        let alpha = atan2(c.rs, c.rc);
         let (qd, qdd, row) = self.chain_rates(&self.chain(&c, alpha, z), xd, xdd);
         (r.d2[I][k], r.q[I][k], r.qd[I][k], r.qdd[I][k]) = (c.d2, alpha, qd, qdd);
         for (column, &v) in r.rows[I].iter_mut().zip(row.iter()) {
@@ -268,8 +268,8 @@ impl<T: Real> Robot<T> {
         d2: &mut [[T; BLOCK]; 4],
         alpha: &mut [[T; BLOCK]; 4],
     ) {
-        let c = self.chain_closure::<M>(I, terms);
+        let c = self.chain_closure_with::<M>(I, terms);
         d2[I][k] = c.d2;
-        alpha[I][k] = atan2::<T, M>(c.rs, c.rc);
+        alpha[I][k] = atan2_with::<T, M>(c.rs, c.rc);
     }
 }

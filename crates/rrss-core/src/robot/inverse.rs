@@ -105,9 +105,16 @@ pub(super) struct PoseTerms<T> {
 
 impl<T: Real> Robot<T> {
     /// The shared terms of eq. (4) at position `r` (m) and platform angle
-    /// sine `st` and cosine `ct`, the multiply-adds evaluated by `M`.
+    /// sine `st` and cosine `ct`.
     #[inline(always)]
-    pub(super) fn pose_terms<M: MulAdd>(&self, r: Vector3<T>, st: T, ct: T) -> PoseTerms<T> {
+    pub(super) fn pose_terms(&self, r: Vector3<T>, st: T, ct: T) -> PoseTerms<T> {
+        self.pose_terms_with::<Separate>(r, st, ct)
+    }
+
+    /// [`Robot::pose_terms`] with the multiply-adds evaluated by `M` (the
+    /// block solver's, [`super::block`]).
+    #[inline(always)]
+    pub(super) fn pose_terms_with<M: MulAdd>(&self, r: Vector3<T>, st: T, ct: T) -> PoseTerms<T> {
         let g = self.geometry();
         let two_l1 = g.l1 + g.l1;
         PoseTerms {
@@ -127,10 +134,16 @@ impl<T: Real> Robot<T> {
     /// Eq. (4) for chain `i` (0..3) at a pose. Scalar and branch-free, so
     /// that the compiler evaluates many chains side by side: the four of
     /// one pose in [`Robot::solve`], a block of poses in
-    /// [`Robot::inverse_many`]. `M` evaluates the multiply-adds
-    /// ([`Separate`]: as written).
+    /// [`Robot::inverse_many`].
     #[inline(always)]
-    pub(super) fn chain_closure<M: MulAdd>(&self, i: usize, p: &PoseTerms<T>) -> Closure<T> {
+    pub(super) fn chain_closure(&self, i: usize, p: &PoseTerms<T>) -> Closure<T> {
+        self.chain_closure_with::<Separate>(i, p)
+    }
+
+    /// [`Robot::chain_closure`] with the multiply-adds evaluated by `M`
+    /// (the block solver's, [`super::block`]; [`Separate`]: as written).
+    #[inline(always)]
+    pub(super) fn chain_closure_with<M: MulAdd>(&self, i: usize, p: &PoseTerms<T>) -> Closure<T> {
         let (st, ct, r, f) = (p.st, p.ct, &p.r, p.f);
         let (c, s) = fork_dir(i, st, ct);
         let (pxi, pyi) = (self.platform_x[i], self.platform_y[i]);
@@ -213,13 +226,13 @@ impl<T: Real> Robot<T> {
         finite_vector(x, "pose")?;
         let (st, ct) = sin_cos(x.w);
         let r = x.xyz();
-        let terms = self.pose_terms::<Separate>(r, st, ct);
-        let k: [Closure<T>; 4] = lanes(|i| self.chain_closure::<Separate>(i, &terms));
+        let terms = self.pose_terms(r, st, ct);
+        let k: [Closure<T>; 4] = lanes(|i| self.chain_closure(i, &terms));
         let margin2 = self.reach_margin2();
         for (i, k) in k.iter().enumerate() {
             self.check_reach(i, k.d2, margin2)?;
         }
-        let alpha: [T; 4] = lanes(|i| atan2::<T, Separate>(k[i].rs, k[i].rc));
+        let alpha: [T; 4] = lanes(|i| atan2(k[i].rs, k[i].rc));
         for (i, &a) in alpha.iter().enumerate() {
             self.check_angle(i, a)?;
         }

@@ -1,6 +1,8 @@
 //! Whole pick-and-place cycles: a move, a dwell, the way back, a dwell.
 
+use super::sequence::{pose_block_of, state_block_of, Piece};
 use super::Trajectory;
+use crate::lanes::{PoseBlock, BLOCK};
 use crate::plan::{CartesianState, GateMove, GatePlan};
 use crate::real::{c, non_negative, Real};
 use crate::Error;
@@ -36,14 +38,26 @@ impl<T: Real> Cycle<T> {
         })
     }
 
-    /// The move running at cycle time `t` (s), with the time into it; the
-    /// dwell at the place belongs to the forward move (at rest there).
-    fn move_at(&self, t: T) -> (&GatePlan<T>, T) {
+    /// The move running at cycle time `t` (s) as a [`Piece`]; the dwell
+    /// at the place belongs to the forward move (at rest there), NaN to
+    /// the way back.
+    #[inline(always)]
+    fn piece(&self, t: T) -> Piece<'_, T> {
         let t_back = self.forward.duration() + self.dwell;
         if t < t_back {
-            (&self.forward, t)
+            Piece {
+                start: T::zero(),
+                plan: &self.forward,
+                from: None,
+                until: Some(t_back),
+            }
         } else {
-            (&self.back, t - t_back)
+            Piece {
+                start: t_back,
+                plan: &self.back,
+                from: Some(t_back),
+                until: None,
+            }
         }
     }
 
@@ -60,12 +74,20 @@ impl<T: Real> Trajectory<T> for Cycle<T> {
     }
 
     fn state(&self, t: T) -> CartesianState<T> {
-        let (plan, local) = self.move_at(t);
-        plan.state(local)
+        self.piece(t).state(t)
     }
 
     fn pose(&self, t: T) -> Vector4<T> {
-        let (plan, local) = self.move_at(t);
-        plan.pose(local)
+        self.piece(t).pose(t)
+    }
+
+    #[inline(always)]
+    fn pose_block(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
+        pose_block_of(t, block, |t| self.piece(t))
+    }
+
+    #[inline(always)]
+    fn state_block(&self, t: &[T; BLOCK]) -> [PoseBlock<T>; 3] {
+        state_block_of(t, |t| self.piece(t))
     }
 }

@@ -1,11 +1,14 @@
 //! What the drives receive (paper section 5): any [`Trajectory`] in
 //! Cartesian space sampled at a fixed period into arm setpoints
-//! ([`setpoints`]), and whole pick-and-place cycles ([`cycle`]).
+//! ([`setpoints`]); whole pick-and-place cycles ([`cycle`]) and
+//! sequences of many moves with dwells ([`sequence`]) as trajectories.
 
 pub mod cycle;
+pub mod sequence;
 pub mod setpoints;
 pub mod trajectory;
 
 pub use cycle::Cycle;
-pub use setpoints::{Setpoint, Setpoints};
+pub use sequence::{join_tolerance, Move, Sequence};
+pub use setpoints::{Columns, Failure, Positions, Setpoint, SetpointKind, Setpoints};
 pub use trajectory::Trajectory;

@@ -1,21 +1,34 @@
 //! The fixed-period setpoint stream for the drives (paper section 5).
+//!
+//! [`Setpoints`] samples a [`Trajectory`] at `t_i = i dt` in three ways,
+//! which give the same values bit for bit (`tests/blocks.rs`):
+//!
+//! * as an iterator of full-state [`Setpoint`]s;
+//! * one setpoint by its index, [`Setpoints::at`]: the full state
+//!   ([`Setpoint`]) or the positions only ([`Positions`]: pose and arm
+//!   angles, what a servo interrupt asks for, at a quarter of the cost);
+//! * many setpoints into the caller's slices, [`Setpoints::fill`] with
+//!   [`Columns`] (positions only or full state): [`BLOCK`] setpoints at a
+//!   time, each SIMD lane another setpoint; for tables and arrays.
 
 use super::Trajectory;
-use crate::lanes::{full_block, lane, MulAdd, Separate, BLOCK};
+use crate::lanes::{full_block, lane, MulAdd, BLOCK};
 use crate::plan::CartesianState;
 use crate::real::{c, positive, Real};
 use crate::robot::{JointState, Robot};
 use crate::Error;
 use nalgebra::Vector4;
 
-/// One setpoint for the drives.
+/// One full-state setpoint for the drives.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Setpoint<T> {
     /// Time (s).
     pub t: T,
-    /// End-effector pose, velocity and acceleration.
+    /// End-effector pose, velocity and acceleration (m, rad and their
+    /// time derivatives).
     pub cartesian: CartesianState<T>,
-    /// Arm angles, angular velocities and accelerations.
+    /// Arm angles, angular velocities and accelerations (rad, rad/s,
+    /// rad/s^2).
     pub joints: JointState<T>,
 }
 
@@ -30,42 +43,131 @@ impl<T: Real> Default for Setpoint<T> {
     }
 }
 
-/// Full-state setpoint of `path` at time `t` (s).
-#[inline]
-pub fn setpoint_at<T: Real, P: Trajectory<T>>(
-    robot: &Robot<T>,
-    path: &P,
-    t: T,
-) -> Result<Setpoint<T>, Error> {
-    let cartesian = path.state(t);
-    let joints = robot.joint_state(
-        &cartesian.pose,
-        &cartesian.velocity,
-        &cartesian.acceleration,
-    )?;
-    Ok(Setpoint {
-        t,
-        cartesian,
-        joints,
-    })
+/// One positions-only setpoint: the pose and the arm angles, without
+/// rates (the motion laws' positions and the inverse kinematics alone).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Positions<T> {
+    /// Time (s).
+    pub t: T,
+    /// End-effector pose (x, y, z, theta) (m, rad).
+    pub pose: Vector4<T>,
+    /// Arm angles (rad).
+    pub q: Vector4<T>,
 }
 
-/// Pose and arm angles of `path` at time `t` (s): the positions-only setpoint.
-#[inline]
-pub fn positions_at<T: Real, P: Trajectory<T>>(
-    robot: &Robot<T>,
-    path: &P,
-    t: T,
-) -> Result<(Vector4<T>, Vector4<T>), Error> {
-    let pose = path.pose(t);
-    Ok((pose, robot.inverse(&pose)?))
+/// All zero (a buffer's initial value).
+impl<T: Real> Default for Positions<T> {
+    fn default() -> Self {
+        Positions {
+            t: T::zero(),
+            pose: Vector4::zeros(),
+            q: Vector4::zeros(),
+        }
+    }
 }
 
-/// Iterator over the setpoints of a trajectory at a fixed period.
+mod sealed {
+    use crate::real::Real;
+    use crate::robot::Robot;
+    use crate::stream::Trajectory;
+    use crate::Error;
+
+    /// How a kind of setpoint is computed from a trajectory at one time.
+    pub trait Eval<T: Real>: Sized {
+        /// The setpoint of `path` at time `t` (s).
+        fn eval<P: Trajectory<T>>(robot: &Robot<T>, path: &P, t: T) -> Result<Self, Error>;
+    }
+}
+
+/// What [`Setpoints::at`] computes: [`Setpoint`] (the full state) or
+/// [`Positions`] (positions only). Implemented by these two alone.
+pub trait SetpointKind<T: Real>: sealed::Eval<T> {}
+
+impl<T: Real> SetpointKind<T> for Setpoint<T> {}
+impl<T: Real> SetpointKind<T> for Positions<T> {}
+
+impl<T: Real> sealed::Eval<T> for Setpoint<T> {
+    #[inline]
+    fn eval<P: Trajectory<T>>(robot: &Robot<T>, path: &P, t: T) -> Result<Self, Error> {
+        let cartesian = path.state(t);
+        let joints = robot.joint_state(
+            &cartesian.pose,
+            &cartesian.velocity,
+            &cartesian.acceleration,
+        )?;
+        Ok(Setpoint {
+            t,
+            cartesian,
+            joints,
+        })
+    }
+}
+
+impl<T: Real> sealed::Eval<T> for Positions<T> {
+    #[inline]
+    fn eval<P: Trajectory<T>>(robot: &Robot<T>, path: &P, t: T) -> Result<Self, Error> {
+        let pose = path.pose(t);
+        Ok(Positions {
+            t,
+            pose,
+            q: robot.inverse(&pose)?,
+        })
+    }
+}
+
+/// Where [`Setpoints::fill`] writes: one slice per quantity (a column of
+/// a table, a numpy array), setpoint `first + k` at index `k` of each.
+/// The length of `t` is the number of setpoints filled; every other slice
+/// must be at least as long (entries past it are left alone).
+#[derive(Debug)]
+pub enum Columns<'a, T> {
+    /// Positions only: the values of [`Positions`].
+    Positions {
+        /// Times (s).
+        t: &'a mut [T],
+        /// Poses (x, y, z, theta) (m, rad).
+        pose: &'a mut [Vector4<T>],
+        /// Arm angles (rad).
+        q: &'a mut [Vector4<T>],
+    },
+    /// The full state: the values of [`Setpoint`].
+    Full {
+        /// Times (s).
+        t: &'a mut [T],
+        /// Poses (x, y, z, theta) (m, rad).
+        pose: &'a mut [Vector4<T>],
+        /// Pose velocities (m/s, rad/s).
+        velocity: &'a mut [Vector4<T>],
+        /// Pose accelerations (m/s^2, rad/s^2).
+        acceleration: &'a mut [Vector4<T>],
+        /// Arm angles (rad).
+        q: &'a mut [Vector4<T>],
+        /// Arm angular velocities (rad/s).
+        qd: &'a mut [Vector4<T>],
+        /// Arm angular accelerations (rad/s^2).
+        qdd: &'a mut [Vector4<T>],
+    },
+}
+
+/// A setpoint that fails: [`Setpoints::first_failure`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Failure<T> {
+    /// Index of the setpoint in its stream.
+    pub index: u32,
+    /// Its time (s).
+    pub t: T,
+    /// The trajectory's pose there (x, y, z, theta) (m, rad).
+    pub pose: Vector4<T>,
+    /// Why the robot cannot follow it.
+    pub error: Error,
+}
+
+/// The setpoints of a trajectory at a fixed period.
 ///
-/// Yields `t_i = i dt` for `i = 0 ..= ceil(T / dt)`: the last setpoint is
-/// at or just after the end, exactly on the final pose at rest. Stops
-/// after the first error.
+/// Setpoint `i` is at `t_i = i dt` for `i = 0 ..= ceil(T / dt)`: the last
+/// one is at or just after the end, exactly on the final pose at rest.
+/// As an iterator it yields every full-state [`Setpoint`] in turn and
+/// stops after the first error.
 #[derive(Clone, Debug)]
 pub struct Setpoints<'a, T: Real, P> {
     robot: &'a Robot<T>,
@@ -99,7 +201,7 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
         })
     }
 
-    /// Number of setpoints the stream yields in all.
+    /// Number of setpoints the stream has in all.
     pub fn count_total(&self) -> u32 {
         self.count
     }
@@ -110,46 +212,96 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
         self.dt * c(i as f64)
     }
 
-    /// Positions-only setpoint `i`: (time, pose, arm angles).
+    /// Setpoint `i`, at `t_i = i dt`, as [`Setpoint`] (the full state, the
+    /// iterator's item) or [`Positions`] (pose and arm angles only):
+    ///
+    /// ```
+    /// # use rrss_core::{GateLegs, GateMove, GatePlan, GateSpec, Law, Robot, Setpoints};
+    /// use rrss_core::stream::{Positions, Setpoint};
+    /// # let robot = Robot::<f32>::default();
+    /// # let gate = GateMove::standard(robot.limits().work_plane_z);
+    /// # let legs = GateLegs::plan(&gate, &GateSpec::uniform(Law::corrected345(), 25.0))?;
+    /// # let plan = GatePlan::new(legs, 0.73)?;
+    /// let stream = Setpoints::new(&robot, &plan, 0.25e-3)?;
+    /// let p: Positions<f32> = stream.at(42)?; // t, pose, q
+    /// let s: Setpoint<f32> = stream.at(42)?; // t, pose, q and their rates
+    /// assert_eq!((p.pose, p.q), (s.cartesian.pose, s.joints.q));
+    /// # Ok::<(), rrss_core::Error>(())
+    /// ```
+    ///
+    /// Any `i` is allowed: past the end the trajectory rests at its end.
+    /// Errors name the chain that cannot reach the pose (and, for the full
+    /// state, a parallel singularity).
     #[inline]
-    pub fn positions(&self, i: u32) -> Result<(T, Vector4<T>, Vector4<T>), Error> {
-        let t = self.time(i);
-        let (pose, q) = positions_at(self.robot, self.path, t)?;
-        Ok((t, pose, q))
+    pub fn at<S: SetpointKind<T>>(&self, i: u32) -> Result<S, Error> {
+        S::eval(self.robot, self.path, self.time(i))
     }
 
-    /// Positions-only setpoints `first, first + 1, ..` into `t` (s),
-    /// `poses` (m, rad) and `q` (arm angles, rad), as many as `t` is long
-    /// (the other two at least as long): the values of
-    /// [`Setpoints::positions`], bit for bit, and faster: a block of
-    /// [`BLOCK`] setpoints at a time, [`Trajectory::pose_block`] handing
-    /// its poses to the block solver of [`Robot::inverse_many`] in the
-    /// layout they are computed in.
+    /// Setpoints `first, first + 1, ..` into the slices of `out`, as many
+    /// as its `t` is long: the values of [`Setpoints::at`], bit for bit
+    /// (with [`crate::lanes::Separate`]), and faster: a block of [`BLOCK`]
+    /// setpoints at a time, each SIMD lane another setpoint, the poses
+    /// handed from [`Trajectory::pose_block`] or
+    /// [`Trajectory::state_block`] to the block solvers of the inverse
+    /// kinematics in the layout they are computed in.
+    ///
+    /// `arithmetic` rounds the multiply-adds of a positions-only fill's
+    /// inverse kinematics (eq. 4 and the polynomials of its `atan2` and
+    /// `sin_cos`): [`crate::lanes::Separate`], as written, for the bits of
+    /// [`Setpoints::at`]; [`crate::lanes::Fused`] in code compiled for a
+    /// CPU with fused multiply-add (the Python module's AVX2 and AVX-512
+    /// paths), about a sixth faster and within a few ulp of them (an arm
+    /// angle within rounding of a reach or joint limit may then pass in
+    /// one and fail in the other). A full-state fill is always as written.
     ///
     /// On error returns the index of the first setpoint that fails and
     /// why; the entries before it are filled. Asking past the end of the
-    /// stream is [`Error::OutOfRange`] on `first`.
+    /// stream is [`Error::OutOfRange`] on `first`; a slice shorter than
+    /// `t` is [`Error::BufferTooSmall`] at `first`.
+    ///
+    /// ```
+    /// # use rrss_core::{GateLegs, GateMove, GatePlan, GateSpec, Law, Robot, Setpoints};
+    /// use nalgebra::Vector4;
+    /// use rrss_core::lanes::Separate;
+    /// use rrss_core::stream::{Columns, Positions};
+    /// # let robot = Robot::<f64>::default();
+    /// # let gate = GateMove::standard(robot.limits().work_plane_z);
+    /// # let legs = GateLegs::plan(&gate, &GateSpec::uniform(Law::corrected345(), 25.0))?;
+    /// # let plan = GatePlan::new(legs, 0.73)?;
+    /// let stream = Setpoints::new(&robot, &plan, 1e-4)?;
+    /// let n = stream.count_total() as usize;
+    /// let (mut t, mut pose, mut q) = (vec![0.0; n], vec![Vector4::zeros(); n], vec![Vector4::zeros(); n]);
+    /// let out = Columns::Positions { t: &mut t, pose: &mut pose, q: &mut q };
+    /// stream.fill(0, out, Separate).map_err(|(_, e)| e)?;
+    /// let p: Positions<f64> = stream.at(100)?;
+    /// assert_eq!((t[100], pose[100], q[100]), (p.t, p.pose, p.q));
+    /// # Ok::<(), rrss_core::Error>(())
+    /// ```
     #[inline(always)]
-    pub fn positions_into(
+    pub fn fill<M: MulAdd>(
         &self,
         first: u32,
-        t: &mut [T],
-        poses: &mut [Vector4<T>],
-        q: &mut [Vector4<T>],
+        out: Columns<'_, T>,
+        arithmetic: M,
     ) -> Result<(), (u32, Error)> {
-        self.positions_into_with::<Separate>(first, t, poses, q)
+        let _ = arithmetic;
+        match out {
+            Columns::Positions { t, pose, q } => self.fill_positions::<M>(first, t, pose, q),
+            Columns::Full {
+                t,
+                pose,
+                velocity,
+                acceleration,
+                q,
+                qd,
+                qdd,
+            } => self.fill_full(first, t, [pose, velocity, acceleration], [q, qd, qdd]),
+        }
     }
 
-    /// [`Setpoints::positions_into`] with the multiply-adds of the
-    /// polynomials (the motion laws' and those of `atan2` and `sin_cos`
-    /// in the IK) evaluated by `M`. With [`crate::lanes::Fused`], in code
-    /// compiled for a CPU with fused multiply-add, about a sixth faster
-    /// and within a few ulp of [`Setpoints::positions`] instead of equal
-    /// to it (the Python module's AVX2 and AVX-512 paths); a setpoint
-    /// within rounding of a reach or joint limit may then pass in one and
-    /// fail in the other.
+    /// [`Setpoints::fill`] of positions only.
     #[inline(always)]
-    pub fn positions_into_with<M: MulAdd>(
+    fn fill_positions<M: MulAdd>(
         &self,
         first: u32,
         t: &mut [T],
@@ -169,13 +321,54 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
                 *t = self.time(start + k as u32);
             }
             let mut block = [[T::zero(); BLOCK]; 4];
-            self.path.pose_block::<M>(&full_block(t), &mut block);
+            self.path.pose_block(&full_block(t), &mut block);
             for (k, pose) in poses.iter_mut().enumerate() {
                 *pose = lane(&block, k);
             }
             self.robot
                 .inverse_block::<M>(&block, q)
                 .map_err(|(k, e)| (start + k as u32, e))?;
+        }
+        Ok(())
+    }
+
+    /// [`Setpoints::fill`] of the full state: the Cartesian columns (pose,
+    /// velocity, acceleration) and the arm columns (angle, angular
+    /// velocity and acceleration).
+    #[inline(always)]
+    fn fill_full(
+        &self,
+        first: u32,
+        t: &mut [T],
+        cartesian: [&mut [Vector4<T>]; 3],
+        arms: [&mut [Vector4<T>]; 3],
+    ) -> Result<(), (u32, Error)> {
+        let n = t.len();
+        self.check_range(first, n)?;
+        if cartesian.iter().chain(&arms).any(|c| c.len() < n) {
+            return Err((first, Error::BufferTooSmall { needed: n }));
+        }
+        let [pose, velocity, acceleration] = cartesian;
+        let [q, qd, qdd] = arms;
+        for (b, t) in t.chunks_mut(BLOCK).enumerate() {
+            let (lo, m) = (b * BLOCK, t.len());
+            let start = first + lo as u32;
+            for (k, t) in t.iter_mut().enumerate() {
+                *t = self.time(start + k as u32);
+            }
+            let [x, xd, xdd] = &self.path.state_block(&full_block(t));
+            let columns = [&mut *pose, &mut *velocity, &mut *acceleration];
+            for (column, block) in columns.into_iter().zip([x, xd, xdd]) {
+                for (k, v) in column[lo..lo + m].iter_mut().enumerate() {
+                    *v = lane(block, k);
+                }
+            }
+            let mut joints = [JointState::default(); BLOCK];
+            let solved = self.robot.joint_state_block(x, xd, xdd, &mut joints[..m]);
+            for (k, j) in joints[..m].iter().enumerate() {
+                (q[lo + k], qd[lo + k], qdd[lo + k]) = (j.q, j.qd, j.qdd);
+            }
+            solved.map_err(|(k, e)| (start + k as u32, e))?;
         }
         Ok(())
     }
@@ -190,44 +383,22 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
         Ok(())
     }
 
-    /// Full-state setpoints `first, first + 1, ..` into `out`, as many as
-    /// it is long: the values of the iterator ([`setpoint_at`]), bit for
-    /// bit, and faster: the arm angles, velocities and accelerations of a
-    /// block of [`BLOCK`] setpoints at a time ([`Trajectory::state_block`]
-    /// and the joint states side by side, each SIMD lane another
-    /// setpoint).
-    ///
-    /// On error returns the index of the first setpoint that fails and
-    /// why; the entries before it are filled. Asking past the end of the
-    /// stream is [`Error::OutOfRange`] on `first`.
-    #[inline(always)]
-    pub fn setpoints_into(&self, first: u32, out: &mut [Setpoint<T>]) -> Result<(), (u32, Error)> {
-        self.check_range(first, out.len())?;
-        for (b, out) in out.chunks_mut(BLOCK).enumerate() {
-            let start = first + (b * BLOCK) as u32;
-            let mut t = [T::zero(); BLOCK];
-            for (k, (t, out)) in t.iter_mut().zip(out.iter_mut()).enumerate() {
-                *t = self.time(start + k as u32);
-                out.t = *t;
-            }
-            let [x, xd, xdd] = &self.path.state_block(&full_block(&t[..out.len()]));
-            for (k, out) in out.iter_mut().enumerate() {
-                out.cartesian = CartesianState {
-                    pose: lane(x, k),
-                    velocity: lane(xd, k),
-                    acceleration: lane(xdd, k),
-                };
-            }
-            let mut joints = [JointState::default(); BLOCK];
-            let solved = self
-                .robot
-                .joint_state_block(x, xd, xdd, &mut joints[..out.len()]);
-            for (out, joints) in out.iter_mut().zip(&joints) {
-                out.joints = *joints;
-            }
-            solved.map_err(|(k, e)| (start + k as u32, e))?;
-        }
-        Ok(())
+    /// The first setpoint of the stream that the robot cannot follow (the
+    /// iterator's error: out of reach, a joint limit, a serial or a
+    /// parallel singularity), with its time and pose; `None` when every
+    /// setpoint is inside the workspace. What to report when a path
+    /// leaves the workspace between the samples a plan was checked at.
+    pub fn first_failure(&self) -> Option<Failure<T>> {
+        (0..self.count).find_map(|i| {
+            let error = self.at::<Setpoint<T>>(i).err()?;
+            let t = self.time(i);
+            Some(Failure {
+                index: i,
+                t,
+                pose: self.path.pose(t),
+                error,
+            })
+        })
     }
 }
 
@@ -238,8 +409,7 @@ impl<T: Real, P: Trajectory<T>> Iterator for Setpoints<'_, T, P> {
         if self.next >= self.count {
             return None;
         }
-        let t = self.time(self.next);
-        let out = setpoint_at(self.robot, self.path, t);
+        let out = self.at(self.next);
         self.next = if out.is_ok() {
             self.next + 1
         } else {
