@@ -13,6 +13,7 @@ mod law;
 mod plan;
 mod robot;
 mod sample;
+mod sequence;
 
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -34,6 +35,8 @@ fn _rrss(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plan::PyGatePlan>()?;
     m.add_class::<plan::PyArmPeaks>()?;
     m.add_class::<plan::PyFastest>()?;
+    m.add_class::<sequence::PyCycle>()?;
+    m.add_class::<sequence::PySequence>()?;
     m.add_function(wrap_pyfunction!(gate::standard_move, m)?)?;
     m.add_function(wrap_pyfunction!(sample::simd_level, m)?)?;
     m.add_function(wrap_pyfunction!(gate::plan_gate, m)?)?;

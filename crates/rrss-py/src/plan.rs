@@ -1,18 +1,14 @@
 //! `rrss.GatePlan`, `rrss.ArmPeaks` and `rrss.Fastest`: a planned gate
 //! move, its evaluation at times and its fixed-period sampling.
 
-use crate::convert::{array, floats, sample_count, zeros};
+use crate::convert::{array, floats, zeros};
 use crate::error::{Fail, Res};
-use crate::gate_args::{py_fail, sweep_dict};
+use crate::gate_args::sweep_dict;
 use crate::robot::PyRobot;
-use crate::sample::{self, Simd};
+use crate::sample;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rrss_core::stream::setpoints::{Setpoint, Setpoints};
-use rrss_core::{ArmPeaks, GatePlan, GateSpec, SweepRow};
-
-/// Full-state setpoints sampled per call of the core (a 200 KiB buffer).
-const SAMPLE_CHUNK: usize = 1024;
+use rrss_core::{ArmPeaks, GatePlan, GateSpec, SweepRow, Trajectory};
 
 /// Peak active-arm angular velocity and acceleration over a plan, from the
 /// analytic kinematics (paper eq. 4-6).
@@ -162,36 +158,7 @@ impl PyGatePlan {
         py: Python<'py>,
         t: &Bound<'py, PyAny>,
     ) -> Res<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let t = floats(t, "t")?;
-        if let Some(i) = t.data.iter().position(|x| !x.is_finite()) {
-            return Err(Fail::arg(format!(
-                "t must be finite (got {} at index {i})",
-                t.data[i]
-            )));
-        }
-        let plan = self.plan;
-        let n = t.data.len() * 4;
-        let (p, v, a) = py.detach(|| -> Res<(Vec<f64>, Vec<f64>, Vec<f64>)> {
-            let (mut p, mut v, mut a) = (
-                zeros(n, "pose")?,
-                zeros(n, "velocity")?,
-                zeros(n, "acceleration")?,
-            );
-            for (i, &ti) in t.data.iter().enumerate() {
-                let s = plan.state(ti);
-                p[4 * i..4 * i + 4].copy_from_slice(s.pose.as_slice());
-                v[4 * i..4 * i + 4].copy_from_slice(s.velocity.as_slice());
-                a[4 * i..4 * i + 4].copy_from_slice(s.acceleration.as_slice());
-            }
-            Ok((p, v, a))
-        })?;
-        let mut shape = t.shape.clone();
-        shape.push(4);
-        Ok((
-            array(py, p, &shape)?,
-            array(py, v, &shape)?,
-            array(py, a, &shape)?,
-        ))
+        evaluate(py, &self.plan, t)
     }
 
     /// Samples the move at the period ``dt`` (s) for the drives: setpoints
@@ -208,59 +175,7 @@ impl PyGatePlan {
         dt: f64,
         positions_only: bool,
     ) -> Res<Bound<'py, PyDict>> {
-        // The binding's own cap on the count (memory), before the core's stream.
-        sample_count(dt, self.plan.duration(), "dt")?;
-        let (robot, plan) = (self.robot.inner, self.plan);
-        let simd = Simd::current()?;
-        let cols = py.detach(|| -> Res<Vec<(&'static str, Vec<f64>, usize)>> {
-            let stream = Setpoints::new(&robot, &plan, dt)?;
-            let n = stream.count_total() as usize;
-            let mut t = zeros(n, "t")?;
-            let mut pose = zeros(4 * n, "pose")?;
-            let mut q = zeros(4 * n, "q")?;
-            if positions_only {
-                sample::positions(simd, &stream, &mut t, &mut pose, &mut q)
-                    .map_err(|(i, e)| at_time(e, stream.time(i)))?;
-                return Ok(vec![("t", t, 1), ("pose", pose, 4), ("q", q, 4)]);
-            }
-            let mut vel = zeros(4 * n, "velocity")?;
-            let mut acc = zeros(4 * n, "acceleration")?;
-            let mut qd = zeros(4 * n, "qd")?;
-            let mut qdd = zeros(4 * n, "qdd")?;
-            // Through a buffer of setpoints, a chunk at a time.
-            let mut chunk = vec![Setpoint::default(); SAMPLE_CHUNK.min(n)];
-            for first in (0..n).step_by(SAMPLE_CHUNK) {
-                let chunk = &mut chunk[..SAMPLE_CHUNK.min(n - first)];
-                sample::setpoints(simd, &stream, first as u32, chunk)
-                    .map_err(|(i, e)| at_time(e, stream.time(i)))?;
-                for (k, sp) in chunk.iter().enumerate() {
-                    let (i, r) = (first + k, 4 * (first + k)..4 * (first + k + 1));
-                    t[i] = sp.t;
-                    pose[r.clone()].copy_from_slice(sp.cartesian.pose.as_slice());
-                    vel[r.clone()].copy_from_slice(sp.cartesian.velocity.as_slice());
-                    acc[r.clone()].copy_from_slice(sp.cartesian.acceleration.as_slice());
-                    q[r.clone()].copy_from_slice(sp.joints.q.as_slice());
-                    qd[r.clone()].copy_from_slice(sp.joints.qd.as_slice());
-                    qdd[r].copy_from_slice(sp.joints.qdd.as_slice());
-                }
-            }
-            Ok(vec![
-                ("t", t, 1),
-                ("pose", pose, 4),
-                ("velocity", vel, 4),
-                ("acceleration", acc, 4),
-                ("q", q, 4),
-                ("qd", qd, 4),
-                ("qdd", qdd, 4),
-            ])
-        })?;
-        let d = PyDict::new(py);
-        for (name, data, width) in cols {
-            let n = data.len() / width;
-            let shape: &[usize] = if width == 1 { &[n] } else { &[n, width] };
-            d.set_item(name, array(py, data, shape)?).map_err(py_fail)?;
-        }
-        Ok(d)
+        sample::sample(py, &self.robot.inner, &self.plan, dt, positions_only)
     }
 
     fn __repr__(&self) -> String {
@@ -273,10 +188,43 @@ impl PyGatePlan {
     }
 }
 
-/// A core error at sample time `t`.
-#[cold]
-fn at_time(e: rrss_core::Error, t: f64) -> Fail {
-    Fail::arg(format!("{e} (at t = {t} s)"))
+/// Pose, velocity and acceleration of `path` at times `t` (s, a number or
+/// an array): three arrays of shape ``t.shape + (4,)``, what the
+/// ``evaluate`` methods return.
+pub(crate) fn evaluate<'py, P: Trajectory<f64> + Sync>(
+    py: Python<'py>,
+    path: &P,
+    t: &Bound<'py, PyAny>,
+) -> Res<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    let t = floats(t, "t")?;
+    if let Some(i) = t.data.iter().position(|x| !x.is_finite()) {
+        return Err(Fail::arg(format!(
+            "t must be finite (got {} at index {i})",
+            t.data[i]
+        )));
+    }
+    let n = t.data.len() * 4;
+    let (p, v, a) = py.detach(|| -> Res<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+        let (mut p, mut v, mut a) = (
+            zeros(n, "pose")?,
+            zeros(n, "velocity")?,
+            zeros(n, "acceleration")?,
+        );
+        for (i, &ti) in t.data.iter().enumerate() {
+            let s = path.state(ti);
+            p[4 * i..4 * i + 4].copy_from_slice(s.pose.as_slice());
+            v[4 * i..4 * i + 4].copy_from_slice(s.velocity.as_slice());
+            a[4 * i..4 * i + 4].copy_from_slice(s.acceleration.as_slice());
+        }
+        Ok((p, v, a))
+    })?;
+    let mut shape = t.shape.clone();
+    shape.push(4);
+    Ok((
+        array(py, p, &shape)?,
+        array(py, v, &shape)?,
+        array(py, a, &shape)?,
+    ))
 }
 
 /// The result of :func:`fastest_feasible`.

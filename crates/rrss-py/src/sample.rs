@@ -1,6 +1,7 @@
-//! Positions-only sampling of a plan at a fixed period into flat float64
-//! buffers: the core's block path ([`Setpoints::positions_into`]),
-//! compiled for the machine's widest SIMD unit.
+//! Sampling a trajectory (a plan, a cycle, a sequence) at a fixed period
+//! into float64 columns that become numpy arrays without a copy: the
+//! core's block fill ([`Setpoints::fill`]), compiled for the machine's
+//! widest SIMD unit.
 //!
 //! The core is compiled for the baseline of the target (SSE2 on x86-64),
 //! which a wheel must assume. The same core code is instantiated here a
@@ -8,16 +9,19 @@
 //! and chosen at run time by what the CPU reports ([`Simd::current`]; the
 //! environment variable `RRSS_SIMD` lowers it, for tests and
 //! comparisons). The baseline gives the core's values bit for bit; the
-//! two wider levels evaluate the polynomials with fused multiply-adds
-//! ([`Fused`]), which changes the last bits (the tests bound the
-//! difference) and gives the same bits on both.
+//! two wider levels evaluate the inverse kinematics of a positions-only
+//! sample with fused multiply-adds ([`Fused`]), which changes the last
+//! bits of the arm angles (the tests bound the difference) and gives the
+//! same bits on both. The full state is the core's at every level.
 
+use crate::convert::{array, sample_count, zeros};
 use crate::error::{Fail, Res};
+use crate::gate_args::py_fail;
 use nalgebra::Vector4;
-use pyo3::pyfunction;
-use rrss_core::lanes::Fused;
-use rrss_core::stream::setpoints::{Setpoint, Setpoints};
-use rrss_core::{Error, GatePlan};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rrss_core::lanes::{Fused, Separate};
+use rrss_core::{Columns, Error, Robot, Setpoints, Trajectory};
 
 /// An instruction-set level of the sampler, narrowest first.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -80,74 +84,46 @@ impl Simd {
     }
 }
 
-/// The SIMD instruction set that :meth:`GatePlan.sample` uses for
-/// ``positions_only=True`` on this machine: ``"avx512"``, ``"avx2"`` or
+/// The SIMD instruction set that ``sample`` (of :class:`GatePlan`,
+/// :class:`Cycle` and :class:`Sequence`) uses on this machine: ``"avx512"``, ``"avx2"`` or
 /// ``"baseline"`` (the widest the CPU supports; the environment variable
 /// ``RRSS_SIMD`` lowers it). ``"baseline"`` gives the values of the Rust
 /// core (and the ``rrss`` command) bit for bit; ``"avx2"`` and
-/// ``"avx512"`` use fused multiply-adds in the polynomials and agree with
-/// each other bit for bit and with ``"baseline"`` to within a few units
-/// in the last place.
+/// ``"avx512"`` use fused multiply-adds in the inverse kinematics of
+/// ``positions_only=True`` and agree with each other bit for bit and with
+/// ``"baseline"`` to within a few units in the last place (the full state
+/// is the same bits at every level).
 #[pyfunction]
 pub fn simd_level() -> Res<&'static str> {
     Ok(Simd::current()?.name())
 }
 
-/// Samples `t_i = i dt` of `stream` into `t` (s, n), `pose` (4 n, m and
-/// rad) and `q` (4 n, rad), n = `t.len()`, at SIMD level `simd`; on error
-/// the index of the first setpoint that fails and why.
-pub fn positions(
+/// Every setpoint of `stream` into the columns `out` (whose `t` is as
+/// long as the stream) at SIMD level `simd`; on error the index of the
+/// first setpoint that fails and why.
+pub fn fill<P: Trajectory<f64>>(
     simd: Simd,
-    stream: &Setpoints<'_, f64, GatePlan<f64>>,
-    t: &mut [f64],
-    pose: &mut [f64],
-    q: &mut [f64],
+    stream: &Setpoints<'_, f64, P>,
+    out: Columns<'_, f64>,
 ) -> Result<(), (u32, Error)> {
-    let pose: &mut [Vector4<f64>] = bytemuck::cast_slice_mut(pose);
-    let q: &mut [Vector4<f64>] = bytemuck::cast_slice_mut(q);
     #[cfg(target_arch = "x86_64")]
     match simd {
         // SAFETY (both): the CPU has the instruction sets, checked in the
         // same arm (`is_x86_feature_detected!` caches its answer).
         Simd::Avx512 if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("fma") => {
-            return unsafe { avx512::positions(stream, t, pose, q) }
+            return unsafe { avx512::fill(stream, out) }
         }
         Simd::Avx2 if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") => {
-            return unsafe { avx2::positions(stream, t, pose, q) }
+            return unsafe { avx2::fill(stream, out) }
         }
         _ => {}
     }
     let _ = simd;
-    stream.positions_into(0, t, pose, q)
+    stream.fill(0, out, Separate)
 }
 
-/// Full-state setpoints `first, first + 1, ..` of `stream` into `out` at
-/// SIMD level `simd` (the same values, bit for bit, at every level); on
-/// error the index of the first setpoint that fails and why.
-pub fn setpoints(
-    simd: Simd,
-    stream: &Setpoints<'_, f64, GatePlan<f64>>,
-    first: u32,
-    out: &mut [Setpoint<f64>],
-) -> Result<(), (u32, Error)> {
-    #[cfg(target_arch = "x86_64")]
-    match simd {
-        // SAFETY (both): as in `positions`.
-        Simd::Avx512 if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("fma") => {
-            return unsafe { avx512::setpoints(stream, first, out) }
-        }
-        Simd::Avx2 if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") => {
-            return unsafe { avx2::setpoints(stream, first, out) }
-        }
-        _ => {}
-    }
-    let _ = simd;
-    stream.setpoints_into(first, out)
-}
-
-/// `$level`: [`positions`] and [`setpoints`] compiled with the
-/// instruction sets `$feature`, the positions' polynomials with fused
-/// multiply-adds.
+/// `$level`: [`fill`] compiled with the instruction sets `$feature`, the
+/// positions' inverse kinematics with fused multiply-adds.
 macro_rules! simd_level {
     ($level:ident, $feature:literal) => {
         #[cfg(target_arch = "x86_64")]
@@ -155,22 +131,11 @@ macro_rules! simd_level {
             use super::*;
 
             #[target_feature(enable = $feature)]
-            pub(super) fn positions(
-                stream: &Setpoints<'_, f64, GatePlan<f64>>,
-                t: &mut [f64],
-                pose: &mut [Vector4<f64>],
-                q: &mut [Vector4<f64>],
+            pub(super) fn fill<P: Trajectory<f64>>(
+                stream: &Setpoints<'_, f64, P>,
+                out: Columns<'_, f64>,
             ) -> Result<(), (u32, Error)> {
-                stream.positions_into_with::<Fused>(0, t, pose, q)
-            }
-
-            #[target_feature(enable = $feature)]
-            pub(super) fn setpoints(
-                stream: &Setpoints<'_, f64, GatePlan<f64>>,
-                first: u32,
-                out: &mut [Setpoint<f64>],
-            ) -> Result<(), (u32, Error)> {
-                stream.setpoints_into(first, out)
+                stream.fill(0, out, Fused)
             }
         }
     };
@@ -178,3 +143,73 @@ macro_rules! simd_level {
 
 simd_level!(avx512, "avx512f,fma");
 simd_level!(avx2, "avx2,fma");
+
+/// `buffer` (4 n floats) as n poses or angle vectors.
+fn rows(buffer: &mut [f64]) -> &mut [Vector4<f64>] {
+    bytemuck::cast_slice_mut(buffer)
+}
+
+/// What the ``sample`` methods return: `path` sampled for `robot` at the
+/// period `dt` (s), setpoints at t = 0, dt, 2 dt, ... up to the first one
+/// at or after the end, as a dict of float64 arrays: ``t`` (n,) and
+/// ``pose``, ``q`` (n, 4), and unless `positions_only` ``velocity``,
+/// ``acceleration``, ``qd`` and ``qdd`` (n, 4).
+pub fn sample<'py, P: Trajectory<f64> + Sync>(
+    py: Python<'py>,
+    robot: &Robot<f64>,
+    path: &P,
+    dt: f64,
+    positions_only: bool,
+) -> Res<Bound<'py, PyDict>> {
+    // The binding's own cap on the count (memory), before the core's stream.
+    sample_count(dt, path.duration(), "dt")?;
+    let simd = Simd::current()?;
+    let cols = py.detach(|| -> Res<Vec<(&'static str, Vec<f64>, usize)>> {
+        let stream = Setpoints::new(robot, path, dt)?;
+        let n = stream.count_total() as usize;
+        let at_time =
+            |(i, e): (u32, Error)| Fail::arg(format!("{e} (at t = {} s)", stream.time(i)));
+        let mut t = zeros(n, "t")?;
+        let mut pose = zeros(4 * n, "pose")?;
+        let mut q = zeros(4 * n, "q")?;
+        if positions_only {
+            let out = Columns::Positions {
+                t: &mut t,
+                pose: rows(&mut pose),
+                q: rows(&mut q),
+            };
+            fill(simd, &stream, out).map_err(at_time)?;
+            return Ok(vec![("t", t, 1), ("pose", pose, 4), ("q", q, 4)]);
+        }
+        let mut velocity = zeros(4 * n, "velocity")?;
+        let mut acceleration = zeros(4 * n, "acceleration")?;
+        let mut qd = zeros(4 * n, "qd")?;
+        let mut qdd = zeros(4 * n, "qdd")?;
+        let out = Columns::Full {
+            t: &mut t,
+            pose: rows(&mut pose),
+            velocity: rows(&mut velocity),
+            acceleration: rows(&mut acceleration),
+            q: rows(&mut q),
+            qd: rows(&mut qd),
+            qdd: rows(&mut qdd),
+        };
+        fill(simd, &stream, out).map_err(at_time)?;
+        Ok(vec![
+            ("t", t, 1),
+            ("pose", pose, 4),
+            ("velocity", velocity, 4),
+            ("acceleration", acceleration, 4),
+            ("q", q, 4),
+            ("qd", qd, 4),
+            ("qdd", qdd, 4),
+        ])
+    })?;
+    let d = PyDict::new(py);
+    for (name, data, width) in cols {
+        let n = data.len() / width;
+        let shape: &[usize] = if width == 1 { &[n] } else { &[n, width] };
+        d.set_item(name, array(py, data, shape)?).map_err(py_fail)?;
+    }
+    Ok(d)
+}

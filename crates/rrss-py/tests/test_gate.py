@@ -108,16 +108,16 @@ def test_simd_levels_agree(fixed, monkeypatch):
     # The baseline is the core's one-at-a-time stream, bit for bit.
     for key in ("t", "pose", "q"):
         np.testing.assert_array_equal(bits["baseline"][key], full[key].view(np.uint64), err_msg=key)
-    # The fused levels: the same times, poses and arm angles within a few
-    # units in the last place (of the coordinates, m, and of pi, rad), and
-    # the same bits as each other.
+    # The fused levels (the inverse kinematics alone): the same times and
+    # poses, arm angles within a few units in the last place of pi (rad),
+    # and the same bits as each other.
     for level in ("avx2", "avx512"):
         if level not in samples:
             continue
         s = samples[level]
         np.testing.assert_array_equal(bits[level]["t"], bits["baseline"]["t"])
+        np.testing.assert_array_equal(bits[level]["pose"], bits["baseline"]["pose"])
         eps = np.finfo(np.float64).eps
-        assert np.abs(s["pose"] - full["pose"]).max() <= 4 * eps * np.abs(full["pose"]).max(), level
         assert np.abs(s["q"] - full["q"]).max() <= 8 * eps * np.pi, level
     if "avx2" in samples and "avx512" in samples:
         for key in ("t", "pose", "q"):

@@ -2,7 +2,8 @@
 
 A thin Python layer over the Rust crate ``rrss-core``: motion laws,
 kinematics, gate (up/over/down) moves with the choice of the overlap
-``k_mix``, and fixed-period setpoints, with numpy arrays (float64) in and
+``k_mix``, pick-and-place cycles and sequences of moves, and
+fixed-period setpoints, with numpy arrays (float64) in and
 out. Units are SI: m, rad, s. Every rejected input raises
 :class:`PlanError` (a ``ValueError``) whose message names the bad
 argument.
@@ -12,12 +13,14 @@ from ._rrss import (
     LAW_NAMES,
     ArmPeaks,
     Coefficients,
+    Cycle,
     Fastest,
     GatePlan,
     Law,
     PlanError,
     Profile,
     Robot,
+    Sequence,
     __version__,
     fastest_feasible,
     plan_gate,
@@ -30,12 +33,14 @@ __all__ = [
     "LAW_NAMES",
     "ArmPeaks",
     "Coefficients",
+    "Cycle",
     "Fastest",
     "GatePlan",
     "Law",
     "PlanError",
     "Profile",
     "Robot",
+    "Sequence",
     "__version__",
     "fastest_feasible",
     "plan_gate",

@@ -1,6 +1,6 @@
 """Type stubs of the compiled module ``rrss._rrss`` (re-exported by ``rrss``)."""
 
-from collections.abc import Sequence
+from collections.abc import Sequence as _Seq
 from os import PathLike
 from typing import Any, Literal, final, overload
 
@@ -9,20 +9,22 @@ from numpy.typing import ArrayLike, NDArray
 
 _F64 = NDArray[np.float64]
 _LawLike = str | Law
-_PerLeg = float | Sequence[float]
-_PerLegOpt = float | Sequence[float | None] | None
+_PerLeg = float | _Seq[float]
+_PerLegOpt = float | _Seq[float | None] | None
 _KMix = float | Literal["constrained", "entropy", "entropy-literal"]
 
 __all__ = [
     "LAW_NAMES",
     "ArmPeaks",
     "Coefficients",
+    "Cycle",
     "Fastest",
     "GatePlan",
     "Law",
     "PlanError",
     "Profile",
     "Robot",
+    "Sequence",
     "__version__",
     "fastest_feasible",
     "plan_gate",
@@ -176,6 +178,41 @@ class GatePlan:
     def sample(self, dt: float, *, positions_only: bool = False) -> dict[str, _F64]: ...
 
 @final
+class Cycle:
+    def __new__(cls, forward: GatePlan, back: GatePlan, dwell: float = 0.0) -> Cycle: ...
+    @property
+    def forward(self) -> GatePlan: ...
+    @property
+    def back(self) -> GatePlan: ...
+    @property
+    def dwell(self) -> float: ...
+    @property
+    def duration(self) -> float: ...
+    @property
+    def cycles_per_minute(self) -> float: ...
+    @property
+    def robot(self) -> Robot: ...
+    def evaluate(self, t: ArrayLike) -> tuple[_F64, _F64, _F64]: ...
+    def sample(self, dt: float, *, positions_only: bool = False) -> dict[str, _F64]: ...
+
+@final
+class Sequence:
+    def __new__(cls, plans: _Seq[GatePlan], dwell: float | _Seq[float] | None = None) -> Sequence: ...
+    @property
+    def plans(self) -> list[GatePlan]: ...
+    @property
+    def dwells(self) -> list[float]: ...
+    @property
+    def starts(self) -> _F64: ...
+    @property
+    def duration(self) -> float: ...
+    @property
+    def robot(self) -> Robot: ...
+    def evaluate(self, t: ArrayLike) -> tuple[_F64, _F64, _F64]: ...
+    def sample(self, dt: float, *, positions_only: bool = False) -> dict[str, _F64]: ...
+    def __len__(self) -> int: ...
+
+@final
 class Fastest:
     @property
     def scale(self) -> float: ...
@@ -193,7 +230,7 @@ def plan_gate(
     *,
     a_max: _PerLeg,
     robot: Robot | None = None,
-    law: _LawLike | Sequence[_LawLike] | None = None,
+    law: _LawLike | _Seq[_LawLike] | None = None,
     v_max: _PerLegOpt = None,
     rotation_a_max: float | None = None,
     rotation_v_max: float | None = None,
@@ -211,7 +248,7 @@ def sweep_kmix(
     *,
     a_max: _PerLeg,
     robot: Robot | None = None,
-    law: _LawLike | Sequence[_LawLike] | None = None,
+    law: _LawLike | _Seq[_LawLike] | None = None,
     v_max: _PerLegOpt = None,
     rotation_a_max: float | None = None,
     rotation_v_max: float | None = None,
@@ -224,7 +261,7 @@ def fastest_feasible(
     *,
     a_max: _PerLeg,
     robot: Robot | None = None,
-    law: _LawLike | Sequence[_LawLike] | None = None,
+    law: _LawLike | _Seq[_LawLike] | None = None,
     rotation_a_max: float | None = None,
     k_mix: float = 1.0,
     qd_max: float | None = None,

@@ -1,0 +1,249 @@
+//! `rrss.Cycle` and `rrss.Sequence`: gate plans one after another with
+//! dwells, evaluated and sampled like one plan (the core's
+//! [`Cycle`] and [`Sequence`]).
+
+use crate::convert::array;
+use crate::error::{Fail, Res};
+use crate::plan::{evaluate, PyGatePlan};
+use crate::robot::PyRobot;
+use crate::sample;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rrss_core::{Cycle, GatePlan, Move, Sequence, Trajectory};
+
+/// The robot of `plans`, which must all have been planned for the same
+/// one (`name[i]` names the first that was not).
+fn common_robot(plans: &[Bound<'_, PyGatePlan>], name: &str) -> Res<PyRobot> {
+    let first = plans
+        .first()
+        .ok_or_else(|| Fail::arg(format!("{name} must not be empty")))?
+        .get()
+        .robot
+        .clone();
+    for (i, p) in plans.iter().enumerate().skip(1) {
+        if p.get().robot.inner != first.inner {
+            return Err(Fail::arg(format!(
+                "{name}[{i}] was planned for another robot than {name}[0] (a sequence is sampled for one robot)"
+            )));
+        }
+    }
+    Ok(first)
+}
+
+/// A pick-and-place cycle: ``forward`` (pick to place), a rest of
+/// ``dwell`` (s) at the place pose, ``back`` (place to pick, which must
+/// run from forward's place to its pick), and a rest of ``dwell`` at the
+/// pick pose. Both plans must be for the same robot. Evaluated and
+/// sampled like a :class:`GatePlan`.
+#[pyclass(frozen, name = "Cycle", module = "rrss")]
+pub struct PyCycle {
+    cycle: Cycle<f64>,
+    forward: Py<PyGatePlan>,
+    back: Py<PyGatePlan>,
+    robot: PyRobot,
+}
+
+#[pymethods]
+impl PyCycle {
+    #[new]
+    #[pyo3(signature = (forward, back, dwell=0.0))]
+    fn new(forward: Bound<'_, PyGatePlan>, back: Bound<'_, PyGatePlan>, dwell: f64) -> Res<Self> {
+        let robot = common_robot(&[forward.clone(), back.clone()], "(forward, back)")?;
+        let cycle = Cycle::try_new(forward.get().plan, back.get().plan, dwell)?;
+        Ok(PyCycle {
+            cycle,
+            forward: forward.unbind(),
+            back: back.unbind(),
+            robot,
+        })
+    }
+    /// Pick to place.
+    #[getter]
+    fn forward(&self, py: Python<'_>) -> Py<PyGatePlan> {
+        self.forward.clone_ref(py)
+    }
+    /// Place back to pick.
+    #[getter]
+    fn back(&self, py: Python<'_>) -> Py<PyGatePlan> {
+        self.back.clone_ref(py)
+    }
+    /// Rest at each end (s).
+    #[getter]
+    fn dwell(&self) -> f64 {
+        self.cycle.dwell
+    }
+    /// Cycle time: both moves and both dwells (s).
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.cycle.duration()
+    }
+    /// Cycles per minute, 60 / duration.
+    #[getter]
+    fn cycles_per_minute(&self) -> f64 {
+        self.cycle.cycles_per_minute()
+    }
+    /// The robot both plans were made for.
+    #[getter]
+    fn robot(&self) -> PyRobot {
+        self.robot.clone()
+    }
+    /// Pose, velocity and acceleration ``(pose, velocity, acceleration)``
+    /// (m, rad and their derivatives) at cycle times ``t`` (s, a number
+    /// or an array): arrays of shape ``t.shape + (4,)``. Before 0 the
+    /// cycle rests at the pick pose, from ``duration`` on at the pick pose
+    /// again.
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+    ) -> Res<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        evaluate(py, &self.cycle, t)
+    }
+    /// Samples the cycle at the period ``dt`` (s), as
+    /// :meth:`GatePlan.sample`: a dict of float64 arrays ``t``, ``pose``,
+    /// ``velocity``, ``acceleration``, ``q``, ``qd``, ``qdd`` (only
+    /// ``t``, ``pose`` and ``q`` with ``positions_only=True``).
+    #[pyo3(signature = (dt, *, positions_only=false))]
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        dt: f64,
+        positions_only: bool,
+    ) -> Res<Bound<'py, PyDict>> {
+        sample::sample(py, &self.robot.inner, &self.cycle, dt, positions_only)
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Cycle(duration={}, dwell={}, cycles_per_minute={})",
+            self.cycle.duration(),
+            self.cycle.dwell,
+            self.cycle.cycles_per_minute()
+        )
+    }
+}
+
+/// Gate plans one after another, each followed by its dwell: ``plans``
+/// (a sequence of :class:`GatePlan`, at least one, all for the same
+/// robot, each starting where the previous one ends, to 1e-9 m and rad)
+/// and ``dwell``, the rest after each (s, >= 0: one number for every
+/// plan or one per plan). Evaluated and sampled like a :class:`GatePlan`.
+#[pyclass(frozen, name = "Sequence", module = "rrss")]
+pub struct PySequence {
+    /// The moves, validated (with their start times).
+    moves: Vec<Move<f64>>,
+    plans: Vec<Py<PyGatePlan>>,
+    robot: PyRobot,
+}
+
+impl PySequence {
+    /// Calls `f` with the core's sequence of the moves.
+    fn with<R>(&self, f: impl FnOnce(&Sequence<'_, f64>) -> Res<R>) -> Res<R> {
+        let mut moves = self.moves.clone();
+        let seq = Sequence::new(&mut moves).map_err(|(i, e)| Fail::at_row(e, "plans", i))?;
+        f(&seq)
+    }
+}
+
+#[pymethods]
+impl PySequence {
+    #[new]
+    #[pyo3(signature = (plans, dwell=None))]
+    fn new(plans: Vec<Bound<'_, PyGatePlan>>, dwell: Option<&Bound<'_, PyAny>>) -> Res<Self> {
+        let robot = common_robot(&plans, "plans")?;
+        let dwells: Vec<f64> = match dwell {
+            None => vec![0.0; plans.len()],
+            Some(d) => match d.extract::<f64>() {
+                Ok(d) => vec![d; plans.len()],
+                Err(_) => d.extract::<Vec<f64>>().map_err(|_| {
+                    Fail::arg("dwell must be a number or a sequence of numbers (s), one per plan")
+                })?,
+            },
+        };
+        if dwells.len() != plans.len() {
+            return Err(Fail::arg(format!(
+                "dwell must have one value per plan ({}), got {}",
+                plans.len(),
+                dwells.len()
+            )));
+        }
+        let plan_of = |p: &Bound<'_, PyGatePlan>| -> GatePlan<f64> { p.get().plan };
+        let mut moves: Vec<Move<f64>> = plans
+            .iter()
+            .zip(&dwells)
+            .map(|(p, &d)| Move::new(plan_of(p), d))
+            .collect();
+        Sequence::new(&mut moves).map_err(|(i, e)| match e {
+            rrss_core::Error::NonFinite(_) | rrss_core::Error::Negative(_) => {
+                Fail::arg(format!("{e} (at dwell[{i}])"))
+            }
+            _ => Fail::arg(format!(
+                "{e} (at plans[{i}]: the pick pose of plans[{i}] is not the place pose of plans[{}])",
+                i.saturating_sub(1)
+            )),
+        })?;
+        Ok(PySequence {
+            moves,
+            plans: plans.into_iter().map(Bound::unbind).collect(),
+            robot,
+        })
+    }
+    /// The plans, in order.
+    #[getter]
+    fn plans(&self, py: Python<'_>) -> Vec<Py<PyGatePlan>> {
+        self.plans.iter().map(|p| p.clone_ref(py)).collect()
+    }
+    /// The rest after each plan (s).
+    #[getter]
+    fn dwells(&self) -> Vec<f64> {
+        self.moves.iter().map(|m| m.dwell).collect()
+    }
+    /// Start time of each plan in the sequence (s), shape (n,).
+    #[getter]
+    fn starts<'py>(&self, py: Python<'py>) -> Res<Bound<'py, PyAny>> {
+        let starts: Vec<f64> = self.moves.iter().map(Move::start).collect();
+        let n = starts.len();
+        array(py, starts, &[n])
+    }
+    /// Every plan and every dwell (s).
+    #[getter]
+    fn duration(&self) -> Res<f64> {
+        self.with(|s| Ok(s.duration()))
+    }
+    /// The robot the plans were made for.
+    #[getter]
+    fn robot(&self) -> PyRobot {
+        self.robot.clone()
+    }
+    /// Pose, velocity and acceleration ``(pose, velocity, acceleration)``
+    /// (m, rad and their derivatives) at times ``t`` (s, a number or an
+    /// array): arrays of shape ``t.shape + (4,)``. Before 0 the sequence
+    /// rests at the first pick pose, from ``duration`` on at the last
+    /// place pose.
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+    ) -> Res<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        self.with(|s| evaluate(py, s, t))
+    }
+    /// Samples the sequence at the period ``dt`` (s), as
+    /// :meth:`GatePlan.sample`: a dict of float64 arrays ``t``, ``pose``,
+    /// ``velocity``, ``acceleration``, ``q``, ``qd``, ``qdd`` (only
+    /// ``t``, ``pose`` and ``q`` with ``positions_only=True``).
+    #[pyo3(signature = (dt, *, positions_only=false))]
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        dt: f64,
+        positions_only: bool,
+    ) -> Res<Bound<'py, PyDict>> {
+        self.with(|s| sample::sample(py, &self.robot.inner, s, dt, positions_only))
+    }
+    fn __len__(&self) -> usize {
+        self.moves.len()
+    }
+    fn __repr__(&self) -> String {
+        let duration = self.with(|s| Ok(s.duration())).unwrap_or(f64::NAN);
+        format!("Sequence(moves={}, duration={duration})", self.moves.len())
+    }
+}
