@@ -8,7 +8,7 @@
 //! imports from rrss-core; the others take the items from here.
 
 pub use nalgebra::Vector4;
-pub use rrss_core::{CartesianState, Error, GatePlan, Real, Robot, Setpoint};
+pub use rrss_core::{CartesianState, Error, GatePlan, Positions, Real, Robot, Setpoint};
 
 /// The setpoint stream of a gate plan.
 pub type Stream<'a, T> = rrss_core::Setpoints<'a, T, GatePlan<T>>;
@@ -16,22 +16,15 @@ pub type Stream<'a, T> = rrss_core::Setpoints<'a, T, GatePlan<T>>;
 /// One positions-only setpoint, as an application would call it from its
 /// servo interrupt.
 #[inline(never)]
-pub fn positions_once<T: Real>(
-    sp: &Stream<'_, T>,
-    i: u32,
-) -> Result<(T, Vector4<T>, Vector4<T>), Error> {
-    sp.positions(i)
+pub fn positions_once<T: Real>(sp: &Stream<'_, T>, i: u32) -> Result<Positions<T>, Error> {
+    sp.at(i)
 }
 
 /// One full-state setpoint (pose, velocity, acceleration and the joint
-/// angles, velocities and accelerations) at time `t`.
+/// angles, velocities and accelerations), setpoint `i` of the stream.
 #[inline(never)]
-pub fn full_once<T: Real>(
-    robot: &Robot<T>,
-    plan: &GatePlan<T>,
-    t: T,
-) -> Result<Setpoint<T>, Error> {
-    rrss_core::stream::setpoints::setpoint_at(robot, plan, t)
+pub fn full_once<T: Real>(sp: &Stream<'_, T>, i: u32) -> Result<Setpoint<T>, Error> {
+    sp.at(i)
 }
 
 /// The pose alone at time `t`: the motion-law part of a setpoint.

@@ -47,7 +47,7 @@ fn run<T: Real>(out: &mut Out, timed: Option<Meter<'_>>, tag: &str) -> Result<()
                 out,
                 timed,
                 format_args!("{tag} full/{name} setpoint {i}"),
-                || black_box(full_once(black_box(&robot), black_box(plan), black_box(t))),
+                || black_box(full_once(black_box(&sp), black_box(i))),
             )?;
         }
     }

@@ -61,7 +61,7 @@ fn each_full<T: Real>(
     sp: &Stream<'_, T>,
 ) -> Result<(), Error> {
     for i in 0..sp.count_total() {
-        black_box(full_once(black_box(robot), black_box(plan), sp.time(i))?);
+        black_box(full_once(black_box(sp), i)?);
     }
     Ok(())
 }
@@ -80,7 +80,7 @@ pub fn worst<T: Real>(m: Meter<'_>, out: &mut Out, s: &Subject<'_, T>) -> fmt::R
         });
         let (tf, _) = m.ticks(|| {
             for _ in 0..WORST_REPS {
-                black_box(full_once(black_box(robot), black_box(plan), sp.time(i)).ok());
+                black_box(full_once(black_box(sp), i).ok());
             }
         });
         if tp > worst[0].0 {
@@ -112,7 +112,7 @@ pub fn stack<T: Real>(out: &mut Out, s: &Subject<'_, T>) -> fmt::Result {
             black_box(positions_once(black_box(sp), i).ok());
         }));
         deepest[1] = deepest[1].max(stack_use(PAINT_SETPOINT, || {
-            black_box(full_once(black_box(robot), black_box(plan), sp.time(i)).ok());
+            black_box(full_once(black_box(sp), i).ok());
         }));
     }
     writeln!(
