@@ -85,6 +85,29 @@ fn bench_scalar<T: Real>(c: &mut Criterion, tag: &str) {
                 q: &mut q,
                 qd: &mut qd,
                 qdd: &mut qdd,
+                motor_torque: None,
+                arm_torque: None,
+            };
+            stream.fill(0, out, Separate)
+        })
+    });
+    group.finish();
+    // The same with the motor torques (the drives' feedforward).
+    let mut tau = vec![Vector4::zeros(); count];
+    let mut group = c.benchmark_group(format!("setpoint/full-torque-block/{tag}"));
+    group.throughput(Throughput::Elements(count as u64));
+    group.bench_function("standard-move-0.1ms", |b| {
+        b.iter(|| {
+            let out = Columns::Full {
+                t: black_box(&mut t),
+                pose: &mut pose,
+                velocity: &mut velocity,
+                acceleration: &mut acceleration,
+                q: &mut q,
+                qd: &mut qd,
+                qdd: &mut qdd,
+                motor_torque: Some(&mut tau),
+                arm_torque: None,
             };
             stream.fill(0, out, Separate)
         })

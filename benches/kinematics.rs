@@ -1,5 +1,6 @@
-//! Inverse kinematics (positions; positions, velocities, accelerations)
-//! and forward kinematics of the default robot, f64 and f32.
+//! Inverse kinematics (positions; positions, velocities, accelerations;
+//! with the torques) and forward kinematics of the default robot, f64 and
+//! f32.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Vector4;
@@ -40,6 +41,13 @@ fn bench_scalar<T: Real>(c: &mut Criterion, tag: &str) {
             })
         },
     );
+    c.bench_function(&format!("ik/joint-state+torques/{tag}"), |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) & 63;
+            robot.joint_state_and_torques(black_box(&poses[i]), black_box(&xd), black_box(&xdd))
+        })
+    });
     // The same poses solved as one slice, per pose.
     let many: Vec<Vector4<T>> = (0..1024).map(|i| poses[i % 64]).collect();
     let mut q = vec![Vector4::zeros(); many.len()];

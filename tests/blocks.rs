@@ -274,8 +274,8 @@ fn fill_full<T: Real, P: Trajectory<T>>(
     let len = (b - a) as usize;
     let junk = T::max_value().unwrap();
     let mut t = vec![junk; len];
-    let mut c: [Vec<Vector4<T>>; 6] = std::array::from_fn(|_| vec![Vector4::repeat(junk); len]);
-    let [pose, velocity, acceleration, q, qd, qdd] = &mut c;
+    let mut c: [Vec<Vector4<T>>; 8] = std::array::from_fn(|_| vec![Vector4::repeat(junk); len]);
+    let [pose, velocity, acceleration, q, qd, qdd, motor, arm] = &mut c;
     let out = Columns::Full {
         t: &mut t,
         pose,
@@ -284,9 +284,12 @@ fn fill_full<T: Real, P: Trajectory<T>>(
         q,
         qd,
         qdd,
+        motor_torque: Some(motor),
+        arm_torque: Some(arm),
     };
     let r = stream.fill(a, out, Separate);
-    let [pose, velocity, acceleration, q, qd, qdd] = &c;
+    let [pose, velocity, acceleration, q, qd, qdd, motor, arm] = &c;
+    let gear = stream.robot().drive().gear_ratio;
     let setpoints = (0..len)
         .map(|k| Setpoint {
             t: t[k],
@@ -299,6 +302,11 @@ fn fill_full<T: Real, P: Trajectory<T>>(
                 q: q[k],
                 qd: qd[k],
                 qdd: qdd[k],
+            },
+            torques: rrss_core::Torques {
+                arm: arm[k],
+                motor: motor[k],
+                motor_speed: qd[k] * gear,
             },
         })
         .collect();
@@ -476,6 +484,9 @@ fn same_setpoint<T: Real + Into<f64>>(a: &Setpoint<T>, b: &Setpoint<T>) -> bool 
         && same(&ja.q, &jb.q)
         && same(&ja.qd, &jb.qd)
         && same(&ja.qdd, &jb.qdd)
+        && same(&a.torques.arm, &b.torques.arm)
+        && same(&a.torques.motor, &b.torques.motor)
+        && same(&a.torques.motor_speed, &b.torques.motor_speed)
 }
 
 /// The full-state `fill` over ranges of the stream against the
@@ -564,6 +575,26 @@ fn full_state_fill_errors_name_the_first_failing_setpoint() {
         q: &mut [Vector4::zeros(); 4],
         qd: &mut short,
         qdd: &mut [Vector4::zeros(); 4],
+        motor_torque: None,
+        arm_torque: None,
+    };
+    assert_eq!(
+        stream.fill(0, out, Separate),
+        Err((0, Error::BufferTooSmall { needed: 4 }))
+    );
+    // A torque column too.
+    let mut v = vec![Vector4::zeros(); 4];
+    let mut short = vec![Vector4::zeros(); 3];
+    let out = Columns::Full {
+        t: &mut t,
+        pose: &mut v.clone(),
+        velocity: &mut v.clone(),
+        acceleration: &mut v.clone(),
+        q: &mut v.clone(),
+        qd: &mut v.clone(),
+        qdd: &mut v,
+        motor_torque: None,
+        arm_torque: Some(&mut short),
     };
     assert_eq!(
         stream.fill(0, out, Separate),

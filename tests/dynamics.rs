@@ -514,3 +514,19 @@ fn a_cycle_duty_joins_moves_and_dwells() {
         }
     }
 }
+
+#[test]
+fn full_state_setpoints_carry_the_torques() {
+    let robot = Robot::default();
+    let mut rng = Rng::new(73);
+    let plan = random_plan(&mut rng, &robot);
+    let stream = rrss_core::Setpoints::new(&robot, &plan, 1e-3).unwrap();
+    for s in stream {
+        let s = s.unwrap();
+        let c = s.cartesian;
+        let tau = robot
+            .inverse_dynamics(&c.pose, &c.velocity, &c.acceleration)
+            .unwrap();
+        assert_eq!(s.torques, tau);
+    }
+}

@@ -193,6 +193,8 @@ pub fn sample<'py, P: Trajectory<f64> + Sync>(
             q: rows(&mut q),
             qd: rows(&mut qd),
             qdd: rows(&mut qdd),
+            motor_torque: None,
+            arm_torque: None,
         };
         fill(simd, &stream, out).map_err(at_time)?;
         Ok(vec![

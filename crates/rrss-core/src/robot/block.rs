@@ -24,8 +24,9 @@
 //! instances of the Python module) then compiles the whole path for it.
 //! Working memory is on the stack: about `14 BLOCK` scalars.
 
+use super::dynamics::Torques;
 use super::inverse::PoseTerms;
-use super::jacobian::{parallel_measure, JointState};
+use super::jacobian::{parallel_measure, DynamicTerms, JointState};
 use super::Robot;
 use crate::elementary::{atan2, atan2_with, sin_cos, sin_cos_kernel_with};
 use crate::lanes::{lane, MulAdd, PoseBlock, Separate, BLOCK};
@@ -64,6 +65,13 @@ struct ChainRates<T> {
     qdd: [[T; BLOCK]; 4],
     /// The rows of J_x (`rows[chain][column]`).
     rows: [[[T; BLOCK]; 4]; 4],
+    /// What the torques need beside: `l1 q.(v x u)` (m^2), sin and cos of
+    /// alpha, the platform point p_i turned by theta (m).
+    den: [[T; BLOCK]; 4],
+    sin_alpha: [[T; BLOCK]; 4],
+    cos_alpha: [[T; BLOCK]; 4],
+    px: [[T; BLOCK]; 4],
+    py: [[T; BLOCK]; 4],
 }
 
 /// Whether lane `k` of four arrays is finite.
@@ -174,7 +182,9 @@ impl<T: Real> Robot<T> {
         })
     }
 
-    /// [`Robot::joint_state`] of the first `out.len()` (at most
+    /// [`Robot::joint_state`] (and, into `torques` when given, the
+    /// torques of [`Robot::joint_state_and_torques`]) of the first
+    /// `out.len()` (at most
     /// [`BLOCK`]) lanes of the poses `x`, velocities `xd` and
     /// accelerations `xdd` (m, rad and their derivatives): the same
     /// values, bit for bit, or the index and error of the first that
@@ -187,6 +197,7 @@ impl<T: Real> Robot<T> {
         xd: &PoseBlock<T>,
         xdd: &PoseBlock<T>,
         out: &mut [JointState<T>],
+        torques: Option<&mut [Torques<T>]>,
     ) -> Result<(), (usize, Error)> {
         let (mut st, mut ct) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
         sin_cos_block::<T, Separate>(&x[3], &mut st, &mut ct);
@@ -197,6 +208,11 @@ impl<T: Real> Robot<T> {
             qd: zero,
             qdd: zero,
             rows: [zero; 4],
+            den: zero,
+            sin_alpha: zero,
+            cos_alpha: zero,
+            px: zero,
+            py: zero,
         };
         for k in 0..BLOCK {
             let terms = self.pose_terms(Vector3::new(x[0][k], x[1][k], x[2][k]), st[k], ct[k]);
@@ -219,11 +235,19 @@ impl<T: Real> Robot<T> {
             ok &= finite_at(&r.qd, k) & finite_at(&r.qdd, k);
         }
         if !ok {
-            // Cold: a failing block ends the stream.
-            for (k, out) in out.iter_mut().enumerate() {
-                *out = self
-                    .joint_state(&lane(x, k), &lane(xd, k), &lane(xdd, k))
-                    .map_err(|e| (k, e))?;
+            // Cold: a failing block ends the stream; the one-pose values
+            // and errors.
+            let mut torques = torques;
+            for k in 0..out.len() {
+                let (x, xd, xdd) = (lane(x, k), lane(xd, k), lane(xdd, k));
+                match torques.as_deref_mut() {
+                    Some(tau) => {
+                        (out[k], tau[k]) = self
+                            .joint_state_and_torques(&x, &xd, &xdd)
+                            .map_err(|e| (k, e))?
+                    }
+                    None => out[k] = self.joint_state(&x, &xd, &xdd).map_err(|e| (k, e))?,
+                }
             }
             return Ok(());
         }
@@ -233,6 +257,21 @@ impl<T: Real> Robot<T> {
                 qd: lane(&r.qd, k),
                 qdd: lane(&r.qdd, k),
             };
+        }
+        if let Some(torques) = torques {
+            for (k, (tau, state)) in torques.iter_mut().zip(out.iter()).enumerate() {
+                let terms = DynamicTerms {
+                    state: *state,
+                    jx: Matrix4::from_fn(|i, j| r.rows[i][j][k]),
+                    den: core::array::from_fn(|i| r.den[i][k]),
+                    sin_alpha: core::array::from_fn(|i| r.sin_alpha[i][k]),
+                    cos_alpha: core::array::from_fn(|i| r.cos_alpha[i][k]),
+                    p: core::array::from_fn(|i| (r.px[i][k], r.py[i][k])),
+                };
+                *tau = self
+                    .torques(&terms, &lane(xd, k), &lane(xdd, k))
+                    .map_err(|e| (k, e))?;
+            }
         }
         Ok(())
     }
@@ -251,8 +290,12 @@ impl<T: Real> Robot<T> {
     ) {
         let c = self.chain_closure(I, terms);
         let alpha = atan2(c.rs, c.rc);
-        let (qd, qdd, row) = self.chain_rates(&self.chain(&c, alpha, z), xd, xdd);
+        let chain = self.chain(&c, alpha, z);
+        let (qd, qdd, row) = self.chain_rates(&chain, xd, xdd);
         (r.d2[I][k], r.q[I][k], r.qd[I][k], r.qdd[I][k]) = (c.d2, alpha, qd, qdd);
+        r.den[I][k] = chain.den(self.geometry().l1);
+        (r.sin_alpha[I][k], r.cos_alpha[I][k]) = (chain.sa, chain.ca);
+        (r.px[I][k], r.py[I][k]) = (chain.p.x, chain.p.y);
         for (column, &v) in r.rows[I].iter_mut().zip(row.iter()) {
             column[k] = v;
         }

@@ -67,9 +67,9 @@
 //! friction power), and at rest the torques balance gravity by virtual
 //! work.
 
-use super::jacobian::{JointLevel, JointState};
+use super::jacobian::{DynamicTerms, JointState};
 use super::Robot;
-use crate::real::Real;
+use crate::real::{c, Real};
 use crate::Error;
 use nalgebra::{Matrix4, Vector3, Vector4};
 
@@ -124,9 +124,9 @@ impl<T: Real> Robot<T> {
         let level = self.joint_level(x, xd, xdd)?;
         let qddd = self.joint_jerk_of(&level, xd, xdd, xddd)?;
         Ok(ArmMotion {
-            joints: level.state,
+            joints: level.terms.state,
             qddd,
-            torques: self.torques(&level, xd, xdd)?,
+            torques: self.torques(&level.terms, xd, xdd)?,
         })
     }
 
@@ -155,13 +155,29 @@ impl<T: Real> Robot<T> {
         xdd: &Vector4<T>,
     ) -> Result<Torques<T>, Error> {
         let level = self.joint_level(x, xd, xdd)?;
-        self.torques(&level, xd, xdd)
+        self.torques(&level.terms, xd, xdd)
     }
 
-    /// The torques of the module docs from a solved joint level.
+    /// Arm angles, angular velocities and accelerations (as
+    /// [`Robot::joint_state`]) and the torques (as
+    /// [`Robot::inverse_dynamics`]) of one state, the kinematics solved
+    /// once: a full-state setpoint's arm part.
+    pub fn joint_state_and_torques(
+        &self,
+        x: &Vector4<T>,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+    ) -> Result<(JointState<T>, Torques<T>), Error> {
+        let level = self.joint_level(x, xd, xdd)?;
+        Ok((level.terms.state, self.torques(&level.terms, xd, xdd)?))
+    }
+
+    /// The torques of the module docs from the terms of a solved joint
+    /// level.
+    #[inline(always)]
     pub(super) fn torques(
         &self,
-        k: &JointLevel<T>,
+        k: &DynamicTerms<T>,
         xd: &Vector4<T>,
         xdd: &Vector4<T>,
     ) -> Result<Torques<T>, Error> {
@@ -173,31 +189,38 @@ impl<T: Real> Robot<T> {
         let inertia = b.arm_inertia + elbow * l1 * l1;
         let moment = b.arm_mass * b.arm_com + elbow * l1;
         let g = b.gravity;
-        // The platform's demand (F, M_z) plus the chains' theta demand.
         let rdd = xdd.xyz();
-        let weight = rdd + Vector3::z() * g;
-        let mut force = weight * (b.platform_mass + b.payload_mass);
-        let mut moment_z = b.platform_inertia * thdd;
+        // The platform's demand (F, M_z) plus the chains' theta demand. The
+        // rod points P'_i (a_i = r'' + theta'' z x p_i - theta'^2 p_i, p_i
+        // horizontal) enter through the sums of p_i and of |p_i|^2.
+        let (mut sum_px, mut sum_py, mut sum_p2) = (T::zero(), T::zero(), T::zero());
+        let mut moment_z = (b.platform_inertia + c::<T>(4.0) * b.fork_inertia) * thdd;
         let mut q_alpha = Vector4::zeros();
         for i in 0..4 {
-            let chain = &k.chains[i];
-            let (px, py) = (chain.p.x, chain.p.y);
-            let (sa, ca) = (chain.sa, chain.ca);
+            let (px, py) = k.p[i];
+            let (sa, ca) = (k.sin_alpha[i], k.cos_alpha[i]);
             let (ad, add) = (k.state.qd[i], k.state.qdd[i]);
-            // P'_i: a = r'' + theta'' z x p - theta'^2 p (p horizontal).
-            let zxp = Vector3::new(-py, px, T::zero());
-            let p = Vector3::new(px, py, T::zero());
-            force += (weight + zxp * thdd - p * (thd * thd)) * at_platform;
-            moment_z += at_platform * (zxp.dot(&rdd) + (px * px + py * py) * thdd);
-            q_alpha[i] = inertia * (add + thd * thd * sa * ca) - g * moment * ca;
-            moment_z +=
-                inertia * (thdd * ca * ca - (thd + thd) * ad * sa * ca) + b.fork_inertia * thdd;
+            sum_px += px;
+            sum_py += py;
+            sum_p2 += px * px + py * py;
+            let sc = sa * ca;
+            q_alpha[i] = inertia * (add + thd * thd * sc) - g * moment * ca;
+            moment_z += inertia * (thdd * ca * ca - (thd + thd) * ad * sc);
         }
+        let thd2 = thd * thd;
+        let mass = b.platform_mass + b.payload_mass + c::<T>(4.0) * at_platform;
+        let force = Vector3::new(
+            mass * rdd.x - at_platform * (sum_py * thdd + sum_px * thd2),
+            mass * rdd.y + at_platform * (sum_px * thdd - sum_py * thd2),
+            mass * (rdd.z + g),
+        );
+        moment_z += at_platform * (sum_px * rdd.y - sum_py * rdd.x + sum_p2 * thdd);
         // J_x^T w = (F, M_z) with J_x's rotation column divided by r2.
         let demand = Vector4::new(force.x, force.y, force.z, moment_z / r2);
         let w = solve_transposed(&k.jx, &demand).ok_or(Error::ParallelSingularity)?;
         let mut out = Torques::default();
         let gear = self.drive().gear_ratio;
+        let per_gear = T::one() / gear;
         for i in 0..4 {
             let tau = q_alpha[i] + k.den[i] * w[i];
             let speed = gear * k.state.qd[i];
@@ -210,8 +233,10 @@ impl<T: Real> Robot<T> {
             };
             out.arm[i] = tau;
             out.motor_speed[i] = speed;
-            out.motor[i] =
-                tau / gear + m.rotor_inertia * gear * k.state.qdd[i] + m.viscous * speed + coulomb;
+            out.motor[i] = tau * per_gear
+                + m.rotor_inertia * gear * k.state.qdd[i]
+                + m.viscous * speed
+                + coulomb;
         }
         if out
             .motor
@@ -226,7 +251,95 @@ impl<T: Real> Robot<T> {
     }
 }
 
-/// `w` with `a^T w = y`, `None` when `a` is singular.
+/// `w` with `a^T w = y`, `None` when `a` is singular: `w = (a^-1)^T y`,
+/// with `a^-1` from its adjugate written in the 2x2 minors of the top and
+/// bottom row pairs (Laplace expansion; the minors are shared by the
+/// determinant and the sixteen cofactors, a third of the work of an LU
+/// with pivoting). Well conditioned here: the parallel-singularity margin
+/// keeps `a` (the rows of J_x) away from singular.
+#[inline(always)]
 fn solve_transposed<T: Real>(a: &Matrix4<T>, y: &Vector4<T>) -> Option<Vector4<T>> {
-    a.transpose().lu().solve(y)
+    let m = |r: usize, c: usize| a[(r, c)];
+    let minor = |r: usize, i: usize, j: usize| m(r, i) * m(r + 1, j) - m(r + 1, i) * m(r, j);
+    let s = [
+        minor(0, 0, 1),
+        minor(0, 0, 2),
+        minor(0, 0, 3),
+        minor(0, 1, 2),
+        minor(0, 1, 3),
+        minor(0, 2, 3),
+    ];
+    let k = [
+        minor(2, 0, 1),
+        minor(2, 0, 2),
+        minor(2, 0, 3),
+        minor(2, 1, 2),
+        minor(2, 1, 3),
+        minor(2, 2, 3),
+    ];
+    let det = s[0] * k[5] - s[1] * k[4] + s[2] * k[3] + s[3] * k[2] - s[4] * k[1] + s[5] * k[0];
+    if det == T::zero() || !det.is_finite() {
+        return None;
+    }
+    // The adjugate b (a^-1 = b / det), entry by entry.
+    let b = [
+        [
+            m(1, 1) * k[5] - m(1, 2) * k[4] + m(1, 3) * k[3],
+            -m(0, 1) * k[5] + m(0, 2) * k[4] - m(0, 3) * k[3],
+            m(3, 1) * s[5] - m(3, 2) * s[4] + m(3, 3) * s[3],
+            -m(2, 1) * s[5] + m(2, 2) * s[4] - m(2, 3) * s[3],
+        ],
+        [
+            -m(1, 0) * k[5] + m(1, 2) * k[2] - m(1, 3) * k[1],
+            m(0, 0) * k[5] - m(0, 2) * k[2] + m(0, 3) * k[1],
+            -m(3, 0) * s[5] + m(3, 2) * s[2] - m(3, 3) * s[1],
+            m(2, 0) * s[5] - m(2, 2) * s[2] + m(2, 3) * s[1],
+        ],
+        [
+            m(1, 0) * k[4] - m(1, 1) * k[2] + m(1, 3) * k[0],
+            -m(0, 0) * k[4] + m(0, 1) * k[2] - m(0, 3) * k[0],
+            m(3, 0) * s[4] - m(3, 1) * s[2] + m(3, 3) * s[0],
+            -m(2, 0) * s[4] + m(2, 1) * s[2] - m(2, 3) * s[0],
+        ],
+        [
+            -m(1, 0) * k[3] + m(1, 1) * k[1] - m(1, 2) * k[0],
+            m(0, 0) * k[3] - m(0, 1) * k[1] + m(0, 2) * k[0],
+            -m(3, 0) * s[3] + m(3, 1) * s[1] - m(3, 2) * s[0],
+            m(2, 0) * s[3] - m(2, 1) * s[1] + m(2, 2) * s[0],
+        ],
+    ];
+    // w_j = sum_i (a^-1)_ij y_i.
+    let inv_det = T::one() / det;
+    Some(Vector4::from_fn(|j, _| {
+        (b[0][j] * y[0] + b[1][j] * y[1] + b[2][j] * y[2] + b[3][j] * y[3]) * inv_det
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::solve_transposed;
+    use nalgebra::{Matrix4, Vector4};
+
+    #[test]
+    fn the_transposed_solve_agrees_with_lu() {
+        let mut seed = 3u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..1000 {
+            let a = Matrix4::from_fn(|_, _| next());
+            let y = Vector4::from_fn(|_, _| next());
+            let ours = solve_transposed(&a, &y).unwrap();
+            let lu = a.transpose().lu().solve(&y).unwrap();
+            let scale = lu.amax().max(1.0) * a.transpose().try_inverse().unwrap().amax().max(1.0);
+            assert!((ours - lu).amax() <= 1e-12 * scale, "{ours} vs {lu}");
+        }
+        assert_eq!(
+            solve_transposed(&Matrix4::<f64>::zeros(), &Vector4::repeat(1.0)),
+            None
+        );
+    }
 }

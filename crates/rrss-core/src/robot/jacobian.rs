@@ -60,17 +60,31 @@ pub struct Conditioning<T> {
 }
 
 /// The joint state of a pose with the terms of its chains that the
-/// inverse dynamics needs.
+/// inverse dynamics and the jerk need.
 #[derive(Clone, Copy)]
 pub(super) struct JointLevel<T> {
+    /// The joint state and what the torques need.
+    pub(super) terms: DynamicTerms<T>,
+    /// The chains solved at the pose.
+    pub(super) chains: [Chain<T>; 4],
+}
+
+/// A pose's joint state and what its torques need of its kinematics, per
+/// chain.
+#[derive(Clone, Copy)]
+pub(super) struct DynamicTerms<T> {
+    /// Arm angles and their rates.
     pub(super) state: JointState<T>,
     /// The rows of J_x times l2, their rotation entries divided by r2
     /// (m, m, m, m).
     pub(super) jx: Matrix4<T>,
     /// `l1 q.(v x u)` of each chain (m^2): `J = diag(1/den) J_x`.
     pub(super) den: [T; 4],
-    /// The chains solved at the pose.
-    pub(super) chains: [Chain<T>; 4],
+    /// sin and cos of each arm angle.
+    pub(super) sin_alpha: [T; 4],
+    pub(super) cos_alpha: [T; 4],
+    /// x and y of each platform point p_i, turned by theta (m).
+    pub(super) p: [(T, T); 4],
 }
 
 /// One chain solved at one pose.
@@ -104,7 +118,7 @@ impl<T: Real> Chain<T> {
         (self.q.x * c + self.q.y * s, self.q.y * c - self.q.x * s)
     }
     /// `l1 q.(v x u)` (m^2): the diagonal entry of J_q times l2.
-    fn den(&self, l1: T) -> T {
+    pub(super) fn den(&self, l1: T) -> T {
         -l1 * (self.sa * self.q_hv().0 + self.ca * self.q.z)
     }
     /// `q.(z x (p - l1 u))` (m^2): the rotation entry of J_x times l2,
@@ -191,10 +205,11 @@ impl<T: Real> Robot<T> {
         xd: &Vector4<T>,
         xdd: &Vector4<T>,
     ) -> Result<JointState<T>, Error> {
-        Ok(self.joint_level(x, xd, xdd)?.state)
+        Ok(self.joint_level(x, xd, xdd)?.terms.state)
     }
 
     /// [`Robot::joint_state`] with what the dynamics needs of each chain.
+    #[inline(always)]
     pub(super) fn joint_level(
         &self,
         x: &Vector4<T>,
@@ -204,11 +219,14 @@ impl<T: Real> Robot<T> {
         finite_vector(xd, "velocity")?;
         finite_vector(xdd, "acceleration")?;
         let chains = self.chains(x)?;
-        let mut out = JointLevel {
+        let z = [T::zero(); 4];
+        let mut out = DynamicTerms {
             state: JointState::default(),
             jx: Matrix4::zeros(),
-            den: [T::zero(); 4],
-            chains,
+            den: z,
+            sin_alpha: z,
+            cos_alpha: z,
+            p: [(T::zero(), T::zero()); 4],
         };
         let l1 = self.geometry().l1;
         for (i, k) in chains.iter().enumerate() {
@@ -218,6 +236,8 @@ impl<T: Real> Robot<T> {
             out.state.qdd[i] = qdd;
             out.jx.set_row(i, &row);
             out.den[i] = k.den(l1);
+            (out.sin_alpha[i], out.cos_alpha[i]) = (k.sa, k.ca);
+            out.p[i] = (k.p.x, k.p.y);
         }
         if parallel_measure(&out.jx) < self.limits().min_parallel {
             return Err(Error::ParallelSingularity);
@@ -229,7 +249,7 @@ impl<T: Real> Robot<T> {
                 return Err(Error::SerialSingularity { chain: i as u8 + 1 });
             }
         }
-        Ok(out)
+        Ok(JointLevel { terms: out, chains })
     }
 
     /// The 4x4 Jacobian `J` of eq. (5): `alpha' = J x'` (rows in rad per

@@ -45,7 +45,10 @@ impl<T: Real> Robot<T> {
         xddd: &Vector4<T>,
     ) -> Result<(JointState<T>, Vector4<T>), Error> {
         let level = self.joint_level(x, xd, xdd)?;
-        Ok((level.state, self.joint_jerk_of(&level, xd, xdd, xddd)?))
+        Ok((
+            level.terms.state,
+            self.joint_jerk_of(&level, xd, xdd, xddd)?,
+        ))
     }
 
     /// The arms' jerks at a solved joint level.
@@ -57,7 +60,7 @@ impl<T: Real> Robot<T> {
         xddd: &Vector4<T>,
     ) -> Result<Vector4<T>, Error> {
         finite_vector(xddd, "jerk")?;
-        let state = level.state;
+        let state = level.terms.state;
         let mut jerk = Vector4::zeros();
         for (i, k) in level.chains.iter().enumerate() {
             jerk[i] = self.chain_jerk(k, xd, xdd, xddd, state.qd[i], state.qdd[i]);

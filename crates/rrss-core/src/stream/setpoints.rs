@@ -15,7 +15,7 @@ use super::Trajectory;
 use crate::lanes::{full_block, lane, MulAdd, BLOCK};
 use crate::plan::CartesianState;
 use crate::real::{c, positive, Real};
-use crate::robot::{JointState, Robot};
+use crate::robot::{JointState, Robot, Torques};
 use crate::Error;
 use nalgebra::Vector4;
 
@@ -30,6 +30,9 @@ pub struct Setpoint<T> {
     /// Arm angles, angular velocities and accelerations (rad, rad/s,
     /// rad/s^2).
     pub joints: JointState<T>,
+    /// Arm and motor torques (N m) and motor speeds (rad/s): the torque
+    /// feedforward of the drives ([`Robot::inverse_dynamics`]).
+    pub torques: Torques<T>,
 }
 
 /// All zero (a buffer's initial value).
@@ -39,6 +42,7 @@ impl<T: Real> Default for Setpoint<T> {
             t: T::zero(),
             cartesian: CartesianState::default(),
             joints: JointState::default(),
+            torques: Torques::default(),
         }
     }
 }
@@ -90,7 +94,7 @@ impl<T: Real> sealed::Eval<T> for Setpoint<T> {
     #[inline]
     fn eval<P: Trajectory<T>>(robot: &Robot<T>, path: &P, t: T) -> Result<Self, Error> {
         let cartesian = path.state(t);
-        let joints = robot.joint_state(
+        let (joints, torques) = robot.joint_state_and_torques(
             &cartesian.pose,
             &cartesian.velocity,
             &cartesian.acceleration,
@@ -99,6 +103,7 @@ impl<T: Real> sealed::Eval<T> for Setpoint<T> {
             t,
             cartesian,
             joints,
+            torques,
         })
     }
 }
@@ -146,6 +151,10 @@ pub enum Columns<'a, T> {
         qd: &'a mut [Vector4<T>],
         /// Arm angular accelerations (rad/s^2).
         qdd: &'a mut [Vector4<T>],
+        /// Motor torques (N m), if wanted: [`Torques::motor`].
+        motor_torque: Option<&'a mut [Vector4<T>]>,
+        /// Arm torques (N m), if wanted: [`Torques::arm`].
+        arm_torque: Option<&'a mut [Vector4<T>]>,
     },
 }
 
@@ -199,6 +208,16 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
             next: 0,
             count: intervals as u32 + 1,
         })
+    }
+
+    /// The robot the setpoints are solved for.
+    pub fn robot(&self) -> &'a Robot<T> {
+        self.robot
+    }
+
+    /// The trajectory sampled.
+    pub fn path(&self) -> &'a P {
+        self.path
     }
 
     /// Number of setpoints the stream has in all.
@@ -295,7 +314,15 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
                 q,
                 qd,
                 qdd,
-            } => self.fill_full(first, t, [pose, velocity, acceleration], [q, qd, qdd]),
+                motor_torque,
+                arm_torque,
+            } => self.fill_full(
+                first,
+                t,
+                [pose, velocity, acceleration],
+                [q, qd, qdd],
+                [motor_torque, arm_torque],
+            ),
         }
     }
 
@@ -333,8 +360,8 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
     }
 
     /// [`Setpoints::fill`] of the full state: the Cartesian columns (pose,
-    /// velocity, acceleration) and the arm columns (angle, angular
-    /// velocity and acceleration).
+    /// velocity, acceleration), the arm columns (angle, angular velocity
+    /// and acceleration) and, if given, the motor and arm torques.
     #[inline(always)]
     fn fill_full(
         &self,
@@ -342,12 +369,17 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
         t: &mut [T],
         cartesian: [&mut [Vector4<T>]; 3],
         arms: [&mut [Vector4<T>]; 3],
+        mut torque_columns: [Option<&mut [Vector4<T>]>; 2],
     ) -> Result<(), (u32, Error)> {
         let n = t.len();
         self.check_range(first, n)?;
-        if cartesian.iter().chain(&arms).any(|c| c.len() < n) {
+        let short = |c: &[Vector4<T>]| c.len() < n;
+        if cartesian.iter().chain(&arms).any(|c| short(c))
+            || torque_columns.iter().flatten().any(|c| short(c))
+        {
             return Err((first, Error::BufferTooSmall { needed: n }));
         }
+        let with_torques = torque_columns.iter().any(Option::is_some);
         let [pose, velocity, acceleration] = cartesian;
         let [q, qd, qdd] = arms;
         for (b, t) in t.chunks_mut(BLOCK).enumerate() {
@@ -364,9 +396,23 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
                 }
             }
             let mut joints = [JointState::default(); BLOCK];
-            let solved = self.robot.joint_state_block(x, xd, xdd, &mut joints[..m]);
+            let mut torques = [Torques::default(); BLOCK];
+            let wanted = with_torques.then_some(&mut torques[..m]);
+            let solved = self
+                .robot
+                .joint_state_block(x, xd, xdd, &mut joints[..m], wanted);
             for (k, j) in joints[..m].iter().enumerate() {
                 (q[lo + k], qd[lo + k], qdd[lo + k]) = (j.q, j.qd, j.qdd);
+            }
+            for (column, pick) in torque_columns.iter_mut().zip([
+                (|t: &Torques<T>| t.motor) as fn(&Torques<T>) -> Vector4<T>,
+                |t: &Torques<T>| t.arm,
+            ]) {
+                if let Some(column) = column {
+                    for (k, tau) in torques[..m].iter().enumerate() {
+                        column[lo + k] = pick(tau);
+                    }
+                }
             }
             solved.map_err(|(k, e)| (start + k as u32, e))?;
         }
