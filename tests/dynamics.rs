@@ -530,3 +530,111 @@ fn full_state_setpoints_carry_the_torques() {
         assert_eq!(s.torques, tau);
     }
 }
+
+#[test]
+fn a_cycles_duty_is_its_trajectorys() {
+    // The cycle's RMS torque against a dense trapezoid integration of the
+    // cycle as a trajectory (moves and dwells), the peaks against its
+    // samples.
+    use rrss_core::{Cycle, Trajectory};
+    let robot = Robot::default();
+    let mut rng = Rng::new(79);
+    let forward = random_plan(&mut rng, &robot);
+    let g = forward.legs().gate;
+    let legs =
+        GateLegs::plan(&g.reversed(), &GateSpec::uniform(Law::corrected345(), 20.0)).unwrap();
+    let back = GatePlan::new(legs, 0.8).unwrap();
+    let cycle = Cycle::try_new(forward, back, 0.15).unwrap();
+    let duty = cycle.motor_duty(&robot).unwrap();
+    assert!((duty.duration - cycle.duration()).abs() < 1e-12);
+    let n = 100_000;
+    let mut times: Vec<f64> = (0..=n)
+        .map(|i| cycle.duration() * i as f64 / n as f64)
+        .collect();
+    let shift = forward.duration() + 0.15;
+    for (plan, start) in [(&forward, 0.0), (&back, shift)] {
+        times.extend([start + 1e-12, start + plan.duration() - 1e-12]);
+        plan.for_each_breakpoint(|t| times.extend([start + t - 1e-12, start + t + 1e-12]));
+    }
+    times.retain(|t| *t >= 0.0 && *t <= cycle.duration());
+    times.sort_by(f64::total_cmp);
+    let tau: Vec<Vector4<f64>> = times
+        .iter()
+        .map(|&t| {
+            let s = cycle.state(t);
+            robot
+                .inverse_dynamics(&s.pose, &s.velocity, &s.acceleration)
+                .unwrap()
+                .motor
+        })
+        .collect();
+    let mut square = Vector4::zeros();
+    for (w, s) in times.windows(2).zip(tau.windows(2)) {
+        square += (s[0].component_mul(&s[0]) + s[1].component_mul(&s[1])) * (0.5 * (w[1] - w[0]));
+    }
+    let rms = (square / cycle.duration()).map(f64::sqrt);
+    let peak = tau
+        .iter()
+        .fold(Vector4::zeros(), |m: Vector4<f64>, t| m.sup(&t.abs()));
+    for i in 0..4 {
+        assert!(
+            (duty.rms_torque()[i] - rms[i]).abs() <= 1e-5 * rms[i],
+            "{} vs {}",
+            duty.rms_torque()[i],
+            rms[i]
+        );
+        assert!(duty.peak_torque[i] >= peak[i] * (1.0 - 1e-6));
+    }
+}
+
+#[test]
+fn the_fastest_cycle_keeps_the_rms_torque_to_half_a_percent() {
+    use rrss_core::{ArmLimits, Cycle, Trajectory};
+    let robot = Robot::default();
+    let gate = GateMove::standard(-0.45);
+    let spec = GateSpec::uniform(Law::corrected345(), 25.0);
+    let limits = ArmLimits::of_motors(&robot);
+    let rated = robot.dynamics().motor.rated_torque;
+    for (k_mix, dwell) in [(0.5, 0.0), (0.8, 0.1), (1.0, 0.3)] {
+        let f = Cycle::fastest(&robot, &gate, &spec, k_mix, dwell, &limits, Some(rated)).unwrap();
+        let rms = f.duty.rms_torque().amax();
+        // The binding limit is met within 0.5 %, and 0.5 % more breaks it.
+        match f.binding {
+            rrss_core::Limit::MotorRms => {
+                assert!(rms <= rated && rms >= rated * 0.995, "{rms} vs {rated}");
+                let faster = Cycle::try_new(
+                    GatePlan::new(
+                        GateLegs::plan(&gate, &spec.scaled(f.scale * 1.005)).unwrap(),
+                        k_mix,
+                    )
+                    .unwrap(),
+                    GatePlan::new(
+                        GateLegs::plan(&gate.reversed(), &spec.scaled(f.scale * 1.005)).unwrap(),
+                        k_mix,
+                    )
+                    .unwrap(),
+                    dwell,
+                )
+                .unwrap();
+                assert!(faster.motor_duty(&robot).unwrap().rms_torque().amax() > rated);
+            }
+            other => panic!("expected the RMS torque to bind, not {other}"),
+        }
+        // Both moves keep the motors' peak torque and speed.
+        for plan in [f.cycle.forward, f.cycle.back] {
+            let fine = rrss_tests::fine_peaks(&robot, &plan);
+            assert!(fine[3] <= limits.torque_max.unwrap() * (1.0 + 1e-6));
+            assert!(fine[0] <= limits.qd_max * (1.0 + 1e-6));
+        }
+        assert!((Trajectory::duration(&f.cycle) - f.duty.duration).abs() < 1e-12);
+    }
+    // Without an RMS limit the peaks bind.
+    let f = Cycle::fastest(&robot, &gate, &spec, 0.73, 0.0, &limits, None).unwrap();
+    assert!(matches!(
+        f.binding,
+        rrss_core::Limit::MotorTorque | rrss_core::Limit::ArmVelocity
+    ));
+    // A limit below what holding against gravity takes is refused.
+    let e = Cycle::fastest(&robot, &gate, &spec, 0.73, 0.5, &limits, Some(0.01)).unwrap_err();
+    assert_eq!(e.param().map(|p| p.name), Some("torque_rms_max"), "{e}");
+}

@@ -231,7 +231,7 @@ impl Explain {
                 Limit::ArmVelocity => self.limits.as_ref().map(|l| l.qd.clone()),
                 Limit::ArmAcceleration => self.limits.as_ref().map(|l| l.qdd.clone()),
                 Limit::Clearance => self.clearance_z.map(|z| format!("--clearance-z {z} m")),
-                Limit::ArmJerk | Limit::MotorTorque => None,
+                Limit::ArmJerk | Limit::MotorTorque | Limit::MotorRms => None,
             };
         }
         let param = e.param()?;

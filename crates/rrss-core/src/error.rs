@@ -127,6 +127,8 @@ pub enum Limit {
     ArmJerk,
     /// Peak motor torque (N m).
     MotorTorque,
+    /// RMS motor torque over a cycle (N m).
+    MotorRms,
     /// Obstacle clearance height (m).
     Clearance,
 }
@@ -141,6 +143,7 @@ impl Limit {
             Limit::ArmAcceleration => "qdd_max",
             Limit::ArmJerk => "qddd_max",
             Limit::MotorTorque => "torque_max",
+            Limit::MotorRms => "torque_rms_max",
             Limit::Clearance => "z_min",
         })
     }
@@ -153,6 +156,7 @@ impl fmt::Display for Limit {
             Limit::ArmAcceleration => "arm angular acceleration limit",
             Limit::ArmJerk => "arm angular jerk limit",
             Limit::MotorTorque => "motor torque limit",
+            Limit::MotorRms => "RMS motor torque limit",
             Limit::Clearance => "obstacle clearance",
         })
     }

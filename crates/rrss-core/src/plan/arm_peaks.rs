@@ -151,6 +151,18 @@ impl<T: Real> ArmLimits<T> {
         ]
     }
 
+    /// The limits of `robot`'s motors alone: the highest speed through the
+    /// gear, the peak torque, and no limit on the arm acceleration.
+    pub fn of_motors(robot: &Robot<T>) -> Self {
+        let motor = &robot.dynamics().motor;
+        ArmLimits {
+            qd_max: motor.max_speed / robot.drive().gear_ratio,
+            qdd_max: T::max_value().unwrap_or(T::one()),
+            qddd_max: None,
+            torque_max: Some(motor.peak_torque),
+        }
+    }
+
     /// What a scan against these limits must follow.
     pub(crate) fn wants(&self) -> Wants {
         Wants {

@@ -8,7 +8,7 @@ pub mod sequence;
 pub mod setpoints;
 pub mod trajectory;
 
-pub use cycle::Cycle;
+pub use cycle::{Cycle, FastestCycle};
 pub use sequence::{join_tolerance, Move, Sequence};
 pub use setpoints::{Columns, Failure, Positions, Setpoint, SetpointKind, Setpoints};
 pub use trajectory::Trajectory;
