@@ -2,7 +2,9 @@
 //! interpolation superposition ([`gate`]), the arms' peaks along it
 //! ([`arm_peaks`](mod@arm_peaks), sampled by [`sampling`]), the choice of
 //! the overlap k_mix ([`kmix`]), the fastest feasible acceleration
-//! ([`scaling`]), and what a move asks of the motors ([`duty`]).
+//! ([`scaling`]), what a move asks of the motors ([`duty`]), and the
+//! time-optimal traversal of a plan's path, the bound of every plan on it
+//! ([`time_optimal`](mod@time_optimal)).
 
 pub mod arm_peaks;
 pub mod duty;
@@ -10,9 +12,11 @@ pub mod gate;
 pub mod kmix;
 pub mod sampling;
 pub mod scaling;
+pub mod time_optimal;
 
 pub use arm_peaks::{arm_peaks, ArmLimits, ArmPeaks, Peak};
 pub use duty::{DutyUse, MotorDuty};
 pub use gate::{CartesianState, GateLegs, GateMove, GatePlan, GateSpec, Leg, LegLimit, LegSpec};
 pub use kmix::{Clearance, Constraints, KMix, KMixRule, Selection, SweepRow};
 pub use scaling::{fastest, Fastest};
+pub use time_optimal::{time_optimal, TimeOptimal};

@@ -33,16 +33,18 @@ pub const MIN_PER_PIECE: usize = 2;
 pub const PER_FEATURE: usize = 2;
 /// Most breakpoints of a plan: 3 legs of up to 7 segments, plus leg ends.
 const MAX_BREAKS: usize = 3 * (crate::motion::segment::MAX_SEGMENTS + 1);
+/// Most pieces of a plan.
+pub(crate) const MAX_PIECES: usize = MAX_BREAKS + 1;
 /// Where a piece's one-sided limits are sampled, as a share of its length
 /// after its start and before its end.
-const ONE_SIDED: f64 = 1e-9;
+pub(crate) const ONE_SIDED: f64 = 1e-9;
 /// The step of the one-sided differences the callers take, as a share of
 /// the sample interval.
 const DIFFERENCE_STEP: f64 = 1e-4;
 
 /// The breakpoints of `plan` strictly inside it, sorted, with 0 and the
 /// plan's end: the ends of its pieces; returns how many.
-fn piece_ends<T: Real>(plan: &GatePlan<T>) -> ([T; MAX_BREAKS + 2], usize) {
+pub(crate) fn piece_ends<T: Real>(plan: &GatePlan<T>) -> ([T; MAX_BREAKS + 2], usize) {
     let total = plan.duration();
     let mut ends = [T::zero(); MAX_BREAKS + 2];
     let mut n = 1;

@@ -98,6 +98,73 @@ impl<T: Real> Default for Torques<T> {
     }
 }
 
+/// One point of a path `x(s)` with its arms: how the arm rates and the
+/// motor torques depend on the path speed `s'` and acceleration `s''`.
+///
+/// Along any timing `s(t)` of the path, `x' = x_s s'` and
+/// `x'' = x_s s'' + x_ss s'^2`, so `alpha' = q_s s'`,
+/// `alpha'' = q_s s'' + q_ss s'^2` and the motor torque (rigid bodies:
+/// inertia times acceleration plus terms quadratic in velocity plus
+/// weight) `tau = A s'' + B s'^2 + C + C_f sign(s')`, with `C_f` the
+/// Coulomb friction; the viscous friction, linear in `s'`, is not in the
+/// decomposition.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathPoint<T> {
+    /// `d alpha / ds` (rad per unit of s).
+    pub q_s: Vector4<T>,
+    /// `d^2 alpha / ds^2`.
+    pub q_ss: Vector4<T>,
+    /// Motor torque per unit `s''` (N m).
+    pub torque_a: Vector4<T>,
+    /// Motor torque per unit `s'^2` (N m).
+    pub torque_b: Vector4<T>,
+    /// Motor torque at rest: the weight, plus the Coulomb friction of a
+    /// forward motion, `tau_c sign(q_s)` (N m).
+    pub torque_c: Vector4<T>,
+}
+
+impl<T: Real> Robot<T> {
+    /// The [`PathPoint`] at pose `x` of a path whose derivatives with
+    /// respect to its parameter are `x_s` and `x_ss`.
+    pub fn path_point(
+        &self,
+        x: &Vector4<T>,
+        x_s: &Vector4<T>,
+        x_ss: &Vector4<T>,
+    ) -> Result<PathPoint<T>, Error> {
+        let level = self.joint_level(x, x_s, x_ss)?;
+        let moving = level.terms;
+        let z = Vector4::zeros();
+        let with = |qd: Vector4<T>, qdd: Vector4<T>| {
+            let mut k = moving;
+            k.state.qd = qd;
+            k.state.qdd = qdd;
+            k
+        };
+        let (q_s, q_ss) = (moving.state.qd, moving.state.qdd);
+        let rest = self.torques_with(&with(z, z), &z, &z, false)?.motor;
+        let push = self.torques_with(&with(z, q_s), &z, x_s, false)?.motor;
+        let run = self.torques_with(&moving, x_s, x_ss, false)?.motor;
+        let coulomb = self.dynamics().motor.coulomb;
+        let sign = |v: T| {
+            if v > T::zero() {
+                T::one()
+            } else if v < T::zero() {
+                -T::one()
+            } else {
+                T::zero()
+            }
+        };
+        Ok(PathPoint {
+            q_s,
+            q_ss,
+            torque_a: push - rest,
+            torque_b: run - rest,
+            torque_c: rest + q_s.map(|v| coulomb * sign(v)),
+        })
+    }
+}
+
 /// Everything of the arms at one instant of a trajectory: angles and
 /// their first three derivatives, and the torques.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -181,6 +248,18 @@ impl<T: Real> Robot<T> {
         xd: &Vector4<T>,
         xdd: &Vector4<T>,
     ) -> Result<Torques<T>, Error> {
+        self.torques_with(k, xd, xdd, true)
+    }
+
+    /// [`Robot::torques`], with or without the motors' friction.
+    #[inline(always)]
+    fn torques_with(
+        &self,
+        k: &DynamicTerms<T>,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+        friction: bool,
+    ) -> Result<Torques<T>, Error> {
         let (b, m) = (&self.dynamics().bodies, &self.dynamics().motor);
         let (l1, r2) = (self.geometry().l1, self.geometry().r2);
         let (thd, thdd) = (xd.w, xdd.w);
@@ -224,18 +303,21 @@ impl<T: Real> Robot<T> {
         for i in 0..4 {
             let tau = q_alpha[i] + k.den[i] * w[i];
             let speed = gear * k.state.qd[i];
-            let coulomb = if speed > T::zero() {
+            let coulomb = if !friction {
+                T::zero()
+            } else if speed > T::zero() {
                 m.coulomb
             } else if speed < T::zero() {
                 -m.coulomb
             } else {
                 T::zero()
             };
+            let viscous = if friction { m.viscous } else { T::zero() };
             out.arm[i] = tau;
             out.motor_speed[i] = speed;
             out.motor[i] = tau * per_gear
                 + m.rotor_inertia * gear * k.state.qdd[i]
-                + m.viscous * speed
+                + viscous * speed
                 + coulomb;
         }
         if out

@@ -21,7 +21,7 @@ pub mod jerk;
 
 pub use bodies::{Bodies, Dynamics, Motor};
 pub use drive::Drive;
-pub use dynamics::{ArmMotion, Torques};
+pub use dynamics::{ArmMotion, PathPoint, Torques};
 pub use forward::ForwardOptions;
 pub use geometry::{Branch, Geometry, Robot, RobotLimits};
 pub use jacobian::{Conditioning, JointState};

@@ -1,6 +1,7 @@
 //! A trajectory in Cartesian space: what a setpoint stream samples.
 
 use crate::lanes::{PoseBlock, BLOCK};
+use crate::plan::time_optimal::TimeOptimal;
 use crate::plan::{CartesianState, GatePlan};
 use crate::real::Real;
 use nalgebra::Vector4;
@@ -88,5 +89,17 @@ impl<T: Real> Trajectory<T> for GatePlan<T> {
     #[inline(always)]
     fn state_block(&self, t: &[T; BLOCK]) -> [PoseBlock<T>; 3] {
         GatePlan::state_block(self, t)
+    }
+}
+
+impl<T: Real> Trajectory<T> for TimeOptimal<'_, T> {
+    fn duration(&self) -> T {
+        TimeOptimal::duration(self)
+    }
+    fn state(&self, t: T) -> CartesianState<T> {
+        TimeOptimal::state(self, t)
+    }
+    fn pose(&self, t: T) -> Vector4<T> {
+        self.plan().pose(self.path_state(t).3)
     }
 }
