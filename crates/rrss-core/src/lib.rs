@@ -51,8 +51,9 @@ pub use error::{Error, LegId, Limit, Param};
 pub use motion::{Coefficients, Law, MotionState, Profile};
 pub use plan::kmix;
 pub use plan::{
-    arm_peaks, fastest, ArmLimits, ArmPeaks, CartesianState, Clearance, Constraints, Fastest,
-    GateLegs, GateMove, GatePlan, GateSpec, KMix, KMixRule, Leg, LegSpec, Selection, SweepRow,
+    arm_peaks, fastest, fastest_move, time_optimal, Accelerations, ArmLimits, ArmPeaks,
+    CartesianState, Clearance, Constraints, Fastest, FastestMove, GateLegs, GateMove, GatePlan,
+    GateSpec, KMix, KMixRule, Leg, LegSpec, Selection, SweepRow, TimeOptimal,
 };
 pub use real::Real;
 pub use robot::{

@@ -2,7 +2,8 @@
 //! interpolation superposition ([`gate`]), the arms' peaks along it
 //! ([`arm_peaks`](mod@arm_peaks), sampled by [`sampling`]), the choice of
 //! the overlap k_mix ([`kmix`]), the fastest feasible acceleration
-//! ([`scaling`]), what a move asks of the motors ([`duty`]), and the
+//! ([`scaling`]) and the fastest k_mix and per-leg accelerations
+//! ([`search`]), what a move asks of the motors ([`duty`]), and the
 //! time-optimal traversal of a plan's path, the bound of every plan on it
 //! ([`time_optimal`](mod@time_optimal)).
 
@@ -12,6 +13,7 @@ pub mod gate;
 pub mod kmix;
 pub mod sampling;
 pub mod scaling;
+pub mod search;
 pub mod time_optimal;
 
 pub use arm_peaks::{arm_peaks, ArmLimits, ArmPeaks, Peak};
@@ -19,4 +21,5 @@ pub use duty::{DutyUse, MotorDuty};
 pub use gate::{CartesianState, GateLegs, GateMove, GatePlan, GateSpec, Leg, LegLimit, LegSpec};
 pub use kmix::{Clearance, Constraints, KMix, KMixRule, Selection, SweepRow};
 pub use scaling::{fastest, Fastest};
+pub use search::{fastest_move, Accelerations, FastestMove};
 pub use time_optimal::{time_optimal, TimeOptimal};

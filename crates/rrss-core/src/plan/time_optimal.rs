@@ -74,6 +74,9 @@ const REST_FLOOR: f64 = 1e-3;
 const CORNER_TURN: f64 = 0.05;
 /// Arc length (m) below which two nodes are at the same point of the path.
 const CORNER_LENGTH: f64 = 1e-9;
+/// Newton steps to an end of a step's feasible interval (each activates
+/// a new pair of the at most 18 x 18 lines).
+const NEWTON_STEPS: usize = 64;
 
 /// One node of the grid: where it is on the path and its arms there,
 /// what the backward pass found reachable there, and the timing the
@@ -275,8 +278,13 @@ impl<T: Real> Step<T> {
     /// Every bound on `u` as a line `u <= p x + q` (upper) or
     /// `u >= p x + q` (lower), with the next node's reachable set `next`;
     /// rows with `a = 0` bound `x` alone and narrow `x_range`. Calls
-    /// `f(upper, lower)` with the lines.
-    fn lines(&self, next: (T, T), x_range: &mut (T, T), mut f: impl FnMut(&[(T, T)], &[(T, T)])) {
+    /// `f(upper, lower, x_range)` with the lines and the narrowed range.
+    fn lines<R>(
+        &self,
+        next: (T, T),
+        mut x_range: (T, T),
+        f: impl FnOnce(&[(T, T)], &[(T, T)], (T, T)) -> R,
+    ) -> R {
         let zero = T::zero();
         let two_d = self.d + self.d;
         let mut upper = [(zero, zero); 18];
@@ -292,7 +300,7 @@ impl<T: Real> Step<T> {
                     x_range.0 = x_range.0.max(r.hi / r.b);
                     x_range.1 = x_range.1.min(r.lo / r.b);
                 } else if !(r.lo <= zero && r.hi >= zero) {
-                    *x_range = (T::one(), zero);
+                    x_range = (T::one(), zero);
                 }
                 continue;
             }
@@ -317,45 +325,89 @@ impl<T: Real> Step<T> {
             x_range.0 = x_range.0.max(next.0);
             x_range.1 = x_range.1.min(next.1);
         }
-        f(&upper[..nu], &lower[..nl]);
+        f(&upper[..nu], &lower[..nl], x_range)
     }
 
     /// The `x` in `[0, x_max]` from which some `u` keeps every constraint
     /// and lands in `next`: an interval, empty when its low end is above
     /// its high end.
+    ///
+    /// Some `u` exists at `x` where the gap `g(x) = min upper(x) - max
+    /// lower(x)` is not negative. `g` is concave and piecewise linear, so
+    /// its set `g >= 0` is an interval, and Newton's method on `g` from an
+    /// end of the range moves monotonically to the interval's end, one
+    /// active pair of lines at a time: exact in a few steps, where testing
+    /// every pair of lines would take `upper x lower` products.
     fn feasible(&self, next: (T, T)) -> (T, T) {
         let zero = T::zero();
-        let mut range = (zero, self.x_max);
-        let mut rows_range = range;
-        self.lines(next, &mut rows_range, |upper, lower| {
-            for &(pu, qu) in upper {
-                for &(pl, ql) in lower {
-                    // (pu - pl) x + (qu - ql) >= 0.
-                    let (slope, gap) = (pu - pl, qu - ql);
-                    if slope > zero {
-                        range.0 = range.0.max(-gap / slope);
-                    } else if slope < zero {
-                        range.1 = range.1.min(-gap / slope);
-                    } else if gap < zero {
-                        range = (T::one(), zero);
+        let empty = (T::one(), zero);
+        self.lines(next, (zero, self.x_max), |upper, lower, range| {
+            // g and its slope at x, from the lowest upper and the highest
+            // lower line there.
+            let gap = |x: T| {
+                let lowest = upper.iter().map(|&(p, q)| (p * x + q, p)).reduce(|a, b| {
+                    if b.0 < a.0 {
+                        b
+                    } else {
+                        a
                     }
+                });
+                let highest = lower.iter().map(|&(p, q)| (p * x + q, p)).reduce(|a, b| {
+                    if b.0 > a.0 {
+                        b
+                    } else {
+                        a
+                    }
+                });
+                match (lowest, highest) {
+                    (Some(u), Some(l)) => (u.0 - l.0, u.1 - l.1),
+                    _ => (T::one(), zero),
                 }
+            };
+            // From the range's end `x` toward the other end (`toward` = 1
+            // to the right, -1 to the left): the first x with g >= 0.
+            let end = |mut x: T, toward: T, stop: T| -> Option<T> {
+                for _ in 0..NEWTON_STEPS {
+                    let (g, slope) = gap(x);
+                    if g >= zero {
+                        return Some(x);
+                    }
+                    // g rises only toward the interval: elsewhere it is empty.
+                    if !(slope * toward > zero) {
+                        return None;
+                    }
+                    let moved = x - g / slope;
+                    if !((moved - x) * toward > zero) {
+                        // Below the resolution of x: the root is here.
+                        return Some(x);
+                    }
+                    if (moved - stop) * toward > zero {
+                        return None;
+                    }
+                    x = moved;
+                }
+                None
+            };
+            if !(range.0 <= range.1) {
+                return empty;
             }
-        });
-        (range.0.max(rows_range.0), range.1.min(rows_range.1))
+            match (
+                end(range.0, T::one(), range.1),
+                end(range.1, -T::one(), range.0),
+            ) {
+                (Some(lo), Some(hi)) => (lo, hi),
+                _ => empty,
+            }
+        })
     }
 
     /// The largest `u` at `x` that keeps every constraint and lands in
     /// `next`.
     fn largest_u(&self, x: T, next: (T, T)) -> T {
-        let mut best = T::max_value().unwrap_or(T::one());
-        let mut range = (T::zero(), self.x_max);
-        self.lines(next, &mut range, |upper, _| {
-            for &(p, q) in upper {
-                best = best.min(p * x + q);
-            }
-        });
-        best
+        let huge = T::max_value().unwrap_or(T::one());
+        self.lines(next, (T::zero(), self.x_max), |upper, _, _| {
+            upper.iter().fold(huge, |best, &(p, q)| best.min(p * x + q))
+        })
     }
 }
 
