@@ -117,6 +117,79 @@ fn entropy_and_the_literal_rule_choose_differently() {
 }
 
 #[test]
+fn a_sweep_in_pieces_is_the_sweep_and_entropy_choice_is_select() {
+    let (robot, legs) = standard_legs();
+    let rows = standard_sweep();
+    let mut pieces = vec![SweepRow::default(); rows.len()];
+    let mut first = 0;
+    for chunk in pieces.chunks_mut(7) {
+        kmix::sweep_points(&robot, &legs, DEFAULT_DK, first, chunk).unwrap();
+        assert!(chunk.iter().all(|r| r.score == 0.0));
+        first += chunk.len();
+    }
+    kmix::entropy_scores(&mut pieces);
+    assert_eq!(pieces, rows);
+    let mut past = [SweepRow::default(); 2];
+    let e = kmix::sweep_points(&robot, &legs, DEFAULT_DK, rows.len() - 1, &mut past).unwrap_err();
+    assert_eq!(e.param().map(|p| p.name), Some("first"));
+    let mut buf = vec![SweepRow::default(); rows.len()];
+    for rule in [KMix::Entropy, KMix::EntropyLiteral] {
+        let chosen = kmix::select(&robot, &legs, &rule, DEFAULT_DK, &mut buf).unwrap();
+        let i = kmix::entropy_choice(&rule, &rows).unwrap();
+        assert_eq!(rows[i].k_mix, chosen.plan.k_mix());
+    }
+    assert_eq!(kmix::entropy_choice(&KMix::Fixed(0.5), &rows), None);
+    assert_eq!(kmix::entropy_choice::<f64>(&KMix::Entropy, &[]), None);
+}
+
+#[test]
+fn exceeded_lists_the_limits_a_plan_breaks() {
+    let (robot, legs) = standard_legs();
+    let plan = GatePlan::new(legs, 0.5).unwrap();
+    let peaks = arm_peaks(&robot, &plan).unwrap();
+    let over = |limits: ArmLimits<f64>| limits.exceeded(&peaks).collect::<Vec<_>>();
+    assert_eq!(
+        over(ArmLimits {
+            qd_max: 1e3,
+            qdd_max: 1e4,
+            ..ArmLimits::default()
+        }),
+        []
+    );
+    let tight = ArmLimits {
+        qd_max: peaks.qd * 0.99,
+        qdd_max: peaks.qdd * 0.99,
+        qddd_max: Some(peaks.qddd.unwrap().value * 0.99),
+        torque_max: Some(peaks.torque.unwrap().value * 0.99),
+    };
+    assert_eq!(
+        over(tight),
+        [
+            Limit::ArmVelocity,
+            Limit::ArmAcceleration,
+            Limit::ArmJerk,
+            Limit::MotorTorque
+        ]
+    );
+    // At the limit is within it.
+    assert_eq!(
+        over(ArmLimits {
+            qd_max: peaks.qd,
+            qdd_max: peaks.qdd,
+            ..tight
+        }),
+        [Limit::ArmJerk, Limit::MotorTorque]
+    );
+    // A peak that was not measured exceeds nothing.
+    let unmeasured = rrss_core::ArmPeaks {
+        qddd: None,
+        torque: None,
+        ..peaks
+    };
+    assert_eq!(tight.exceeded(&unmeasured).count(), 2);
+}
+
+#[test]
 fn arm_peaks_are_within_half_a_percent_of_a_10x_finer_sampling() {
     let (robot, legs) = standard_legs();
     for k in [0.0, 0.3, 0.59, 0.73, 0.9, 1.0] {

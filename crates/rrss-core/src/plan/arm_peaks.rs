@@ -151,6 +151,26 @@ impl<T: Real> ArmLimits<T> {
         ]
     }
 
+    /// The limits that `peaks` exceed, in the order qd_max, qdd_max,
+    /// qddd_max, torque_max (a limit that is not set, or a peak that was
+    /// not measured, is not exceeded): what a plan whose k_mix was not
+    /// chosen by these limits reports against them.
+    pub fn exceeded<'a>(&'a self, peaks: &'a ArmPeaks<T>) -> impl Iterator<Item = Limit> + 'a {
+        let values = [
+            Some(peaks.qd),
+            Some(peaks.qdd),
+            peaks.qddd.map(|p| p.value),
+            peaks.torque.map(|p| p.value),
+        ];
+        self.of()
+            .into_iter()
+            .zip(values)
+            .filter_map(|((limit, which), value)| match (limit, value) {
+                (Some(l), Some(v)) if v > l => Some(which),
+                _ => None,
+            })
+    }
+
     /// What a scan against these limits must follow.
     pub(crate) fn wants(&self) -> Wants {
         Wants {

@@ -233,12 +233,34 @@ pub fn sweep<T: Real>(
     dk: T,
     rows: &mut [SweepRow<T>],
 ) -> Result<usize, Error> {
-    let grid = Grid::new(legs, dk)?;
+    let n = grid_len(legs, dk)?;
     let rows = rows
-        .get_mut(..grid.len)
-        .ok_or(Error::BufferTooSmall { needed: grid.len })?;
+        .get_mut(..n)
+        .ok_or(Error::BufferTooSmall { needed: n })?;
+    sweep_points(robot, legs, dk, 0, rows)?;
+    entropy_scores(rows);
+    Ok(n)
+}
+
+/// Grid points `first, first + 1, ..` of [`sweep`] into `rows`, as many
+/// as it is long: k_mix, duration and arm peaks, the score left 0. A
+/// sweep in pieces (a caller that must stay responsive between them),
+/// finished by [`entropy_scores`] over all the rows. Asking past the end
+/// of the grid is [`Error::OutOfRange`] on `first`.
+pub fn sweep_points<T: Real>(
+    robot: &Robot<T>,
+    legs: &GateLegs<T>,
+    dk: T,
+    first: usize,
+    rows: &mut [SweepRow<T>],
+) -> Result<(), Error> {
+    let grid = Grid::new(legs, dk)?;
+    if first.saturating_add(rows.len()) > grid.len {
+        let why = "is past the end: the grid has fewer points";
+        return Err(Error::out_of_range("first", why));
+    }
     for (i, row) in rows.iter_mut().enumerate() {
-        let plan = GatePlan::new(*legs, grid.k(i))?;
+        let plan = GatePlan::new(*legs, grid.k(first + i))?;
         let p = arm_peaks(robot, &plan)?;
         *row = SweepRow {
             k_mix: plan.k_mix(),
@@ -248,8 +270,27 @@ pub fn sweep<T: Real>(
             score: T::zero(),
         };
     }
-    entropy_scores(rows);
-    Ok(grid.len)
+    Ok(())
+}
+
+/// The row of a scored sweep that an entropy rule chooses: the largest
+/// score for [`KMix::Entropy`], the smallest for [`KMix::EntropyLiteral`]
+/// (the first of equal ones); `None` for the other rules or no rows.
+pub fn entropy_choice<T: Real>(rule: &KMix<T>, rows: &[SweepRow<T>]) -> Option<usize> {
+    let better = |a: T, b: T| match rule {
+        KMix::Entropy => a > b,
+        _ => a < b,
+    };
+    if !matches!(rule, KMix::Entropy | KMix::EntropyLiteral) || rows.is_empty() {
+        return None;
+    }
+    let mut best = 0;
+    for (i, r) in rows.iter().enumerate() {
+        if better(r.score, rows[best].score) {
+            best = i;
+        }
+    }
+    Some(best)
 }
 
 /// Fills the composite index of eq. 21-25 into `rows` from their
@@ -459,16 +500,8 @@ pub fn select<T: Real>(
         KMix::Entropy | KMix::EntropyLiteral => {
             let n = sweep(robot, legs, dk, rows)?;
             let rows = &rows[..n];
-            let better = |a: T, b: T| match rule {
-                KMix::Entropy => a > b,
-                _ => a < b,
-            };
-            let mut best = 0;
-            for (i, r) in rows.iter().enumerate() {
-                if better(r.score, rows[best].score) {
-                    best = i;
-                }
-            }
+            // A grid has at least one point.
+            let best = entropy_choice(rule, rows).unwrap_or(0);
             rows[best].k_mix
         }
     };
