@@ -1,15 +1,26 @@
-//! numpy arrays in and out.
+//! numpy arrays and numbers in and out, with the type checks of every
+//! argument: a wrong Python type is a `TypeError`, a bad value a
+//! `PlanError` ([`crate::error`]).
 
 use crate::error::{Fail, Res};
 use nalgebra::Vector4;
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::prelude::*;
-use numpy::{AllowTypeChange, PyArrayDescr, PyArrayDescrMethods, PyArrayLike};
+use numpy::{AllowTypeChange, PyArrayDescr, PyArrayDescrMethods, PyArrayLike, PyUntypedArray};
 use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyBytes, PyFloat, PyString};
+use pyo3::Borrowed;
 
 /// Most samples one call may produce (per column), so that a tiny period
 /// cannot exhaust memory (an allocation failure would abort the process).
 pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// Longest plan (s) the module makes or samples: a move, a gate, a cycle
+/// or a sequence that would take longer is refused (`rrss.MAX_DURATION`).
+/// A million seconds (11.6 days) is far beyond any pick-and-place move;
+/// beyond it the limits given are surely a mistake (`a_max=1e-300` plans
+/// a move of 1e150 s).
+pub const MAX_DURATION: f64 = 1e6;
 
 /// A float64 copy of an array-like argument, in C order, with its shape.
 pub struct Floats {
@@ -17,24 +28,126 @@ pub struct Floats {
     pub shape: Vec<usize>,
 }
 
-/// The float64 view of any array-like (number, sequence, ndarray of any
-/// real dtype), naming the Python argument `name` on failure.
+/// What a value that should be real numbers is instead, for a TypeError
+/// (None when it is real numbers: an int, float or a numpy array or
+/// scalar of an integer or float dtype).
+fn not_real(dtype: &Bound<'_, PyArrayDescr>) -> Option<String> {
+    match dtype.kind() {
+        b'i' | b'u' | b'f' => None,
+        b'b' => Some("booleans".into()),
+        b'c' => Some("complex numbers".into()),
+        _ => Some(format!("values of dtype {}", dtype_str(dtype))),
+    }
+}
+
+fn dtype_str(dtype: &Bound<'_, PyArrayDescr>) -> String {
+    dtype
+        .str()
+        .map(|s| s.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+/// The Python type name of `obj`, for messages.
+pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+/// The float64 view of any array-like (number, sequence, ndarray of an
+/// integer or float dtype), naming the Python argument `name` on failure:
+/// a TypeError for None, text, booleans, complex or object values
+/// (numpy would turn the text "0.1" into 0.1 and drop an imaginary part),
+/// a PlanError for a ragged sequence.
 fn array_like<'py>(
     obj: &Bound<'py, PyAny>,
     name: &str,
 ) -> Res<PyArrayLike<'py, f64, IxDyn, AllowTypeChange>> {
-    // numpy would drop the imaginary part of a complex array (with a
-    // ComplexWarning); refuse it instead.
-    if is_complex(obj) {
-        return Err(Fail::arg(format!(
-            "{name} must be real numbers (got a complex array)"
-        )));
+    let expected = format!("{name} must be a number or an array of real numbers");
+    if obj.is_none()
+        || obj.is_instance_of::<PyString>()
+        || obj.is_instance_of::<PyBytes>()
+        || obj.is_instance_of::<PyBool>()
+    {
+        return Err(Fail::type_of(format!("{expected}, not {}", type_name(obj))));
     }
-    obj.extract().map_err(|e: PyErr| {
-        Fail::arg(format!(
-            "{name} must be a number or an array of real numbers ({e})"
-        ))
-    })
+    let array = if obj.is_instance_of::<PyUntypedArray>() {
+        obj.clone()
+    } else {
+        let asarray = obj.py().import("numpy")?.getattr("asarray")?;
+        asarray
+            .call1((obj,))
+            .map_err(|e| Fail::arg(format!("{expected} ({e})")))?
+    };
+    let dtype = array.cast::<PyUntypedArray>().map(|a| a.dtype());
+    match dtype {
+        Ok(dtype) => {
+            if let Some(what) = not_real(&dtype) {
+                let of = if obj.is_instance_of::<PyUntypedArray>() {
+                    "an array of".to_string()
+                } else {
+                    format!("a {} of", type_name(obj))
+                };
+                return Err(Fail::type_of(format!("{expected}, not {of} {what}")));
+            }
+        }
+        Err(_) => return Err(Fail::type_of(format!("{expected}, not {}", type_name(obj)))),
+    }
+    array
+        .extract()
+        .map_err(|e: PyErr| Fail::arg(format!("{expected} ({e})")))
+}
+
+/// A real number argument: an int, a float or a numpy integer or float
+/// scalar. Booleans (`True` would be 1.0), text and other types are a
+/// TypeError (pyo3 adds a note naming the argument).
+#[derive(Clone, Copy, Debug)]
+pub struct Num(pub f64);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Num {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if obj.is_exact_instance_of::<PyFloat>() {
+            return Ok(Num(obj.extract::<f64>()?));
+        }
+        if let Some(what) = not_a_number(&obj) {
+            return Err(Fail::type_of(format!("expected a real number, not {what}")).into());
+        }
+        Ok(Num(obj.extract::<f64>()?))
+    }
+}
+
+/// An integer argument; booleans are a TypeError.
+#[derive(Clone, Copy, Debug)]
+pub struct Whole(pub i64);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Whole {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if let Some(what) = not_a_number(&obj) {
+            return Err(Fail::type_of(format!("expected an integer, not {what}")).into());
+        }
+        Ok(Whole(obj.extract::<i64>()?))
+    }
+}
+
+/// What `obj` is when it is a boolean or text rather than a number.
+fn not_a_number(obj: &Bound<'_, PyAny>) -> Option<String> {
+    if obj.is_instance_of::<PyBool>() || obj.is_instance_of::<PyString>() || obj.is_none() {
+        return Some(type_name(obj));
+    }
+    // numpy scalars and 0-d arrays: their dtype.
+    let dtype = obj.getattr(pyo3::intern!(obj.py(), "dtype")).ok()?;
+    let dtype = dtype.cast_into::<PyArrayDescr>().ok()?;
+    not_real(&dtype).map(|what| format!("{} ({what})", type_name(obj)))
+}
+
+/// `Option<Num>` as `Option<f64>`.
+pub fn opt(v: Option<Num>) -> Option<f64> {
+    v.map(|n| n.0)
 }
 
 /// An empty vector with room for `n` values, or a MemoryError naming `what`.
@@ -55,14 +168,6 @@ pub fn floats(obj: &Bound<'_, PyAny>, name: &str) -> Res<Floats> {
         shape: view.shape().to_vec(),
         data,
     })
-}
-
-/// True for a numpy array or scalar of a complex dtype.
-fn is_complex(obj: &Bound<'_, PyAny>) -> bool {
-    obj.getattr(pyo3::intern!(obj.py(), "dtype"))
-        .ok()
-        .and_then(|d| d.cast_into::<PyArrayDescr>().ok())
-        .is_some_and(|d| d.kind() == b'c')
 }
 
 /// Rows of 4 values: a `(4,)` vector or an `(N, 4)` array.
@@ -185,7 +290,8 @@ pub fn sample_count(dt: f64, t_end: f64, name: &str) -> Res<usize> {
     // NaN (never expected: t_end is a finite duration) counts as too many.
     if steps.is_nan() || steps >= MAX_SAMPLES as f64 {
         return Err(Fail::arg(format!(
-            "{name} is too small: {steps:.3e} samples over {t_end} s exceed the limit of {MAX_SAMPLES}"
+            "{name} is too small: {steps:.3e} samples over {} s exceed the limit of {MAX_SAMPLES}",
+            crate::error::g(t_end)
         )));
     }
     Ok(steps as usize + 1)
@@ -203,4 +309,18 @@ pub fn scalar_or_array<'py>(
     } else {
         array(py, data, shape)
     }
+}
+
+/// Refuses a plan of `duration` (s) longer than [`MAX_DURATION`]: a
+/// PlanError that names `arg`, the argument that made it so long, and
+/// says what (`what`, e.g. "the move") would take how long.
+pub fn check_duration(duration: f64, arg: &str, what: &str) -> Res<()> {
+    if duration <= MAX_DURATION {
+        return Ok(());
+    }
+    Err(Fail::arg(format!(
+        "{arg}: {what} would take {} s, longer than the longest plan, rrss.MAX_DURATION = {} s",
+        crate::error::g(duration),
+        crate::error::g(MAX_DURATION)
+    )))
 }

@@ -1,16 +1,19 @@
 //! Gate moves: `rrss.standard_move`, `rrss.plan_gate`, `rrss.sweep_kmix`
 //! and `rrss.fastest_feasible` (the plan they return is in [`crate::plan`]).
 
-use crate::convert::array;
+use crate::convert::{array, opt, Num};
 use crate::error::{Fail, Res};
-use crate::gate_args::{arm_limits, move_args, rule, sweep_dict, sweep_rows};
+use crate::gate_args::{
+    arm_limits, check_gate_duration, choice_failed, move_args, rule, sweep_dict, swept,
+};
 use crate::plan::{PyFastest, PyGatePlan};
 use crate::robot::PyRobot;
+use crate::signals::Signals;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString};
+use pyo3::types::PyDict;
 use rrss_core::kmix::{self, DEFAULT_DK};
 use rrss_core::plan::scaling::fastest;
-use rrss_core::{GateLegs, GateMove, KMix, KMixRule, Robot, SweepRow};
+use rrss_core::{Constraints, GateLegs, GateMove, KMix, Robot, SweepRow};
 
 /// The paper's standard cycle path, 25 mm up, 300 mm across, 25 mm down:
 /// ``(pick, place, lift)`` with pick = (-0.15, 0, z, 0), place =
@@ -20,9 +23,9 @@ use rrss_core::{GateLegs, GateMove, KMix, KMixRule, Robot, SweepRow};
 #[pyo3(signature = (work_plane_z=None))]
 pub fn standard_move<'py>(
     py: Python<'py>,
-    work_plane_z: Option<f64>,
+    work_plane_z: Option<Num>,
 ) -> Res<(Bound<'py, PyAny>, Bound<'py, PyAny>, f64)> {
-    let z = work_plane_z.unwrap_or_else(|| Robot::<f64>::default().limits().work_plane_z);
+    let z = opt(work_plane_z).unwrap_or_else(|| Robot::<f64>::default().limits().work_plane_z);
     if !z.is_finite() {
         return Err(Fail::arg(
             "work_plane_z must be finite (got NaN or infinity)",
@@ -55,6 +58,13 @@ pub fn standard_move<'py>(
 /// compromise (largest composite index); "entropy-literal", the paper's
 /// printed rule (smallest index). The grid runs from k_mix_min to 1 in
 /// steps of ``dk`` (default 0.01). ``robot`` defaults to ``Robot()``.
+///
+/// With a fixed or an entropy k_mix the limits do not choose the plan:
+/// the plan reports the ones it exceeds (``GatePlan.violations``), as
+/// the ``rrss`` command reports "LIMIT EXCEEDED". The pick and place
+/// poses must pass the robot's reachability test (errors name ``pick`` or
+/// ``place`` and the chain); a move longer than :data:`rrss.MAX_DURATION`
+/// is refused, naming the limit that times it.
 #[pyfunction]
 #[pyo3(signature = (pick, place, lift, *, a_max, robot=None, law=None, v_max=None, rotation_a_max=None,
     rotation_v_max=None, k_mix=None, qd_max=None, qdd_max=None, z_min=None, radius=None, dk=None))]
@@ -63,56 +73,66 @@ pub fn plan_gate(
     py: Python<'_>,
     pick: &Bound<'_, PyAny>,
     place: &Bound<'_, PyAny>,
-    lift: f64,
+    lift: Num,
     a_max: &Bound<'_, PyAny>,
     robot: Option<PyRef<'_, PyRobot>>,
     law: Option<&Bound<'_, PyAny>>,
     v_max: Option<&Bound<'_, PyAny>>,
-    rotation_a_max: Option<f64>,
-    rotation_v_max: Option<f64>,
+    rotation_a_max: Option<Num>,
+    rotation_v_max: Option<Num>,
     k_mix: Option<&Bound<'_, PyAny>>,
-    qd_max: Option<f64>,
-    qdd_max: Option<f64>,
-    z_min: Option<f64>,
-    radius: Option<f64>,
-    dk: Option<f64>,
+    qd_max: Option<Num>,
+    qdd_max: Option<Num>,
+    z_min: Option<Num>,
+    radius: Option<Num>,
+    dk: Option<Num>,
 ) -> Res<PyGatePlan> {
     let m = move_args(
         pick,
         place,
-        lift,
+        lift.0,
         robot.as_deref(),
         law,
         a_max,
         v_max,
-        rotation_a_max,
-        rotation_v_max,
+        opt(rotation_a_max),
+        opt(rotation_v_max),
     )?;
-    let rule = match k_mix {
-        Some(k) => rule(&m.robot, k, qd_max, qdd_max, z_min, radius)?,
-        None => rule(
-            &m.robot,
-            &PyString::new(py, KMixRule::Constrained.name()).into_any(),
-            qd_max,
-            qdd_max,
-            z_min,
-            radius,
-        )?,
-    };
-    let dk = dk.unwrap_or(DEFAULT_DK);
+    let rule = rule(
+        &m.robot,
+        k_mix,
+        opt(qd_max),
+        opt(qdd_max),
+        opt(z_min),
+        opt(radius),
+    )?;
+    let dk = opt(dk).unwrap_or(DEFAULT_DK);
     py.detach(|| -> Res<PyGatePlan> {
+        let robot = &m.robot.inner;
         let legs = GateLegs::plan(&m.gate, &m.spec)?;
-        let mut rows = match rule {
-            KMix::Entropy | KMix::EntropyLiteral => sweep_rows(kmix::grid_len(&legs, dk)?)?,
-            _ => Vec::new(),
+        check_gate_duration(&legs, &m.spec)?;
+        let failed = |e| choice_failed(robot, &legs, e);
+        let (sel, sweep) = match rule.kmix {
+            KMix::Entropy | KMix::EntropyLiteral => {
+                // The sweep in pieces (Ctrl-C), then the core's choice.
+                let rows = swept(robot, &legs, dk, &mut Signals::new())?;
+                let best = kmix::entropy_choice(&rule.kmix, &rows).unwrap_or(0);
+                let k = KMix::Fixed(rows[best].k_mix);
+                let sel = kmix::select(robot, &legs, &k, dk, &mut []).map_err(failed)?;
+                (sel, Some(rows))
+            }
+            _ => (
+                kmix::select(robot, &legs, &rule.kmix, dk, &mut []).map_err(failed)?,
+                None,
+            ),
         };
-        let sel = kmix::select(&m.robot.inner, &legs, &rule, dk, &mut rows)?;
         Ok(PyGatePlan {
             plan: sel.plan,
             peaks: sel.peaks,
-            robot: m.robot,
+            robot: m.robot.clone(),
             spec: m.spec,
-            sweep: if rows.is_empty() { None } else { Some(rows) },
+            limits: rule.limits,
+            sweep,
         })
     })
 }
@@ -131,33 +151,31 @@ pub fn sweep_kmix<'py>(
     py: Python<'py>,
     pick: &Bound<'py, PyAny>,
     place: &Bound<'py, PyAny>,
-    lift: f64,
+    lift: Num,
     a_max: &Bound<'py, PyAny>,
     robot: Option<PyRef<'py, PyRobot>>,
     law: Option<&Bound<'py, PyAny>>,
     v_max: Option<&Bound<'py, PyAny>>,
-    rotation_a_max: Option<f64>,
-    rotation_v_max: Option<f64>,
-    dk: Option<f64>,
+    rotation_a_max: Option<Num>,
+    rotation_v_max: Option<Num>,
+    dk: Option<Num>,
 ) -> Res<Bound<'py, PyDict>> {
     let m = move_args(
         pick,
         place,
-        lift,
+        lift.0,
         robot.as_deref(),
         law,
         a_max,
         v_max,
-        rotation_a_max,
-        rotation_v_max,
+        opt(rotation_a_max),
+        opt(rotation_v_max),
     )?;
-    let dk = dk.unwrap_or(DEFAULT_DK);
+    let dk = opt(dk).unwrap_or(DEFAULT_DK);
     let rows = py.detach(|| -> Res<Vec<SweepRow<f64>>> {
         let legs = GateLegs::plan(&m.gate, &m.spec)?;
-        let mut rows = sweep_rows(kmix::grid_len(&legs, dk)?)?;
-        let n = kmix::sweep(&m.robot.inner, &legs, dk, &mut rows)?;
-        rows.truncate(n);
-        Ok(rows)
+        check_gate_duration(&legs, &m.spec)?;
+        swept(&m.robot.inner, &legs, dk, &mut Signals::new())
     })?;
     sweep_dict(py, &rows)
 }
@@ -170,44 +188,53 @@ pub fn sweep_kmix<'py>(
 /// are not allowed (a cruise does not scale). Other arguments as in
 /// :func:`plan_gate`.
 #[pyfunction]
-#[pyo3(signature = (pick, place, lift, *, a_max, robot=None, law=None, rotation_a_max=None, k_mix=1.0,
-    qd_max=None, qdd_max=None))]
+#[pyo3(signature = (pick, place, lift, *, a_max, robot=None, law=None, rotation_a_max=None, k_mix=Num(1.0),
+    qd_max=None, qdd_max=None),
+    text_signature = "(pick, place, lift, *, a_max, robot=None, law=None, rotation_a_max=None, k_mix=1.0, qd_max=None, qdd_max=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn fastest_feasible(
     py: Python<'_>,
     pick: &Bound<'_, PyAny>,
     place: &Bound<'_, PyAny>,
-    lift: f64,
+    lift: Num,
     a_max: &Bound<'_, PyAny>,
     robot: Option<PyRef<'_, PyRobot>>,
     law: Option<&Bound<'_, PyAny>>,
-    rotation_a_max: Option<f64>,
-    k_mix: f64,
-    qd_max: Option<f64>,
-    qdd_max: Option<f64>,
+    rotation_a_max: Option<Num>,
+    k_mix: Num,
+    qd_max: Option<Num>,
+    qdd_max: Option<Num>,
 ) -> Res<PyFastest> {
     let m = move_args(
         pick,
         place,
-        lift,
+        lift.0,
         robot.as_deref(),
         law,
         a_max,
         None,
-        rotation_a_max,
+        opt(rotation_a_max),
         None,
     )?;
-    let limits = arm_limits(&m.robot, qd_max, qdd_max);
+    let limits = arm_limits(&m.robot, opt(qd_max), opt(qdd_max));
     py.detach(|| -> Res<PyFastest> {
-        let f = fastest(&m.robot.inner, &m.gate, &m.spec, k_mix, &limits)?;
+        let robot = &m.robot.inner;
+        let legs = GateLegs::plan(&m.gate, &m.spec)?;
+        check_gate_duration(&legs, &m.spec)?;
+        let f = fastest(robot, &m.gate, &m.spec, k_mix.0, &limits)
+            .map_err(|e| choice_failed(robot, &legs, e))?;
         Ok(PyFastest {
             scale: f.scale,
-            binding: f.binding.param().name,
+            binding: f.binding,
             plan: PyGatePlan {
                 plan: f.plan,
                 peaks: f.peaks,
-                robot: m.robot,
+                robot: m.robot.clone(),
                 spec: f.spec,
+                limits: Constraints {
+                    arms: limits,
+                    clearance: None,
+                },
                 sweep: None,
             },
         })

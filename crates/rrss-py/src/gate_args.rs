@@ -2,15 +2,19 @@
 //! laws and limits, the k_mix rule) into the core's inputs (core errors
 //! become messages in [`crate::error`]).
 
-use crate::convert::{array, floats};
-use crate::error::{Fail, Res};
+use crate::convert::{array, check_duration, floats, type_name, Num, MAX_DURATION};
+use crate::error::{g, pose_str, Fail, Res};
 use crate::law::{law_from, PyLaw};
 use crate::robot::PyRobot;
+use crate::signals::Signals;
 use nalgebra::Vector4;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString};
+use pyo3::types::{PyBytes, PyDict, PyString};
+use rrss_core::kmix;
+use rrss_core::plan::LegLimit;
 use rrss_core::{
-    ArmLimits, Clearance, Constraints, GateMove, GateSpec, KMix, KMixRule, Law, SweepRow,
+    ArmLimits, Clearance, Constraints, GateLegs, GateMove, GatePlan, GateSpec, KMix, KMixRule, Law,
+    LegId, Robot, Setpoints, SweepRow,
 };
 
 /// Reads a pose argument of shape (4,).
@@ -45,37 +49,55 @@ fn one_law(obj: &Bound<'_, PyAny>) -> Option<Res<Law<f64>>> {
     None
 }
 
+/// A sequence argument's items (a list, tuple or array; not text), or
+/// None when it is not a sequence.
+fn items<'py>(obj: &Bound<'py, PyAny>) -> Option<Vec<Bound<'py, PyAny>>> {
+    if obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
+        return None;
+    }
+    obj.extract().ok()
+}
+
 /// `law`: one law for every leg or a sequence (lift, traverse, descent).
 fn leg_laws(obj: &Bound<'_, PyAny>) -> Res<[Law<f64>; 3]> {
     if let Some(l) = one_law(obj) {
         let l = l?;
         return Ok([l; 3]);
     }
-    let bad = || {
-        Fail::arg("law must be a law name, a Law, or a sequence of three of them (lift, traverse, descent)")
-    };
-    let items: Vec<Bound<'_, PyAny>> = obj.extract().map_err(|_| bad())?;
+    const WHAT: &str =
+        "law must be a law name, a Law, or a sequence of three of them (lift, traverse, descent)";
+    let not = |o: &Bound<'_, PyAny>| Fail::type_of(format!("{WHAT}, not {}", type_name(o)));
+    let items = items(obj).ok_or_else(|| not(obj))?;
     if items.len() != 3 {
-        return Err(bad());
+        return Err(Fail::arg(format!("{WHAT} (got {} items)", items.len())));
     }
     let mut out = [Law::Polynomial345; 3];
     for (dst, item) in out.iter_mut().zip(items.iter()) {
-        *dst = one_law(item).ok_or_else(bad)??;
+        *dst = one_law(item).ok_or_else(|| not(item))??;
     }
     Ok(out)
 }
 
 /// A number for every leg or a sequence of three (lift, traverse, descent).
 fn leg_values(obj: &Bound<'_, PyAny>, name: &str) -> Res<[f64; 3]> {
-    if let Ok(v) = obj.extract::<f64>() {
+    if let Ok(Num(v)) = obj.extract::<Num>() {
         return Ok([v; 3]);
     }
-    match obj.extract::<Vec<f64>>() {
-        Ok(v) if v.len() == 3 => Ok([v[0], v[1], v[2]]),
-        _ => Err(Fail::arg(format!(
-            "{name} must be a number or a sequence of three numbers (lift, traverse, descent)"
-        ))),
+    let what =
+        format!("{name} must be a number or a sequence of three numbers (lift, traverse, descent)");
+    let items =
+        items(obj).ok_or_else(|| Fail::type_of(format!("{what}, not {}", type_name(obj))))?;
+    if items.len() != 3 {
+        return Err(Fail::arg(format!("{what} (got {} items)", items.len())));
     }
+    let mut out = [0.0; 3];
+    for (i, (dst, item)) in out.iter_mut().zip(&items).enumerate() {
+        let Num(v) = item
+            .extract::<Num>()
+            .map_err(|_| Fail::type_of(format!("{what}: {name}[{i}] is {}", type_name(item))))?;
+        *dst = v;
+    }
+    Ok(out)
 }
 
 /// Like [`leg_values`], with None for "no limit".
@@ -84,15 +106,29 @@ fn leg_options(obj: Option<&Bound<'_, PyAny>>, name: &str) -> Res<[Option<f64>; 
     if obj.is_none() {
         return Ok([None; 3]);
     }
-    if let Ok(v) = obj.extract::<f64>() {
+    if let Ok(Num(v)) = obj.extract::<Num>() {
         return Ok([Some(v); 3]);
     }
-    match obj.extract::<Vec<Option<f64>>>() {
-        Ok(v) if v.len() == 3 => Ok([v[0], v[1], v[2]]),
-        _ => Err(Fail::arg(format!(
-            "{name} must be None, a number, or a sequence of three numbers or None (lift, traverse, descent)"
-        ))),
+    let what = format!(
+        "{name} must be None, a number, or a sequence of three numbers or None (lift, traverse, descent)"
+    );
+    let items =
+        items(obj).ok_or_else(|| Fail::type_of(format!("{what}, not {}", type_name(obj))))?;
+    if items.len() != 3 {
+        return Err(Fail::arg(format!("{what} (got {} items)", items.len())));
     }
+    let mut out = [None; 3];
+    for (i, (dst, item)) in out.iter_mut().zip(&items).enumerate() {
+        *dst = if item.is_none() {
+            None
+        } else {
+            let Num(v) = item.extract::<Num>().map_err(|_| {
+                Fail::type_of(format!("{what}: {name}[{i}] is {}", type_name(item)))
+            })?;
+            Some(v)
+        };
+    }
+    Ok(out)
 }
 
 /// The move and the leg spec from the common arguments.
@@ -102,6 +138,10 @@ pub(crate) struct MoveArgs {
     pub(crate) spec: GateSpec<f64>,
 }
 
+/// The move, its legs' laws and limits and the robot from the arguments
+/// the gate functions share, with the pick and place poses checked by
+/// the robot's reachability test first, so that an unreachable end is
+/// named (`pick`, `place`) with its chain.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn move_args(
     pick: &Bound<'_, PyAny>,
@@ -138,11 +178,56 @@ pub(crate) fn move_args(
         spec.rotation_a_max = r;
     }
     spec.rotation_v_max = rotation_v_max;
-    Ok(MoveArgs {
-        robot: robot.cloned().unwrap_or_default(),
-        gate,
-        spec,
-    })
+    let robot = robot.cloned().unwrap_or_default();
+    check_ends(&robot.inner, &gate)?;
+    Ok(MoveArgs { robot, gate, spec })
+}
+
+/// The pick and place poses of `gate` through the robot's full
+/// reachability test ([`Robot::inverse_checked`]), an error naming the
+/// pose and the chain. Poses with NaN or infinite values are left to the
+/// core's check of the move, which names the value.
+fn check_ends(robot: &Robot<f64>, gate: &GateMove<f64>) -> Res<()> {
+    for (pose, name) in [(&gate.pick, "pick"), (&gate.place, "place")] {
+        if pose.iter().all(|v| v.is_finite()) {
+            robot
+                .inverse_checked(pose)
+                .map_err(|e| Fail::within(e, &format!("{name} {}", pose_str(pose))))?;
+        }
+    }
+    Ok(())
+}
+
+/// Refuses legs whose unblended gate would take longer than
+/// [`MAX_DURATION`], naming the limit that times the longest leg.
+pub(crate) fn check_gate_duration(legs: &GateLegs<f64>, spec: &GateSpec<f64>) -> Res<()> {
+    let total: f64 = legs.durations().iter().sum();
+    if total <= MAX_DURATION {
+        return Ok(());
+    }
+    let (i, leg) = legs
+        .legs
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.duration().total_cmp(&b.1.duration()))
+        .unwrap_or((1, &legs.legs[1]));
+    let id = LegId::ALL[i];
+    let of = spec.leg(id);
+    let arg = match leg.binding {
+        LegLimit::TranslationAcceleration => {
+            format!("a_max[{i}] = {} (the {id} leg)", g(of.a_max))
+        }
+        LegLimit::TranslationVelocity => format!(
+            "v_max[{i}] = {} (the {id} leg)",
+            g(of.v_max.unwrap_or(f64::NAN))
+        ),
+        LegLimit::RotationAcceleration => format!("rotation_a_max = {}", g(spec.rotation_a_max)),
+        LegLimit::RotationVelocity => format!(
+            "rotation_v_max = {}",
+            g(spec.rotation_v_max.unwrap_or(f64::NAN))
+        ),
+    };
+    check_duration(total, &arg, "the gate move (unblended)")
 }
 
 /// Arm limits: the robot's with the given overrides.
@@ -161,15 +246,27 @@ pub(crate) fn arm_limits(
     arms
 }
 
-/// The k_mix rule from the `k_mix` argument and the constraint arguments.
+/// The k_mix rule and the limits of a gate plan.
+pub(crate) struct Rule {
+    /// How k_mix is chosen.
+    pub(crate) kmix: KMix<f64>,
+    /// The arm limits and clearance: the constrained rule chooses k_mix
+    /// by them, the other rules (a fixed k_mix, entropy) are checked
+    /// against them and report what they exceed (`GatePlan.violations`),
+    /// as the `rrss` command reports "LIMIT EXCEEDED".
+    pub(crate) limits: Constraints<f64>,
+}
+
+/// The k_mix rule from the `k_mix` argument (None: constrained) and the
+/// limit arguments.
 pub(crate) fn rule(
     robot: &PyRobot,
-    k_mix: &Bound<'_, PyAny>,
+    k_mix: Option<&Bound<'_, PyAny>>,
     qd_max: Option<f64>,
     qdd_max: Option<f64>,
     z_min: Option<f64>,
     radius: Option<f64>,
-) -> Res<KMix<f64>> {
+) -> Res<Rule> {
     let modes = || {
         let names: Vec<String> = KMixRule::ALL
             .into_iter()
@@ -178,50 +275,108 @@ pub(crate) fn rule(
             .collect();
         format!("a number in [k_mix_min, 1] or one of {}", names.join(", "))
     };
-    let rule = if let Ok(k) = k_mix.extract::<f64>() {
-        KMix::Fixed(k)
-    } else if let Ok(s) = k_mix.extract::<String>() {
-        match KMixRule::from_name(&s).filter(|r| r.chooses()) {
-            Some(KMixRule::Constrained) => {
-                let clearance = match (z_min, radius) {
-                    (Some(z_min), r) => Some(Clearance {
-                        z_min,
-                        radius: r.unwrap_or(0.0),
-                    }),
-                    (None, Some(_)) => {
-                        return Err(Fail::arg("radius needs z_min (the clearance height)"))
-                    }
-                    (None, None) => None,
-                };
-                KMix::Constrained(Constraints {
-                    arms: arm_limits(robot, qd_max, qdd_max),
-                    clearance,
-                })
-            }
-            Some(KMixRule::Entropy) => KMix::Entropy,
-            Some(KMixRule::EntropyLiteral) => KMix::EntropyLiteral,
-            _ => return Err(Fail::arg(format!("k_mix must be {} (got {s:?})", modes()))),
-        }
-    } else {
-        return Err(Fail::arg(format!("k_mix must be {}", modes())));
+    let clearance = match (z_min, radius) {
+        (Some(z_min), r) => Some(Clearance {
+            z_min,
+            radius: r.unwrap_or(0.0),
+        }),
+        (None, Some(_)) => return Err(Fail::arg("radius needs z_min (the clearance height)")),
+        (None, None) => None,
     };
-    if rule.rule() != KMixRule::Constrained {
-        for (name, given) in [
-            ("qd_max", qd_max.is_some()),
-            ("qdd_max", qdd_max.is_some()),
-            ("z_min", z_min.is_some()),
-            ("radius", radius.is_some()),
-        ] {
-            if given {
-                return Err(Fail::arg(format!(
-                    "{name} applies only to k_mix={:?}",
-                    KMixRule::Constrained.name()
-                )));
+    let limits = Constraints {
+        arms: arm_limits(robot, qd_max, qdd_max),
+        clearance,
+    };
+    limits.validate()?;
+    let kmix = match k_mix {
+        None => KMix::Constrained(limits),
+        Some(k) if k.is_instance_of::<PyString>() => {
+            let s: String = k
+                .extract()
+                .map_err(|e: PyErr| Fail::arg(format!("k_mix: {e}")))?;
+            match KMixRule::from_name(&s).filter(|r| r.chooses()) {
+                Some(KMixRule::Constrained) => KMix::Constrained(limits),
+                Some(KMixRule::Entropy) => KMix::Entropy,
+                Some(KMixRule::EntropyLiteral) => KMix::EntropyLiteral,
+                _ => return Err(Fail::arg(format!("k_mix must be {} (got {s:?})", modes()))),
             }
         }
-    }
-    Ok(rule)
+        Some(k) => match k.extract::<Num>() {
+            Ok(Num(k)) => KMix::Fixed(k),
+            Err(_) => {
+                return Err(Fail::type_of(format!(
+                    "k_mix must be {}, not {}",
+                    modes(),
+                    type_name(k)
+                )))
+            }
+        },
+    };
+    Ok(Rule { kmix, limits })
 }
+
+/// The failure of choosing k_mix (or sweeping it) for `legs`: the core's
+/// error and, when the path itself leaves the workspace (a limit that no
+/// k_mix keeps, or a chain that cannot follow), where the unblended gate
+/// first fails, as the `rrss` command says it.
+pub(crate) fn choice_failed(robot: &Robot<f64>, legs: &GateLegs<f64>, e: rrss_core::Error) -> Fail {
+    let fail = Fail::from(e);
+    if e.limit().is_none() && e.param().is_some() {
+        return fail;
+    }
+    match first_failure(robot, legs, e) {
+        Some(clause) => fail.and(&clause),
+        None => fail,
+    }
+}
+
+/// Where the unblended gate (k_mix = 1, the grid's last point) first
+/// leaves the workspace, from the core's [`Setpoints::first_failure`]
+/// every 0.1 ms (coarser on a long move: at most 100,000 setpoints), as
+/// a clause for the message of `error`; `None` when it stays inside.
+fn first_failure(
+    robot: &Robot<f64>,
+    legs: &GateLegs<f64>,
+    error: rrss_core::Error,
+) -> Option<String> {
+    let plan = GatePlan::new(*legs, 1.0).ok()?;
+    let dt = (plan.duration() / 1e5).max(1e-4);
+    let f = Setpoints::new(robot, &plan, dt).ok()?.first_failure()?;
+    let why = if f.error == error {
+        String::new()
+    } else {
+        format!(": {}", f.error)
+    };
+    Some(format!(
+        "on the unblended gate (k_mix = 1) the path first fails at t = {} s, pose {}{why}",
+        g(f.t.min(plan.duration())),
+        pose_str(&f.pose),
+    ))
+}
+
+/// The k_mix sweep of `legs` (every grid point of step `dk`, scored), in
+/// pieces with checks for Ctrl-C between them.
+pub(crate) fn swept(
+    robot: &Robot<f64>,
+    legs: &GateLegs<f64>,
+    dk: f64,
+    signals: &mut Signals,
+) -> Res<Vec<SweepRow<f64>>> {
+    let failed = |e| choice_failed(robot, legs, e);
+    let n = kmix::grid_len(legs, dk).map_err(failed)?;
+    let mut rows = sweep_rows(n)?;
+    let mut first = 0;
+    for chunk in rows.chunks_mut(SWEEP_CHUNK) {
+        kmix::sweep_points(robot, legs, dk, first, chunk).map_err(failed)?;
+        first += chunk.len();
+        signals.poll()?;
+    }
+    kmix::entropy_scores(&mut rows);
+    Ok(rows)
+}
+
+/// Grid points per piece of a sweep (each costs 20 to 100 us).
+const SWEEP_CHUNK: usize = 8;
 
 pub(crate) fn sweep_rows(n: usize) -> Res<Vec<SweepRow<f64>>> {
     let mut v = Vec::new();

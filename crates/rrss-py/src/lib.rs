@@ -1,6 +1,8 @@
 //! The `rrss` Python module (`rrss._rrss`): a thin translation layer over
 //! `rrss-core`. Arguments are converted to float64, the core decides, and
-//! every failure becomes `rrss.PlanError` (module `error`).
+//! every failure becomes `rrss.PlanError` or, for an argument of the wrong
+//! type, `TypeError` (module `error`); long calls check for Ctrl-C
+//! (module `signals`).
 //!
 //! Built with maturin (`pip install ./crates/rrss-py`); see the crate's
 //! README.
@@ -14,6 +16,7 @@ mod plan;
 mod robot;
 mod sample;
 mod sequence;
+mod signals;
 
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -24,6 +27,7 @@ fn _rrss(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("PlanError", py.get_type::<error::PlanError>())?;
+    m.add("MAX_DURATION", convert::MAX_DURATION)?;
     m.add(
         "LAW_NAMES",
         PyTuple::new(py, rrss_core::motion::law::LAW_NAMES)?,

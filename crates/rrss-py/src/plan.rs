@@ -1,21 +1,83 @@
 //! `rrss.GatePlan`, `rrss.ArmPeaks` and `rrss.Fastest`: a planned gate
 //! move, its evaluation at times and its fixed-period sampling.
+//!
+//! Every class is a value: immutable, compared with `==`, pickled as the
+//! inputs it was planned from (planned again when unpickled: the same
+//! plan bit for bit) with the results that cost a search (peaks, the
+//! sweep, the scale of `fastest_feasible`), and `copy`/`deepcopy` return
+//! the object itself.
 
-use crate::convert::{array, floats, zeros};
+use crate::convert::{array, floats, zeros, Num};
 use crate::error::{Fail, Res};
 use crate::gate_args::sweep_dict;
+use crate::law::PyLaw;
 use crate::robot::PyRobot;
-use crate::sample;
+use crate::sample::{self, Units};
+use crate::signals::Signals;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
-use rrss_core::{ArmPeaks, GatePlan, GateSpec, SweepRow, Trajectory};
+use pyo3::types::{PyDict, PyTuple, PyType};
+use rrss_core::kmix::clearance_z;
+use rrss_core::plan::Peak;
+use rrss_core::{
+    ArmLimits, ArmPeaks, Clearance, Constraints, GateLegs, GateMove, GatePlan, GateSpec, LegSpec,
+    Limit, SweepRow, Trajectory,
+};
+
+/// A peak as plain values: (value, chain, time).
+type PeakState = (f64, u8, f64);
+
+/// Pickled form of [`ArmPeaks`]: qd, its chain and time, qdd, its chain
+/// and time, and the optional jerk and torque peaks.
+type PeaksState = (
+    f64,
+    u8,
+    f64,
+    f64,
+    u8,
+    f64,
+    Option<PeakState>,
+    Option<PeakState>,
+);
 
 /// Peak active-arm angular velocity and acceleration over a plan, from the
 /// analytic kinematics (paper eq. 4-6).
-#[pyclass(frozen, name = "ArmPeaks", module = "rrss")]
-#[derive(Clone)]
+#[pyclass(frozen, eq, from_py_object, name = "ArmPeaks", module = "rrss")]
+#[derive(Clone, PartialEq)]
 pub struct PyArmPeaks {
     pub(crate) inner: ArmPeaks<f64>,
+}
+
+impl PyArmPeaks {
+    fn state(&self) -> PeaksState {
+        let p = &self.inner;
+        let peak = |p: Option<Peak<f64>>| p.map(|p| (p.value, p.chain, p.time));
+        (
+            p.qd,
+            p.qd_chain,
+            p.qd_time,
+            p.qdd,
+            p.qdd_chain,
+            p.qdd_time,
+            peak(p.qddd),
+            peak(p.torque),
+        )
+    }
+
+    fn from_state(s: PeaksState) -> Self {
+        let peak = |p: Option<PeakState>| p.map(|(value, chain, time)| Peak { value, chain, time });
+        PyArmPeaks {
+            inner: ArmPeaks {
+                qd: s.0,
+                qd_chain: s.1,
+                qd_time: s.2,
+                qdd: s.3,
+                qdd_chain: s.4,
+                qdd_time: s.5,
+                qddd: peak(s.6),
+                torque: peak(s.7),
+            },
+        }
+    }
 }
 
 #[pymethods]
@@ -50,27 +112,251 @@ impl PyArmPeaks {
     fn qdd_time(&self) -> f64 {
         self.inner.qdd_time
     }
+    /// Peak |angular jerk| over all arms (rad/s^3), or None where it was
+    /// not measured (the constrained rule measures it only under a jerk
+    /// limit).
+    #[getter]
+    fn qddd(&self) -> Option<f64> {
+        self.inner.qddd.map(|p| p.value)
+    }
+    /// Peak |motor torque| (N m at the motor shaft), or None where it was
+    /// not measured.
+    #[getter]
+    fn torque(&self) -> Option<f64> {
+        self.inner.torque.map(|p| p.value)
+    }
+    /// Pickling: the peaks' values.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let state = slf.get().state().into_pyobject(slf.py())?;
+        let args = PyTuple::new(slf.py(), [state])?;
+        Ok((slf.get_type().getattr("_from_state")?, args))
+    }
+    /// The peaks of a pickled state (see `__reduce__`).
+    #[classmethod]
+    fn _from_state(_cls: &Bound<'_, PyType>, state: PeaksState) -> Self {
+        Self::from_state(state)
+    }
+    fn __copy__(slf: Bound<'_, Self>) -> Bound<'_, Self> {
+        slf
+    }
+    fn __deepcopy__<'py>(slf: Bound<'py, Self>, _memo: &Bound<'py, PyAny>) -> Bound<'py, Self> {
+        slf
+    }
     fn __repr__(&self) -> String {
         let p = &self.inner;
+        let opt = |v: Option<Peak<f64>>| v.map_or("None".to_string(), |p| format!("{:?}", p.value));
         format!(
-            "ArmPeaks(qd={}, qd_chain={}, qd_time={}, qdd={}, qdd_chain={}, qdd_time={})",
-            p.qd, p.qd_chain, p.qd_time, p.qdd, p.qdd_chain, p.qdd_time
+            "ArmPeaks(qd={:?}, qd_chain={}, qd_time={:?}, qdd={:?}, qdd_chain={}, qdd_time={:?}, qddd={}, torque={})",
+            p.qd,
+            p.qd_chain,
+            p.qd_time,
+            p.qdd,
+            p.qdd_chain,
+            p.qdd_time,
+            opt(p.qddd),
+            opt(p.torque)
         )
     }
 }
 
+/// `("a", "b")` as Python writes a tuple of strings.
+fn names_tuple(names: &[&str]) -> String {
+    match names {
+        [] => "()".into(),
+        [one] => format!("('{one}',)"),
+        _ => format!(
+            "({})",
+            names
+                .iter()
+                .map(|n| format!("'{n}'"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// The limits that may be set, in the order of [`ArmLimits::exceeded`],
+/// then the clearance: to read a pickled limit name back.
+const LIMITS: [Limit; 5] = [
+    Limit::ArmVelocity,
+    Limit::ArmAcceleration,
+    Limit::ArmJerk,
+    Limit::MotorTorque,
+    Limit::Clearance,
+];
+
+/// A limit by its parameter's name (`qd_max`, ..).
+fn limit_named(name: &str) -> Res<Limit> {
+    LIMITS
+        .into_iter()
+        .find(|l| l.param().name == name)
+        .ok_or_else(|| Fail::arg(format!("state: unknown limit {name:?}")))
+}
+
+/// Pickled form of a leg's spec: law, a_max, v_max.
+type LegState = (PyLaw, f64, Option<f64>);
+
+/// Pickled form of the limits: qd_max, qdd_max, qddd_max, torque_max and
+/// the clearance (z_min, radius).
+type LimitsState = (f64, f64, Option<f64>, Option<f64>, Option<(f64, f64)>);
+
+/// Pickled form of a gate plan (see [`PyGatePlan::__reduce__`]).
+type PlanState = (
+    PyRobot,
+    [f64; 4],
+    [f64; 4],
+    f64,
+    [LegState; 3],
+    (f64, Option<f64>),
+    f64,
+    PyArmPeaks,
+    LimitsState,
+    Option<Vec<(f64, f64, f64, f64, f64)>>,
+);
+
 /// A planned gate move (made by :func:`plan_gate` or
 /// :func:`fastest_feasible`): three legs overlapped by ``k_mix``, with the
-/// robot it was planned for.
+/// robot it was planned for and the limits it was chosen by or checked
+/// against.
+///
+/// A value: ``==`` compares everything above; pickling keeps the inputs
+/// (planned again on loading, the same plan bit for bit) with the peaks
+/// and the sweep, so that plans can be returned from worker processes.
 #[pyclass(frozen, name = "GatePlan", module = "rrss")]
 pub struct PyGatePlan {
     pub(crate) plan: GatePlan<f64>,
     pub(crate) peaks: ArmPeaks<f64>,
     pub(crate) robot: PyRobot,
     pub(crate) spec: GateSpec<f64>,
+    /// The limits the constrained rule kept, or the others are checked
+    /// against (the robot's arm limits with the call's overrides).
+    pub(crate) limits: Constraints<f64>,
     pub(crate) sweep: Option<Vec<SweepRow<f64>>>,
 }
 
+impl PyGatePlan {
+    /// The parameter names of the limits the plan exceeds.
+    fn exceeded(&self) -> Vec<&'static str> {
+        let mut out: Vec<&'static str> = self
+            .limits
+            .arms
+            .exceeded(&self.peaks)
+            .map(|l| l.param().name)
+            .collect();
+        if let Some(cl) = &self.limits.clearance {
+            if clearance_z(&self.plan, cl).is_some_and(|z| z < cl.z_min) {
+                out.push(Limit::Clearance.param().name);
+            }
+        }
+        out
+    }
+
+    fn state(&self) -> PlanState {
+        let gate = &self.plan.legs().gate;
+        let leg = |l: &LegSpec<f64>| (PyLaw { inner: l.law }, l.a_max, l.v_max);
+        let a = &self.limits.arms;
+        (
+            self.robot.clone(),
+            gate.pick.into(),
+            gate.place.into(),
+            gate.lift,
+            [
+                leg(&self.spec.lift),
+                leg(&self.spec.traverse),
+                leg(&self.spec.descent),
+            ],
+            (self.spec.rotation_a_max, self.spec.rotation_v_max),
+            self.plan.k_mix(),
+            PyArmPeaks { inner: self.peaks },
+            (
+                a.qd_max,
+                a.qdd_max,
+                a.qddd_max,
+                a.torque_max,
+                self.limits.clearance.map(|c| (c.z_min, c.radius)),
+            ),
+            self.sweep.as_ref().map(|rows| {
+                rows.iter()
+                    .map(|r| (r.k_mix, r.duration, r.peak_qd, r.peak_qdd, r.score))
+                    .collect()
+            }),
+        )
+    }
+
+    fn from_state(s: PlanState) -> Res<Self> {
+        let (robot, pick, place, lift, legs, rotation, k_mix, peaks, limits, sweep) = s;
+        let leg = |(law, a_max, v_max): &LegState| LegSpec {
+            law: law.inner,
+            a_max: *a_max,
+            v_max: *v_max,
+        };
+        let spec = GateSpec {
+            lift: leg(&legs[0]),
+            traverse: leg(&legs[1]),
+            descent: leg(&legs[2]),
+            rotation_a_max: rotation.0,
+            rotation_v_max: rotation.1,
+        };
+        let gate = GateMove {
+            pick: pick.into(),
+            place: place.into(),
+            lift,
+        };
+        let plan = GatePlan::new(GateLegs::plan(&gate, &spec)?, k_mix)?;
+        let (qd_max, qdd_max, qddd_max, torque_max, clearance) = limits;
+        Ok(PyGatePlan {
+            plan,
+            peaks: peaks.inner,
+            robot,
+            spec,
+            limits: Constraints {
+                arms: ArmLimits {
+                    qd_max,
+                    qdd_max,
+                    qddd_max,
+                    torque_max,
+                },
+                clearance: clearance.map(|(z_min, radius)| Clearance { z_min, radius }),
+            },
+            sweep: sweep.map(|rows| {
+                rows.into_iter()
+                    .map(|(k_mix, duration, peak_qd, peak_qdd, score)| SweepRow {
+                        k_mix,
+                        duration,
+                        peak_qd,
+                        peak_qdd,
+                        score,
+                    })
+                    .collect()
+            }),
+        })
+    }
+
+    /// A copy (the same values in a new object).
+    pub(crate) fn duplicate(&self) -> Self {
+        PyGatePlan {
+            plan: self.plan,
+            peaks: self.peaks,
+            robot: self.robot.clone(),
+            spec: self.spec,
+            limits: self.limits,
+            sweep: self.sweep.clone(),
+        }
+    }
+}
+
+impl PartialEq for PyGatePlan {
+    fn eq(&self, other: &Self) -> bool {
+        self.plan == other.plan
+            && self.peaks == other.peaks
+            && self.robot == other.robot
+            && self.spec == other.spec
+            && self.limits == other.limits
+            && self.sweep == other.sweep
+    }
+}
 #[pymethods]
 impl PyGatePlan {
     /// The overlap ratio k_mix.
@@ -139,6 +425,37 @@ impl PyGatePlan {
     fn peaks(&self) -> PyArmPeaks {
         PyArmPeaks { inner: self.peaks }
     }
+    /// The limits the plan was chosen by (``k_mix="constrained"``,
+    /// :func:`fastest_feasible`) or checked against (a fixed or an
+    /// entropy k_mix): dict of ``qd_max`` (rad/s) and ``qdd_max``
+    /// (rad/s^2), and when set ``qddd_max`` (rad/s^3), ``torque_max``
+    /// (N m), ``z_min`` and ``radius`` (m, the clearance).
+    #[getter]
+    fn limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let a = &self.limits.arms;
+        let d = PyDict::new(py);
+        d.set_item("qd_max", a.qd_max)?;
+        d.set_item("qdd_max", a.qdd_max)?;
+        for (k, v) in [("qddd_max", a.qddd_max), ("torque_max", a.torque_max)] {
+            if let Some(v) = v {
+                d.set_item(k, v)?;
+            }
+        }
+        if let Some(c) = &self.limits.clearance {
+            d.set_item("z_min", c.z_min)?;
+            d.set_item("radius", c.radius)?;
+        }
+        Ok(d)
+    }
+    /// The limits of :attr:`limits` the plan exceeds, by name
+    /// (``"qd_max"``, ``"qdd_max"``, ``"qddd_max"``, ``"torque_max"``,
+    /// ``"z_min"``), in that order; empty when it keeps them all (always
+    /// for the constrained rule and :func:`fastest_feasible`). A fixed
+    /// k_mix is the caller's choice: it is reported, not refused.
+    #[getter]
+    fn violations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        PyTuple::new(py, self.exceeded())
+    }
     /// The k_mix sweep behind an entropy choice (dict of arrays as returned
     /// by :func:`sweep_kmix`), or None for the other rules.
     #[getter]
@@ -166,24 +483,72 @@ impl PyGatePlan {
     /// (which is the place pose at rest). One call returns every column as
     /// a dict of float64 arrays: ``t`` (n,), ``pose``, ``velocity``,
     /// ``acceleration`` (n, 4; m, rad and derivatives), ``q``, ``qd``,
-    /// ``qdd`` (n, 4; arm angles in rad, rad/s, rad/s^2). With
-    /// ``positions_only=True`` only ``t``, ``pose`` and ``q`` (faster).
-    #[pyo3(signature = (dt, *, positions_only=false))]
+    /// ``qdd`` (n, 4; arm angles and rates). With ``positions_only=True``
+    /// only ``t``, ``pose`` and ``q`` (faster). ``units`` is the unit of
+    /// the arm columns: ``"rad"`` (rad, rad/s, rad/s^2; default),
+    /// ``"deg"``, or ``"counts"`` (drive positions in whole encoder
+    /// counts, rates in counts/s and counts/s^2, through the robot's
+    /// drive table :attr:`Robot.drive`; what the ``rrss`` command writes
+    /// with ``--units counts``). Ctrl-C interrupts a long sample.
+    #[pyo3(signature = (dt, *, positions_only=false, units="rad"))]
     fn sample<'py>(
         &self,
         py: Python<'py>,
-        dt: f64,
+        dt: Num,
         positions_only: bool,
+        units: &str,
     ) -> Res<Bound<'py, PyDict>> {
-        sample::sample(py, &self.robot.inner, &self.plan, dt, positions_only)
+        let units = Units::parse(units)?;
+        sample::sample(
+            py,
+            &self.robot.inner,
+            &self.plan,
+            dt.0,
+            positions_only,
+            units,
+        )
     }
 
-    fn __repr__(&self) -> String {
+    /// Pickling: the robot, the move, the legs' laws and limits, k_mix,
+    /// the peaks, the limits and the sweep (see the class).
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let state = slf.get().state().into_pyobject(py)?;
+        let args = PyTuple::new(py, [state])?;
+        Ok((slf.get_type().getattr("_from_state")?, args))
+    }
+    /// The plan of a pickled state (see `__reduce__`), planned again.
+    #[classmethod]
+    fn _from_state(_cls: &Bound<'_, PyType>, state: PlanState) -> Res<Self> {
+        Self::from_state(state)
+    }
+    fn __eq__(&self, other: &Self) -> bool {
+        self == other
+    }
+    fn __copy__(slf: Bound<'_, Self>) -> Bound<'_, Self> {
+        slf
+    }
+    fn __deepcopy__<'py>(slf: Bound<'py, Self>, _memo: &Bound<'py, PyAny>) -> Bound<'py, Self> {
+        slf
+    }
+
+    pub(crate) fn __repr__(&self) -> String {
+        let gate = &self.plan.legs().gate;
+        let pose =
+            |p: &nalgebra::Vector4<f64>| format!("({:?}, {:?}, {:?}, {:?})", p.x, p.y, p.z, p.w);
+        let [t1, t2, t3] = self.plan.legs().durations();
         format!(
-            "GatePlan(k_mix={}, duration={}, leg_durations={:?})",
+            "GatePlan(pick={}, place={}, lift={:?}, a_max={:?}, k_mix={:?}, duration={:?}, \
+             leg_durations=({t1:?}, {t2:?}, {t3:?}), violations={})",
+            pose(&gate.pick),
+            pose(&gate.place),
+            gate.lift,
+            self.a_max(),
             self.plan.k_mix(),
             self.plan.duration(),
-            self.plan.legs().durations()
+            names_tuple(&self.exceeded())
         )
     }
 }
@@ -210,12 +575,15 @@ pub(crate) fn evaluate<'py, P: Trajectory<f64> + Sync>(
             zeros(n, "velocity")?,
             zeros(n, "acceleration")?,
         );
-        for (i, &ti) in t.data.iter().enumerate() {
-            let s = path.state(ti);
-            p[4 * i..4 * i + 4].copy_from_slice(s.pose.as_slice());
-            v[4 * i..4 * i + 4].copy_from_slice(s.velocity.as_slice());
-            a[4 * i..4 * i + 4].copy_from_slice(s.acceleration.as_slice());
-        }
+        Signals::new().chunks(t.data.len(), |range| {
+            for i in range {
+                let s = path.state(t.data[i]);
+                p[4 * i..4 * i + 4].copy_from_slice(s.pose.as_slice());
+                v[4 * i..4 * i + 4].copy_from_slice(s.velocity.as_slice());
+                a[4 * i..4 * i + 4].copy_from_slice(s.acceleration.as_slice());
+            }
+            Ok(())
+        })?;
         Ok((p, v, a))
     })?;
     let mut shape = t.shape.clone();
@@ -227,36 +595,67 @@ pub(crate) fn evaluate<'py, P: Trajectory<f64> + Sync>(
     ))
 }
 
-/// The result of :func:`fastest_feasible`.
+/// The result of :func:`fastest_feasible` (a value like :class:`GatePlan`).
 #[pyclass(frozen, name = "Fastest", module = "rrss")]
 pub struct PyFastest {
     /// Factor applied to every acceleration limit.
     #[pyo3(get)]
     pub(crate) scale: f64,
-    /// The limit that binds: "qd_max" or "qdd_max".
-    #[pyo3(get)]
-    pub(crate) binding: &'static str,
+    /// The limit that binds.
+    pub(crate) binding: Limit,
     pub(crate) plan: PyGatePlan,
 }
 
 #[pymethods]
 impl PyFastest {
+    /// The limit that binds: "qd_max", "qdd_max" (or "qddd_max",
+    /// "torque_max" under the robot file's jerk and torque limits).
+    #[getter]
+    fn binding(&self) -> &'static str {
+        self.binding.param().name
+    }
     /// The plan at the scaled limits (its ``a_max`` are the scaled values).
     #[getter]
     fn plan(&self) -> PyGatePlan {
-        PyGatePlan {
-            plan: self.plan.plan,
-            peaks: self.plan.peaks,
-            robot: self.plan.robot.clone(),
-            spec: self.plan.spec,
-            sweep: None,
-        }
+        self.plan.duplicate()
+    }
+    /// Pickling: scale, binding and the plan.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let f = slf.get();
+        let state = (f.scale, f.binding.param().name, f.plan.duplicate()).into_pyobject(py)?;
+        let args = PyTuple::new(py, [state])?;
+        Ok((slf.get_type().getattr("_from_state")?, args))
+    }
+    /// The result of a pickled state (see `__reduce__`).
+    #[classmethod]
+    fn _from_state(
+        _cls: &Bound<'_, PyType>,
+        state: (f64, String, Bound<'_, PyGatePlan>),
+    ) -> Res<Self> {
+        let (scale, binding, plan) = state;
+        Ok(PyFastest {
+            scale,
+            binding: limit_named(&binding)?,
+            plan: plan.get().duplicate(),
+        })
+    }
+    fn __eq__(&self, other: &Self) -> bool {
+        self.scale == other.scale && self.binding == other.binding && self.plan == other.plan
+    }
+    fn __copy__(slf: Bound<'_, Self>) -> Bound<'_, Self> {
+        slf
+    }
+    fn __deepcopy__<'py>(slf: Bound<'py, Self>, _memo: &Bound<'py, PyAny>) -> Bound<'py, Self> {
+        slf
     }
     fn __repr__(&self) -> String {
         format!(
-            "Fastest(scale={}, binding={:?}, a_max={:?}, duration={})",
+            "Fastest(scale={:?}, binding='{}', a_max={:?}, duration={:?})",
             self.scale,
-            self.binding,
+            self.binding.param().name,
             self.plan.a_max(),
             self.plan.duration()
         )

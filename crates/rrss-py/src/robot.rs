@@ -1,9 +1,10 @@
 //! `rrss.Robot`: geometry, limits and the kinematics of rrss-core.
 
-use crate::convert::{array, rows4, rows4_like, scalar_or_array, zeros};
+use crate::convert::{array, opt, rows4, rows4_like, scalar_or_array, zeros, Num, Whole};
 use crate::error::{Fail, Res};
+use crate::signals::Signals;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyTuple, PyType};
 use rrss_config::{Config, RobotFile};
 use rrss_core::{ArmLimits, Branch, ForwardOptions, Robot};
 use std::path::PathBuf;
@@ -41,8 +42,13 @@ fn set(dst: &mut f64, src: Option<f64>) {
 /// ``(alpha_1, .., alpha_4)`` in rad (0 horizontal, positive down).
 /// Array methods take one row of shape ``(4,)`` or a batch ``(N, 4)`` and
 /// return float64 arrays with the same leading shape.
-#[pyclass(frozen, name = "Robot", module = "rrss")]
-#[derive(Clone)]
+///
+/// A robot is a value: immutable, equal to another with the same robot
+/// file (``==``), pickled as its robot file (so that ``multiprocessing``
+/// and ``concurrent.futures`` can send it to other processes), and
+/// ``copy.copy`` / ``copy.deepcopy`` return it unchanged.
+#[pyclass(frozen, from_py_object, name = "Robot", module = "rrss")]
+#[derive(Clone, PartialEq)]
 pub struct PyRobot {
     pub inner: Robot<f64>,
     /// Default arm limits of the constrained k_mix rule and of
@@ -81,21 +87,21 @@ impl PyRobot {
         branch=None, qd_max=None, qdd_max=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        r1: Option<f64>,
-        r2: Option<f64>,
-        l1: Option<f64>,
-        l2: Option<f64>,
-        zeta1: Option<f64>,
-        zeta2: Option<f64>,
-        zeta3: Option<f64>,
-        alpha_min: Option<f64>,
-        alpha_max: Option<f64>,
-        min_transmission: Option<f64>,
-        min_parallel: Option<f64>,
-        work_plane_z: Option<f64>,
+        r1: Option<Num>,
+        r2: Option<Num>,
+        l1: Option<Num>,
+        l2: Option<Num>,
+        zeta1: Option<Num>,
+        zeta2: Option<Num>,
+        zeta3: Option<Num>,
+        alpha_min: Option<Num>,
+        alpha_max: Option<Num>,
+        min_transmission: Option<Num>,
+        min_parallel: Option<Num>,
+        work_plane_z: Option<Num>,
         branch: Option<&str>,
-        qd_max: Option<f64>,
-        qdd_max: Option<f64>,
+        qd_max: Option<Num>,
+        qdd_max: Option<Num>,
     ) -> Res<Self> {
         let mut file = RobotFile::default();
         let g = &mut file.geometry;
@@ -108,7 +114,7 @@ impl PyRobot {
             (&mut g.zeta2, zeta2),
             (&mut g.zeta3, zeta3),
         ] {
-            set(dst, src);
+            set(dst, opt(src));
         }
         let l = &mut file.limits;
         for (dst, src) in [
@@ -118,13 +124,13 @@ impl PyRobot {
             (&mut l.min_parallel, min_parallel),
             (&mut l.work_plane_z, work_plane_z),
         ] {
-            set(dst, src);
+            set(dst, opt(src));
         }
         if let Some(b) = branch {
             l.branch = parse_branch(b)?;
         }
-        set(&mut file.arm_limits.qd_max, qd_max);
-        set(&mut file.arm_limits.qdd_max, qdd_max);
+        set(&mut file.arm_limits.qd_max, opt(qd_max));
+        set(&mut file.arm_limits.qdd_max, opt(qdd_max));
         // The core checks the values and names the parameter (= the keyword).
         let inner = Robot::try_new(file.geometry, file.limits)?;
         let arm_limits = file.arm_limits;
@@ -160,6 +166,102 @@ impl PyRobot {
     /// The robot file as TOML text, every key written (units in comments).
     fn to_toml(&self) -> String {
         self.file.to_toml()
+    }
+
+    /// Pickling: the robot file, read back by `_from_state`.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let state = PyTuple::new(slf.py(), [slf.get().file.to_toml()])?;
+        Ok((slf.get_type().getattr("_from_state")?, state))
+    }
+
+    /// The robot of a pickled robot file (see `__reduce__`).
+    #[classmethod]
+    fn _from_state(_cls: &Bound<'_, PyType>, toml: &str) -> Res<Self> {
+        Ok(Self::from_config(
+            Config::from_toml(toml, "<pickled robot>").map_err(config_fail)?,
+        ))
+    }
+
+    fn __eq__(&self, other: &Self) -> bool {
+        self == other
+    }
+
+    fn __copy__(slf: Bound<'_, Self>) -> Bound<'_, Self> {
+        slf
+    }
+
+    fn __deepcopy__<'py>(slf: Bound<'py, Self>, _memo: &Bound<'py, PyAny>) -> Bound<'py, Self> {
+        slf
+    }
+
+    /// The drives (the robot file's ``[drive]``): dict of counts_per_rev
+    /// (encoder counts per motor turn), gear_ratio (motor turns per arm
+    /// turn), sign (counting direction of axes 1..4, +1 or -1) and
+    /// zero_offset (arm angle of count 0 of each axis, rad).
+    #[getter]
+    fn drive<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = self.inner.drive();
+        let out = PyDict::new(py);
+        out.set_item("counts_per_rev", d.counts_per_rev)?;
+        out.set_item("gear_ratio", d.gear_ratio)?;
+        out.set_item("sign", PyTuple::new(py, d.sign)?)?;
+        out.set_item("zero_offset", PyTuple::new(py, d.zero_offset)?)?;
+        Ok(out)
+    }
+
+    /// Drive positions (encoder counts, whole numbers as float64) of arm
+    /// angles ``alpha`` (rad, shape (4,) or (N, 4)), through the robot's
+    /// drive table: ``round(sign (alpha - zero_offset) gear_ratio
+    /// counts_per_rev / (2 pi))``, what ``sample(dt, units="counts")``
+    /// and the ``rrss`` command's ``--units counts`` give.
+    fn to_counts<'py>(&self, py: Python<'py>, alpha: &Bound<'py, PyAny>) -> Res<Bound<'py, PyAny>> {
+        let a = rows4(alpha, "alpha")?;
+        finite_rows(&a, "alpha")?;
+        let drive = *self.inner.drive();
+        let shape = a.shape(&[4]);
+        let out = py.detach(|| -> Res<Vec<f64>> {
+            let mut out = zeros(a.rows.len() * 4, "the counts")?;
+            Signals::new().chunks(a.rows.len(), |range| {
+                for i in range {
+                    for axis in 0..4 {
+                        out[4 * i + axis] = crate::sample::counts(&drive, axis, a.rows[i][axis]);
+                    }
+                }
+                Ok(())
+            })?;
+            Ok(out)
+        })?;
+        array(py, out, &shape)
+    }
+
+    /// Arm angles (rad) of drive positions ``counts`` (encoder counts,
+    /// shape (4,) or (N, 4)): the inverse of :meth:`to_counts` before its
+    /// rounding.
+    #[pyo3(name = "from_counts")]
+    fn angles_of_counts<'py>(
+        &self,
+        py: Python<'py>,
+        counts: &Bound<'py, PyAny>,
+    ) -> Res<Bound<'py, PyAny>> {
+        let c = rows4(counts, "counts")?;
+        finite_rows(&c, "counts")?;
+        let drive = *self.inner.drive();
+        let shape = c.shape(&[4]);
+        let out = py.detach(|| -> Res<Vec<f64>> {
+            let mut out = zeros(c.rows.len() * 4, "the arm angles")?;
+            Signals::new().chunks(c.rows.len(), |range| {
+                for i in range {
+                    for axis in 0..4 {
+                        out[4 * i + axis] = drive.angle(axis, c.rows[i][axis]);
+                    }
+                }
+                Ok(())
+            })?;
+            Ok(out)
+        })?;
+        array(py, out, &shape)
     }
 
     /// Default arm limits of the constrained k_mix rule: dict of qd_max
@@ -214,8 +316,8 @@ impl PyRobot {
         let g = self.inner.geometry();
         let l = self.inner.limits();
         format!(
-            "Robot(r1={}, r2={}, l1={}, l2={}, zeta1={}, zeta2={}, zeta3={}, alpha_min={}, alpha_max={}, \
-             min_transmission={}, min_parallel={}, work_plane_z={}, branch={:?}, qd_max={}, qdd_max={})",
+            "Robot(r1={:?}, r2={:?}, l1={:?}, l2={:?}, zeta1={:?}, zeta2={:?}, zeta3={:?}, alpha_min={:?}, alpha_max={:?}, \
+             min_transmission={:?}, min_parallel={:?}, work_plane_z={:?}, branch={:?}, qd_max={:?}, qdd_max={:?})",
             g.r1,
             g.r2,
             g.l1,
@@ -244,10 +346,14 @@ impl PyRobot {
         let shape = x.shape(&[4]);
         let out = py.detach(|| -> Res<Vec<f64>> {
             let mut out = zeros(x.rows.len() * 4, "the arm angles")?;
+            let angles: &mut [nalgebra::Vector4<f64>] = bytemuck::cast_slice_mut(&mut out);
             // The core's block solver: the values of `inverse`, pose by pose.
-            robot
-                .inverse_many(&x.rows, bytemuck::cast_slice_mut(&mut out))
-                .map_err(|(i, e)| row_fail(e, "pose", i, x.single))?;
+            Signals::new().chunks(x.rows.len(), |r| {
+                let first = r.start;
+                robot
+                    .inverse_many(&x.rows[r.clone()], &mut angles[r])
+                    .map_err(|(i, e)| row_fail(e, "pose", first + i, x.single))
+            })?;
             Ok(out)
         })?;
         array(py, out, &shape)
@@ -266,8 +372,8 @@ impl PyRobot {
         py: Python<'py>,
         alpha: &Bound<'py, PyAny>,
         seed: Option<&Bound<'py, PyAny>>,
-        tolerance: Option<f64>,
-        max_iterations: Option<i64>,
+        tolerance: Option<Num>,
+        max_iterations: Option<Whole>,
     ) -> Res<Bound<'py, PyAny>> {
         let a = rows4(alpha, "alpha")?;
         let seeds = match seed {
@@ -275,10 +381,10 @@ impl PyRobot {
             None => None,
         };
         let mut opts = ForwardOptions::<f64>::default();
-        if let Some(t) = tolerance {
+        if let Some(Num(t)) = tolerance {
             opts.tolerance = t;
         }
-        if let Some(n) = max_iterations {
+        if let Some(Whole(n)) = max_iterations {
             opts.max_iterations = u32::try_from(n).map_err(|_| {
                 Fail::arg(format!(
                     "max_iterations must lie in [0, {}] (got {n})",
@@ -290,14 +396,17 @@ impl PyRobot {
         let shape = a.shape(&[4]);
         let out = py.detach(|| -> Res<Vec<f64>> {
             let mut out = zeros(a.rows.len() * 4, "the poses")?;
-            for (i, (row, dst)) in a.rows.iter().zip(out.chunks_exact_mut(4)).enumerate() {
-                let mut o = opts;
-                o.seed = seeds.as_ref().map(|s| s[i]);
-                let x = robot
-                    .forward(row, &o)
-                    .map_err(|e| row_fail(e, "alpha", i, a.single))?;
-                dst.copy_from_slice(x.as_slice());
-            }
+            Signals::new().chunks(a.rows.len(), |range| {
+                for i in range {
+                    let mut o = opts;
+                    o.seed = seeds.as_ref().map(|s| s[i]);
+                    let x = robot
+                        .forward(&a.rows[i], &o)
+                        .map_err(|e| row_fail(e, "alpha", i, a.single))?;
+                    out[4 * i..4 * i + 4].copy_from_slice(x.as_slice());
+                }
+                Ok(())
+            })?;
             Ok(out)
         })?;
         array(py, out, &shape)
@@ -312,16 +421,19 @@ impl PyRobot {
         let shape = x.shape(&[4, 4]);
         let out = py.detach(|| -> Res<Vec<f64>> {
             let mut out = zeros(x.rows.len() * 16, "the Jacobians")?;
-            for (i, (row, dst)) in x.rows.iter().zip(out.chunks_exact_mut(16)).enumerate() {
-                let j = robot
-                    .jacobian(row)
-                    .map_err(|e| row_fail(e, "pose", i, x.single))?;
-                for r in 0..4 {
-                    for c in 0..4 {
-                        dst[4 * r + c] = j[(r, c)];
+            Signals::new().chunks(x.rows.len(), |range| {
+                for i in range {
+                    let j = robot
+                        .jacobian(&x.rows[i])
+                        .map_err(|e| row_fail(e, "pose", i, x.single))?;
+                    for r in 0..4 {
+                        for c in 0..4 {
+                            out[16 * i + 4 * r + c] = j[(r, c)];
+                        }
                     }
                 }
-            }
+                Ok(())
+            })?;
             Ok(out)
         })?;
         array(py, out, &shape)
@@ -349,14 +461,17 @@ impl PyRobot {
         let n = x.rows.len() * 4;
         let (q, qd, qdd) = py.detach(|| -> Res<(Vec<f64>, Vec<f64>, Vec<f64>)> {
             let (mut q, mut qd, mut qdd) = (zeros(n, "q")?, zeros(n, "qd")?, zeros(n, "qdd")?);
-            for i in 0..x.rows.len() {
-                let js = robot
-                    .joint_state(&x.rows[i], &xd[i], &xdd[i])
-                    .map_err(|e| row_fail(e, "pose", i, x.single))?;
-                q[4 * i..4 * i + 4].copy_from_slice(js.q.as_slice());
-                qd[4 * i..4 * i + 4].copy_from_slice(js.qd.as_slice());
-                qdd[4 * i..4 * i + 4].copy_from_slice(js.qdd.as_slice());
-            }
+            Signals::new().chunks(x.rows.len(), |range| {
+                for i in range {
+                    let js = robot
+                        .joint_state(&x.rows[i], &xd[i], &xdd[i])
+                        .map_err(|e| row_fail(e, "pose", i, x.single))?;
+                    q[4 * i..4 * i + 4].copy_from_slice(js.q.as_slice());
+                    qd[4 * i..4 * i + 4].copy_from_slice(js.qd.as_slice());
+                    qdd[4 * i..4 * i + 4].copy_from_slice(js.qdd.as_slice());
+                }
+                Ok(())
+            })?;
             Ok((q, qd, qdd))
         })?;
         Ok((
@@ -385,14 +500,17 @@ impl PyRobot {
                 zeros(4 * n, "transmission")?,
                 zeros(n, "parallel")?,
             );
-            for (i, row) in x.rows.iter().enumerate() {
-                let c = robot
-                    .conditioning(row)
-                    .map_err(|e| row_fail(e, "pose", i, x.single))?;
-                cond[i] = c.condition;
-                trans[4 * i..4 * i + 4].copy_from_slice(c.transmission.as_slice());
-                par[i] = c.parallel;
-            }
+            Signals::new().chunks(n, |range| {
+                for i in range {
+                    let c = robot
+                        .conditioning(&x.rows[i])
+                        .map_err(|e| row_fail(e, "pose", i, x.single))?;
+                    cond[i] = c.condition;
+                    trans[4 * i..4 * i + 4].copy_from_slice(c.transmission.as_slice());
+                    par[i] = c.parallel;
+                }
+                Ok(())
+            })?;
             Ok((cond, trans, par))
         })?;
         let scalar_shape = x.shape(&[]);
@@ -411,5 +529,24 @@ fn row_fail(e: rrss_core::Error, name: &str, row: usize, single: bool) -> Fail {
         e.into()
     } else {
         Fail::at_row(e, name, row)
+    }
+}
+
+/// That every value of `rows` (argument `name`) is finite.
+fn finite_rows(rows: &crate::convert::Rows, name: &str) -> Res<()> {
+    match rows
+        .rows
+        .iter()
+        .position(|r| !r.iter().all(|v| v.is_finite()))
+    {
+        None => Ok(()),
+        Some(i) => Err(Fail::arg(format!(
+            "{name} must be finite (got NaN or infinity{})",
+            if rows.single {
+                String::new()
+            } else {
+                format!(" at {name}[{i}]")
+            }
+        ))),
     }
 }

@@ -15,13 +15,14 @@
 //! same bits on both. The full state is the core's at every level.
 
 use crate::convert::{array, sample_count, zeros};
-use crate::error::{Fail, Res};
+use crate::error::{g, Fail, Res};
 use crate::gate_args::py_fail;
+use crate::signals::{Signals, CHUNK};
 use nalgebra::Vector4;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrss_core::lanes::{Fused, Separate};
-use rrss_core::{Columns, Error, Robot, Setpoints, Trajectory};
+use rrss_core::{Columns, Drive, Error, Robot, Setpoints, Trajectory};
 
 /// An instruction-set level of the sampler, narrowest first.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -98,12 +99,13 @@ pub fn simd_level() -> Res<&'static str> {
     Ok(Simd::current()?.name())
 }
 
-/// Every setpoint of `stream` into the columns `out` (whose `t` is as
-/// long as the stream) at SIMD level `simd`; on error the index of the
-/// first setpoint that fails and why.
+/// Setpoints `first, first + 1, ..` of `stream` into the columns `out`
+/// (as many as its `t` is long) at SIMD level `simd`; on error the index
+/// of the first setpoint that fails and why.
 pub fn fill<P: Trajectory<f64>>(
     simd: Simd,
     stream: &Setpoints<'_, f64, P>,
+    first: u32,
     out: Columns<'_, f64>,
 ) -> Result<(), (u32, Error)> {
     #[cfg(target_arch = "x86_64")]
@@ -111,15 +113,15 @@ pub fn fill<P: Trajectory<f64>>(
         // SAFETY (both): the CPU has the instruction sets, checked in the
         // same arm (`is_x86_feature_detected!` caches its answer).
         Simd::Avx512 if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("fma") => {
-            return unsafe { avx512::fill(stream, out) }
+            return unsafe { avx512::fill(stream, first, out) }
         }
         Simd::Avx2 if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") => {
-            return unsafe { avx2::fill(stream, out) }
+            return unsafe { avx2::fill(stream, first, out) }
         }
         _ => {}
     }
     let _ = simd;
-    stream.fill(0, out, Separate)
+    stream.fill(first, out, Separate)
 }
 
 /// `$level`: [`fill`] compiled with the instruction sets `$feature`, the
@@ -133,9 +135,10 @@ macro_rules! simd_level {
             #[target_feature(enable = $feature)]
             pub(super) fn fill<P: Trajectory<f64>>(
                 stream: &Setpoints<'_, f64, P>,
+                first: u32,
                 out: Columns<'_, f64>,
             ) -> Result<(), (u32, Error)> {
-                stream.fill(0, out, Fused)
+                stream.fill(first, out, Fused)
             }
         }
     };
@@ -144,57 +147,150 @@ macro_rules! simd_level {
 simd_level!(avx512, "avx512f,fma");
 simd_level!(avx2, "avx2,fma");
 
+// The chunks of a sample are whole blocks of the core's fill.
+const _: () = assert!(CHUNK % rrss_core::lanes::BLOCK == 0);
+
 /// `buffer` (4 n floats) as n poses or angle vectors.
 fn rows(buffer: &mut [f64]) -> &mut [Vector4<f64>] {
     bytemuck::cast_slice_mut(buffer)
+}
+
+/// The unit of the arm columns of a sample: ``"rad"`` (rad, rad/s,
+/// rad/s^2), ``"deg"`` or ``"counts"`` (drive positions in whole encoder
+/// counts, rates in counts/s and counts/s^2, through the robot's drive
+/// table), as the ``rrss`` command's ``--units``.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Units {
+    Rad,
+    Deg,
+    Counts,
+}
+
+impl Units {
+    const NAMES: [(&'static str, Units); 3] = [
+        ("rad", Units::Rad),
+        ("deg", Units::Deg),
+        ("counts", Units::Counts),
+    ];
+
+    /// The `units` argument.
+    pub fn parse(name: &str) -> Res<Units> {
+        Self::NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|&(_, u)| u)
+            .ok_or_else(|| {
+                Fail::arg(format!(
+                    "units must be \"rad\", \"deg\" or \"counts\" (got {name:?})"
+                ))
+            })
+    }
+
+    /// Arm angles (rad) in these units, in place.
+    fn angles(self, drive: &Drive<f64>, q: &mut [Vector4<f64>]) {
+        match self {
+            Units::Rad => {}
+            Units::Deg => q.iter_mut().for_each(|v| v.apply(|x| *x = x.to_degrees())),
+            Units::Counts => {
+                for v in q {
+                    for axis in 0..4 {
+                        v[axis] = counts(drive, axis, v[axis]);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Arm rates (rad/s, rad/s^2) in these units, in place.
+    fn rates(self, drive: &Drive<f64>, r: &mut [Vector4<f64>]) {
+        match self {
+            Units::Rad => {}
+            Units::Deg => r.iter_mut().for_each(|v| v.apply(|x| *x = x.to_degrees())),
+            Units::Counts => {
+                for v in r {
+                    for axis in 0..4 {
+                        v[axis] = drive.rate(axis, v[axis]);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The drive position of arm angle `alpha` (rad) of `axis` in whole
+/// encoder counts (the core's [`Drive::counts`], rounded as the `rrss`
+/// command writes it).
+pub fn counts(drive: &Drive<f64>, axis: usize, alpha: f64) -> f64 {
+    drive.counts(axis, alpha).round()
 }
 
 /// What the ``sample`` methods return: `path` sampled for `robot` at the
 /// period `dt` (s), setpoints at t = 0, dt, 2 dt, ... up to the first one
 /// at or after the end, as a dict of float64 arrays: ``t`` (n,) and
 /// ``pose``, ``q`` (n, 4), and unless `positions_only` ``velocity``,
-/// ``acceleration``, ``qd`` and ``qdd`` (n, 4).
+/// ``acceleration``, ``qd`` and ``qdd`` (n, 4); the arm columns in
+/// `units`. Filled chunk by chunk, checking for Ctrl-C in between.
 pub fn sample<'py, P: Trajectory<f64> + Sync>(
     py: Python<'py>,
     robot: &Robot<f64>,
     path: &P,
     dt: f64,
     positions_only: bool,
+    units: Units,
 ) -> Res<Bound<'py, PyDict>> {
     // The binding's own cap on the count (memory), before the core's stream.
     sample_count(dt, path.duration(), "dt")?;
     let simd = Simd::current()?;
+    let drive = robot.drive();
     let cols = py.detach(|| -> Res<Vec<(&'static str, Vec<f64>, usize)>> {
         let stream = Setpoints::new(robot, path, dt)?;
         let n = stream.count_total() as usize;
         let at_time =
-            |(i, e): (u32, Error)| Fail::arg(format!("{e} (at t = {} s)", stream.time(i)));
+            |(i, e): (u32, Error)| Fail::arg(format!("{e} (at t = {} s)", g(stream.time(i))));
+        let mut signals = Signals::new();
         let mut t = zeros(n, "t")?;
         let mut pose = zeros(4 * n, "pose")?;
         let mut q = zeros(4 * n, "q")?;
         if positions_only {
-            let out = Columns::Positions {
-                t: &mut t,
-                pose: rows(&mut pose),
-                q: rows(&mut q),
-            };
-            fill(simd, &stream, out).map_err(at_time)?;
+            let (pose_rows, q_rows) = (rows(&mut pose), rows(&mut q));
+            signals.chunks(n, |r| {
+                let out = Columns::Positions {
+                    t: &mut t[r.clone()],
+                    pose: &mut pose_rows[r.clone()],
+                    q: &mut q_rows[r.clone()],
+                };
+                fill(simd, &stream, r.start as u32, out).map_err(at_time)?;
+                units.angles(drive, &mut q_rows[r]);
+                Ok(())
+            })?;
             return Ok(vec![("t", t, 1), ("pose", pose, 4), ("q", q, 4)]);
         }
         let mut velocity = zeros(4 * n, "velocity")?;
         let mut acceleration = zeros(4 * n, "acceleration")?;
         let mut qd = zeros(4 * n, "qd")?;
         let mut qdd = zeros(4 * n, "qdd")?;
-        let out = Columns::Full {
-            t: &mut t,
-            pose: rows(&mut pose),
-            velocity: rows(&mut velocity),
-            acceleration: rows(&mut acceleration),
-            q: rows(&mut q),
-            qd: rows(&mut qd),
-            qdd: rows(&mut qdd),
-        };
-        fill(simd, &stream, out).map_err(at_time)?;
+        let (pose_rows, velocity_rows, acceleration_rows) = (
+            rows(&mut pose),
+            rows(&mut velocity),
+            rows(&mut acceleration),
+        );
+        let (q_rows, qd_rows, qdd_rows) = (rows(&mut q), rows(&mut qd), rows(&mut qdd));
+        signals.chunks(n, |r| {
+            let out = Columns::Full {
+                t: &mut t[r.clone()],
+                pose: &mut pose_rows[r.clone()],
+                velocity: &mut velocity_rows[r.clone()],
+                acceleration: &mut acceleration_rows[r.clone()],
+                q: &mut q_rows[r.clone()],
+                qd: &mut qd_rows[r.clone()],
+                qdd: &mut qdd_rows[r.clone()],
+            };
+            fill(simd, &stream, r.start as u32, out).map_err(at_time)?;
+            units.angles(drive, &mut q_rows[r.clone()]);
+            units.rates(drive, &mut qd_rows[r.clone()]);
+            units.rates(drive, &mut qdd_rows[r]);
+            Ok(())
+        })?;
         Ok(vec![
             ("t", t, 1),
             ("pose", pose, 4),

@@ -2,13 +2,13 @@
 //! dwells, evaluated and sampled like one plan (the core's
 //! [`Cycle`] and [`Sequence`]).
 
-use crate::convert::array;
-use crate::error::{Fail, Res};
+use crate::convert::{array, check_duration, type_name, Num, MAX_DURATION};
+use crate::error::{g, Fail, Res};
 use crate::plan::{evaluate, PyGatePlan};
 use crate::robot::PyRobot;
-use crate::sample;
+use crate::sample::{self, Units};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict, PyString, PyTuple};
 use rrss_core::{Cycle, GatePlan, Move, Sequence, Trajectory};
 
 /// The robot of `plans`, which must all have been planned for the same
@@ -34,7 +34,8 @@ fn common_robot(plans: &[Bound<'_, PyGatePlan>], name: &str) -> Res<PyRobot> {
 /// ``dwell`` (s) at the place pose, ``back`` (place to pick, which must
 /// run from forward's place to its pick), and a rest of ``dwell`` at the
 /// pick pose. Both plans must be for the same robot. Evaluated and
-/// sampled like a :class:`GatePlan`.
+/// sampled like a :class:`GatePlan`; a value like it (``==``, pickling,
+/// copying). A cycle longer than :data:`rrss.MAX_DURATION` is refused.
 #[pyclass(frozen, name = "Cycle", module = "rrss")]
 pub struct PyCycle {
     cycle: Cycle<f64>,
@@ -46,10 +47,18 @@ pub struct PyCycle {
 #[pymethods]
 impl PyCycle {
     #[new]
-    #[pyo3(signature = (forward, back, dwell=0.0))]
-    fn new(forward: Bound<'_, PyGatePlan>, back: Bound<'_, PyGatePlan>, dwell: f64) -> Res<Self> {
+    #[pyo3(signature = (forward, back, dwell=Num(0.0)), text_signature = "(forward, back, dwell=0.0)")]
+    fn new(forward: Bound<'_, PyGatePlan>, back: Bound<'_, PyGatePlan>, dwell: Num) -> Res<Self> {
         let robot = common_robot(&[forward.clone(), back.clone()], "(forward, back)")?;
+        let dwell = dwell.0;
         let cycle = Cycle::try_new(forward.get().plan, back.get().plan, dwell)?;
+        let moves = forward.get().plan.duration() + back.get().plan.duration();
+        let arg = if moves <= MAX_DURATION {
+            format!("dwell = {}", g(dwell))
+        } else {
+            "(forward, back)".to_string()
+        };
+        check_duration(cycle.duration(), &arg, "the cycle")?;
         Ok(PyCycle {
             cycle,
             forward: forward.unbind(),
@@ -103,21 +112,54 @@ impl PyCycle {
     /// :meth:`GatePlan.sample`: a dict of float64 arrays ``t``, ``pose``,
     /// ``velocity``, ``acceleration``, ``q``, ``qd``, ``qdd`` (only
     /// ``t``, ``pose`` and ``q`` with ``positions_only=True``).
-    #[pyo3(signature = (dt, *, positions_only=false))]
+    #[pyo3(signature = (dt, *, positions_only=false, units="rad"))]
     fn sample<'py>(
         &self,
         py: Python<'py>,
-        dt: f64,
+        dt: Num,
         positions_only: bool,
+        units: &str,
     ) -> Res<Bound<'py, PyDict>> {
-        sample::sample(py, &self.robot.inner, &self.cycle, dt, positions_only)
+        let units = Units::parse(units)?;
+        sample::sample(
+            py,
+            &self.robot.inner,
+            &self.cycle,
+            dt.0,
+            positions_only,
+            units,
+        )
+    }
+    /// Pickling: ``Cycle(forward, back, dwell)``.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let c = slf.get();
+        let args =
+            (c.forward.clone_ref(py), c.back.clone_ref(py), c.cycle.dwell).into_pyobject(py)?;
+        Ok((slf.get_type().into_any(), args))
+    }
+    fn __eq__(&self, other: &Self) -> bool {
+        self.cycle == other.cycle
+            && *self.forward.get() == *other.forward.get()
+            && *self.back.get() == *other.back.get()
+            && self.robot == other.robot
+    }
+    fn __copy__(slf: Bound<'_, Self>) -> Bound<'_, Self> {
+        slf
+    }
+    fn __deepcopy__<'py>(slf: Bound<'py, Self>, _memo: &Bound<'py, PyAny>) -> Bound<'py, Self> {
+        slf
     }
     fn __repr__(&self) -> String {
         format!(
-            "Cycle(duration={}, dwell={}, cycles_per_minute={})",
+            "Cycle(duration={:?}, dwell={:?}, cycles_per_minute={:?}, forward={}, back={})",
             self.cycle.duration(),
             self.cycle.dwell,
-            self.cycle.cycles_per_minute()
+            self.cycle.cycles_per_minute(),
+            self.forward.get().__repr__(),
+            self.back.get().__repr__()
         )
     }
 }
@@ -126,7 +168,9 @@ impl PyCycle {
 /// (a sequence of :class:`GatePlan`, at least one, all for the same
 /// robot, each starting where the previous one ends, to 1e-9 m and rad)
 /// and ``dwell``, the rest after each (s, >= 0: one number for every
-/// plan or one per plan). Evaluated and sampled like a :class:`GatePlan`.
+/// plan or one per plan). Evaluated and sampled like a :class:`GatePlan`;
+/// a value like it (``==``, pickling, copying). A sequence longer than
+/// :data:`rrss.MAX_DURATION` is refused.
 #[pyclass(frozen, name = "Sequence", module = "rrss")]
 pub struct PySequence {
     /// The moves, validated (with their start times).
@@ -152,11 +196,17 @@ impl PySequence {
         let robot = common_robot(&plans, "plans")?;
         let dwells: Vec<f64> = match dwell {
             None => vec![0.0; plans.len()],
-            Some(d) => match d.extract::<f64>() {
-                Ok(d) => vec![d; plans.len()],
-                Err(_) => d.extract::<Vec<f64>>().map_err(|_| {
-                    Fail::arg("dwell must be a number or a sequence of numbers (s), one per plan")
-                })?,
+            Some(d) => match d.extract::<Num>() {
+                Ok(Num(d)) => vec![d; plans.len()],
+                Err(_) if d.is_instance_of::<PyString>() || d.is_instance_of::<PyBytes>() => {
+                    return Err(dwell_type(d))
+                }
+                Err(_) => d
+                    .extract::<Vec<Num>>()
+                    .map_err(|_| dwell_type(d))?
+                    .into_iter()
+                    .map(|n| n.0)
+                    .collect(),
             },
         };
         if dwells.len() != plans.len() {
@@ -172,7 +222,7 @@ impl PySequence {
             .zip(&dwells)
             .map(|(p, &d)| Move::new(plan_of(p), d))
             .collect();
-        Sequence::new(&mut moves).map_err(|(i, e)| match e {
+        let seq = Sequence::new(&mut moves).map_err(|(i, e)| match e {
             rrss_core::Error::NonFinite { .. } | rrss_core::Error::Negative { .. } => {
                 Fail::arg(format!("{e} (at dwell[{i}])"))
             }
@@ -181,6 +231,13 @@ impl PySequence {
                 i.saturating_sub(1)
             )),
         })?;
+        let plans_only: f64 = plans.iter().map(|p| p.get().plan.duration()).sum();
+        let arg = if plans_only <= MAX_DURATION {
+            "dwell"
+        } else {
+            "plans"
+        };
+        check_duration(seq.duration(), arg, "the sequence")?;
         Ok(PySequence {
             moves,
             plans: plans.into_iter().map(Bound::unbind).collect(),
@@ -230,20 +287,61 @@ impl PySequence {
     /// :meth:`GatePlan.sample`: a dict of float64 arrays ``t``, ``pose``,
     /// ``velocity``, ``acceleration``, ``q``, ``qd``, ``qdd`` (only
     /// ``t``, ``pose`` and ``q`` with ``positions_only=True``).
-    #[pyo3(signature = (dt, *, positions_only=false))]
+    #[pyo3(signature = (dt, *, positions_only=false, units="rad"))]
     fn sample<'py>(
         &self,
         py: Python<'py>,
-        dt: f64,
+        dt: Num,
         positions_only: bool,
+        units: &str,
     ) -> Res<Bound<'py, PyDict>> {
-        self.with(|s| sample::sample(py, &self.robot.inner, s, dt, positions_only))
+        let units = Units::parse(units)?;
+        self.with(|s| sample::sample(py, &self.robot.inner, s, dt.0, positions_only, units))
+    }
+    /// Pickling: ``Sequence(plans, dwells)``.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let s = slf.get();
+        let plans: Vec<Py<PyGatePlan>> = s.plans.iter().map(|p| p.clone_ref(py)).collect();
+        let dwells: Vec<f64> = s.moves.iter().map(|m| m.dwell).collect();
+        let args = (plans, dwells).into_pyobject(py)?;
+        Ok((slf.get_type().into_any(), args))
+    }
+    fn __eq__(&self, other: &Self) -> bool {
+        self.moves == other.moves
+            && self.robot == other.robot
+            && self.plans.len() == other.plans.len()
+            && self
+                .plans
+                .iter()
+                .zip(&other.plans)
+                .all(|(a, b)| *a.get() == *b.get())
+    }
+    fn __copy__(slf: Bound<'_, Self>) -> Bound<'_, Self> {
+        slf
+    }
+    fn __deepcopy__<'py>(slf: Bound<'py, Self>, _memo: &Bound<'py, PyAny>) -> Bound<'py, Self> {
+        slf
     }
     fn __len__(&self) -> usize {
         self.moves.len()
     }
     fn __repr__(&self) -> String {
         let duration = self.with(|s| Ok(s.duration())).unwrap_or(f64::NAN);
-        format!("Sequence(moves={}, duration={duration})", self.moves.len())
+        let dwells: Vec<f64> = self.moves.iter().map(|m| m.dwell).collect();
+        format!(
+            "Sequence(moves={}, duration={duration:?}, dwells={dwells:?})",
+            self.moves.len()
+        )
     }
+}
+
+/// The TypeError of a `dwell` that is neither a number nor numbers.
+fn dwell_type(d: &Bound<'_, PyAny>) -> Fail {
+    Fail::type_of(format!(
+        "dwell must be a number or a sequence of numbers (s), one per plan, not {}",
+        type_name(d)
+    ))
 }

@@ -20,6 +20,7 @@ ST = rrss.standard_move()
 PICK, PLACE, LIFT = ST
 ROBOT = rrss.Robot()
 PLAN = rrss.plan_gate(*ST, a_max=25.0, k_mix=0.8)
+BACK = rrss.plan_gate(PLACE, PICK, LIFT, a_max=25.0, k_mix=0.8)
 PROFILE = rrss.Law("345").plan(0.1, a_max=10.0)
 
 
@@ -64,8 +65,6 @@ CASES = [
     # Kinematics.
     ("ik shape", lambda: ROBOT.ik([0.0, 0.0, -0.45]), "pose", r"shape \(4,\) or \(N, 4\), got shape \(3,\)"),
     ("ik 3d", lambda: ROBOT.ik(np.zeros((2, 2, 4))), "pose", r"got shape \(2, 2, 4\)"),
-    ("ik text", lambda: ROBOT.ik("abc"), "pose", "real numbers"),
-    ("ik complex", lambda: ROBOT.ik(np.array([0, 0, -0.45, 0], dtype=complex)), "pose", "complex"),
     ("ik nan", lambda: ROBOT.ik([NAN, 0.0, -0.45, 0.0]), "pose", "finite"),
     ("ik unreachable", lambda: ROBOT.ik([0.0, 0.0, -2.0, 0.0]), "chain 1", "unreachable"),
     ("ik batch row", lambda: ROBOT.ik([[0.0, 0.0, -0.45, 0.0], [0.0, 0.0, -2.0, 0.0]]), r"pose\[1\]", "chain"),
@@ -97,7 +96,6 @@ CASES = [
     ("neither", lambda: rrss.Law("345").plan(1.0), "a_max or duration", "neither"),
     ("duration too short", lambda: rrss.Law("345-corrected").plan(1.0, duration=1.0, v_max=0.5), "duration", ""),
     ("evaluate nan", lambda: PROFILE.evaluate([0.0, NAN]), "t", "finite.*index 1"),
-    ("evaluate text", lambda: PROFILE.evaluate("soon"), "t", "real numbers"),
     # Gate moves.
     ("pick shape", lambda: rrss.plan_gate([0.0, 0.0, -0.45], PLACE, LIFT, a_max=25.0), "pick", r"shape \(4,\)"),
     ("place nan", lambda: rrss.plan_gate(PICK, [NAN, 0, -0.45, 0], LIFT, a_max=25.0), "place", "finite"),
@@ -119,16 +117,12 @@ CASES = [
     ("gate v_max length", gate(v_max=(1.0,)), "v_max", "three"),
     ("gate law", gate(law="fast"), "law", "name must be one of"),
     ("gate law length", gate(law=("345", "345")), "law", "sequence of three"),
-    ("gate law type", gate(law=3), "law", "law name"),
     ("rotation_a_max", gate(rotation_a_max=0.0), "rotation_a_max", "greater than zero"),
     ("rotation_v_max", gate(rotation_v_max=-1.0), "rotation_v_max", "greater than zero"),
     ("k_mix > 1", gate(k_mix=1.5), "k_mix", "exceed 1"),
     ("k_mix < min", gate(a_max=(1.0, 1000.0, 1.0), k_mix=0.0), "k_mix", "lower bound"),
     ("k_mix nan", gate(k_mix=NAN), "k_mix", "finite"),
     ("k_mix mode", gate(k_mix="fast"), "k_mix", '"entropy"'),
-    ("k_mix type", gate(k_mix=[1.0]), "k_mix", "constrained"),
-    ("qdd_max with fixed", gate(k_mix=0.5, qdd_max=100.0), "qdd_max", "only"),
-    ("z_min with entropy", gate(k_mix="entropy", z_min=-0.4), "z_min", "only"),
     ("gate qd_max", gate(qd_max=0.0), "qd_max", "greater than zero"),
     ("gate qdd_max", gate(qdd_max=-1.0), "qdd_max", "greater than zero"),
     ("z_min nan", gate(z_min=NAN), "z_min", "finite"),
@@ -158,6 +152,50 @@ CASES = [
     ("sample dt tiny", lambda: PLAN.sample(1e-12), "dt", "too small"),
     ("gate evaluate", lambda: PLAN.evaluate([INF]), "t", "finite"),
     ("standard_move", lambda: rrss.standard_move(NAN), "work_plane_z", "finite"),
+    ("gate law length", gate(law=("345", "345")), "law", r"\(got 2 items\)"),
+    # Issue 19, item 16: the pick and place poses go through the robot's
+    # reachability test first, so an unreachable end is named with its
+    # chain, not blamed on a limit of the k_mix rule.
+    ("place unreachable", lambda: rrss.plan_gate(PICK, [0.5, 0, -0.45, 0], LIFT, a_max=25.0), r"^place \(0\.5, 0, -0\.45, 0\)", "unreachable by chain 2"),
+    ("pick unreachable", lambda: rrss.plan_gate([0.5, 0, -0.45, 0], PLACE, LIFT, a_max=25.0), r"^pick \(0\.5, 0, -0\.45, 0\)", "unreachable by chain"),
+    ("pick joint limit", lambda: rrss.plan_gate(PICK, PLACE, LIFT, a_max=25.0, robot=rrss.Robot(alpha_max=0.5)), r"^pick ", "joint limits"),
+    ("place singular", lambda: rrss.plan_gate(PICK, [0.0, 0.0, -0.2, 0.0], 0.0, a_max=25.0, k_mix=1.0), r"^place ", "chain"),
+    ("sweep place", lambda: rrss.sweep_kmix(PICK, [0.5, 0, -0.45, 0], LIFT, a_max=25.0), r"^place ", "chain 2"),
+    ("fastest pick", lambda: rrss.fastest_feasible([0.5, 0, -0.45, 0], PLACE, LIFT, a_max=25.0), r"^pick ", "chain 2"),
+    # A path that leaves the arms' angle range on the way (lift 0.5 m):
+    # the message says where, and why, not only the limit of the rule.
+    (
+        "lift leaves the range",
+        lambda: rrss.plan_gate(PICK, PLACE, 0.5, a_max=25.0),
+        r"on the unblended gate \(k_mix = 1\) the path first fails at t = 0\.\d+ s, pose \(-0\.15, 0, -0\.2\d+, 0\)",
+        r"arm angle of chain \d outside the joint limits$",
+    ),
+    (
+        "lift leaves the range, fixed k_mix",
+        lambda: rrss.plan_gate(PICK, PLACE, 0.5, a_max=25.0, k_mix=0.8),
+        r"^arm angle of chain \d outside the joint limits; on the unblended gate",
+        r"pose \(-0\.15, 0, -0\.2\d+, 0\)$",
+    ),
+    ("lift leaves the range, sweep", lambda: rrss.sweep_kmix(PICK, PLACE, 0.5, a_max=25.0), "joint limits", r"first fails at t = "),
+    ("lift leaves the range, entropy", lambda: rrss.plan_gate(PICK, PLACE, 0.5, a_max=25.0, k_mix="entropy"), "joint limits", "first fails"),
+    ("lift leaves the range, fastest", lambda: rrss.fastest_feasible(PICK, PLACE, 0.5, a_max=25.0), "joint limits", "first fails"),
+    # Item 20: plans longer than rrss.MAX_DURATION are refused, naming the
+    # limit that makes them so long.
+    ("a_max tiny", gate(a_max=1e-300, k_mix=1.0), r"^a_max\[1\] = 1e-300 \(the traverse leg\)", r"would take 1\.86735e150 s, .*MAX_DURATION = 1e6 s"),
+    ("a_max tiny, constrained", gate(a_max=1e-300), r"^a_max\[1\]", "MAX_DURATION"),
+    ("a_max tiny lift", gate(a_max=(1e-300, 25.0, 25.0), k_mix=1.0), r"^a_max\[0\] = 1e-300 \(the lift leg\)", "MAX_DURATION"),
+    ("v_max tiny", gate(v_max=1e-9, k_mix=1.0), r"^v_max\[1\] = 1e-9", "MAX_DURATION"),
+    ("rotation_a_max tiny", lambda: rrss.plan_gate(PICK, PLACE + [0, 0, 0, 0.2], LIFT, a_max=25.0, rotation_a_max=1e-300, k_mix=1.0), r"^rotation_a_max = 1e-300", "MAX_DURATION"),
+    ("sweep a_max tiny", lambda: rrss.sweep_kmix(*ST, a_max=1e-300), r"^a_max\[1\]", "MAX_DURATION"),
+    ("fastest a_max tiny", lambda: rrss.fastest_feasible(*ST, a_max=1e-300), r"^a_max\[1\]", "MAX_DURATION"),
+    ("law a_max tiny", lambda: rrss.Law("345").plan(0.1, a_max=1e-300), r"^a_max = 1e-300: the move would take", "MAX_DURATION"),
+    ("law v_max tiny", lambda: rrss.Law("345-corrected").plan(0.1, a_max=1.0, v_max=1e-9), r"^v_max = 1e-9", "MAX_DURATION"),
+    ("law duration long", lambda: rrss.Law("345").plan(0.1, duration=1e7), r"^duration must not exceed rrss\.MAX_DURATION", r"got 1e7 s"),
+    ("cycle dwell long", lambda: rrss.Cycle(PLAN, BACK, 1e7), r"^dwell = 1e7: the cycle would take", "MAX_DURATION"),
+    ("sequence dwell long", lambda: rrss.Sequence([PLAN], 2e6), r"^dwell: the sequence would take", "MAX_DURATION"),
+    ("units", lambda: PLAN.sample(1e-3, units="steps"), "units", r'"counts" \(got "steps"\)'),
+    ("to_counts nan", lambda: ROBOT.to_counts([[0, 0, 0, 0], [0, NAN, 0, 0]]), r"alpha", r"finite.*alpha\[1\]"),
+    ("from_counts inf", lambda: ROBOT.from_counts([0, INF, 0, 0]), r"counts", "finite"),
 ]
 
 
@@ -179,24 +217,76 @@ def test_plan_error_is_a_value_error():
         rrss.Robot(l1=-1.0)
 
 
-@pytest.mark.parametrize(
-    "call,name",
-    [
-        (lambda: rrss.Robot(l1="long"), "l1"),
-        (lambda: rrss.Law(3), "name"),
-        (lambda: rrss.Law("345").plan("far", a_max=1.0), "distance"),
-        (lambda: rrss.plan_gate(PICK, PLACE, "high", a_max=25.0), "lift"),
-        (lambda: rrss.plan_gate(*ST, a_max=25.0, robot="robot"), "robot"),
-        (lambda: PLAN.sample("fast"), "dt"),
-    ],
-    ids=["Robot", "Law", "plan", "lift", "robot", "sample"],
-)
-def test_wrong_types_are_type_errors_noting_the_argument(call, name):
+# Item 20: a wrong Python type is a TypeError naming the argument (in the
+# message, or for a number in a keyword in the note pyo3 adds: "while
+# processing 'a_max'"), never a value taken by conversion (True as 1.0,
+# the text "0.1" as 0.1) or a PlanError.
+TYPE_CASES = [
+    ("Robot l1 text", lambda: rrss.Robot(l1="long"), "l1"),
+    ("Robot l1 True", lambda: rrss.Robot(l1=True), "l1"),
+    ("Robot qdd_max numpy bool", lambda: rrss.Robot(qdd_max=np.True_), "qdd_max"),
+    ("Law name", lambda: rrss.Law(3), "name"),
+    ("Law lambda1 True", lambda: rrss.Law("345-corrected", lambda1=True), "lambda1"),
+    ("plan distance", lambda: rrss.Law("345").plan("far", a_max=1.0), "distance"),
+    ("plan a_max True", lambda: rrss.Law("345").plan(0.1, a_max=True), "a_max"),
+    ("plan duration text", lambda: rrss.Law("345").plan(0.1, duration="1"), "duration"),
+    ("evaluate text", lambda: PROFILE.evaluate("0.1"), "t"),
+    ("evaluate text list", lambda: PROFILE.evaluate(["0.1", "0.2"]), "t"),
+    ("evaluate None", lambda: PROFILE.evaluate(None), "t"),
+    ("evaluate bools", lambda: PROFILE.evaluate(np.array([True, False])), "t"),
+    ("evaluate objects", lambda: PROFILE.evaluate([0.1, None]), "t"),
+    ("evaluate complex", lambda: PROFILE.evaluate(np.array([0.1j])), "t"),
+    ("ik text", lambda: ROBOT.ik("abc"), "pose"),
+    ("ik complex", lambda: ROBOT.ik(np.array([0, 0, -0.45, 0], dtype=complex)), "pose"),
+    ("ik bool", lambda: ROBOT.ik([True, False, True, False]), "pose"),
+    ("fk tolerance True", lambda: ROBOT.fk(ROBOT.ik(PICK), tolerance=True), "tolerance"),
+    ("fk max_iterations True", lambda: ROBOT.fk(ROBOT.ik(PICK), max_iterations=True), "max_iterations"),
+    ("to_counts text", lambda: ROBOT.to_counts("0"), "alpha"),
+    ("gate pick None", lambda: rrss.plan_gate(None, PLACE, LIFT, a_max=25.0), "pick"),
+    ("gate place text", lambda: rrss.plan_gate(PICK, "here", LIFT, a_max=25.0), "place"),
+    ("gate lift", lambda: rrss.plan_gate(PICK, PLACE, "high", a_max=25.0), "lift"),
+    ("gate lift True", lambda: rrss.plan_gate(PICK, PLACE, True, a_max=25.0), "lift"),
+    ("gate a_max True", gate(a_max=True), "a_max"),
+    ("gate a_max text", gate(a_max="25"), "a_max"),
+    ("gate a_max None", gate(a_max=None), "a_max"),
+    ("gate a_max leg True", gate(a_max=(25.0, True, 25.0)), r"a_max\[1\]"),
+    ("gate v_max leg text", gate(v_max=(None, "1", None)), r"v_max\[1\]"),
+    ("gate law type", gate(law=3), "law"),
+    ("gate law leg type", gate(law=("345", 3, "345")), "law"),
+    ("gate k_mix list", gate(k_mix=[1.0]), "k_mix"),
+    ("gate k_mix True", gate(k_mix=True), "k_mix"),
+    ("gate qdd_max True", gate(qdd_max=True), "qdd_max"),
+    ("gate dk True", gate(k_mix="entropy", dk=True), "dk"),
+    ("gate robot", gate(robot="robot"), "robot"),
+    ("sweep lift None", lambda: rrss.sweep_kmix(PICK, PLACE, None, a_max=25.0), "lift"),
+    ("fastest k_mix True", lambda: rrss.fastest_feasible(*ST, a_max=25.0, k_mix=True), "k_mix"),
+    ("sample dt text", lambda: PLAN.sample("fast"), "dt"),
+    ("sample dt True", lambda: PLAN.sample(True), "dt"),
+    ("sample units", lambda: PLAN.sample(1e-3, units=1), "units"),
+    ("cycle dwell True", lambda: rrss.Cycle(PLAN, BACK, True), "dwell"),
+    ("sequence dwell text", lambda: rrss.Sequence([PLAN], "x"), "dwell"),
+    ("sequence dwell True", lambda: rrss.Sequence([PLAN], [True]), "dwell"),
+    ("standard_move True", lambda: rrss.standard_move(True), "work_plane_z"),
+]
+
+
+@pytest.mark.parametrize("call,name", [c[1:] for c in TYPE_CASES], ids=[c[0] for c in TYPE_CASES])
+def test_wrong_types_are_type_errors_naming_the_argument(call, name):
     with pytest.raises(TypeError) as err:
         call()
+    assert not isinstance(err.value, ValueError)
     if sys.version_info >= (3, 11):  # exception notes (PEP 678), added by pyo3
         notes = " ".join(getattr(err.value, "__notes__", []))
-        assert name in str(err.value) + notes
+        assert re.search(name, str(err.value) + notes), f"{name!r} not named in {err.value!r} {notes!r}"
+
+
+def test_numbers_of_any_real_type_are_taken():
+    # ints, numpy floats and ints, and 0-d arrays are numbers; only
+    # booleans and text are refused.
+    for a in (25, np.float64(25.0), np.float32(25.0), np.int64(25), np.array(25.0)):
+        assert rrss.plan_gate(*ST, a_max=a, k_mix=0.8) == PLAN
+    assert PROFILE.evaluate(np.int32(0)) == PROFILE.evaluate(0.0)
+    np.testing.assert_array_equal(ROBOT.ik(np.array(PICK, dtype=np.float32)), ROBOT.ik(PICK.astype(np.float32)))
 
 
 BAD = [NAN, INF, -INF, -1.0, 0.0, 1e308, -1e308, 1e-300, "x", None, [], [1.0], [[NAN] * 4], np.zeros((0, 4)), np.zeros(4), object()]

@@ -165,7 +165,6 @@ def test_bad_sequences_and_cycles_name_the_argument(three, cycle_plans):
         (lambda: rrss.Sequence(three, [0.0, -1.0, 0.0]), r"dwell must not be negative \(at dwell\[1\]\)"),
         (lambda: rrss.Sequence(three, [0.0, float("nan"), 0.0]), r"dwell must be finite .*\(at dwell\[1\]\)"),
         (lambda: rrss.Sequence(three, [0.0, 1.0]), r"dwell must have one value per plan \(3\), got 2"),
-        (lambda: rrss.Sequence(three, "x"), r"dwell must be a number or a sequence"),
         (lambda: rrss.Sequence(three).sample(0.0), r"dt must be greater than zero"),
         (lambda: rrss.Sequence(three).evaluate([float("inf")]), r"t must be finite"),
         (lambda: rrss.Cycle(forward, forward), r"back .*place back to its pick"),
@@ -185,3 +184,5 @@ def test_bad_sequences_and_cycles_name_the_argument(three, cycle_plans):
         rrss.Cycle(forward, back_other)
     with pytest.raises(TypeError):
         rrss.Sequence([forward, "not a plan"])  # type: ignore[list-item]
+    with pytest.raises(TypeError, match="dwell must be a number or a sequence"):
+        rrss.Sequence(three, "x")  # type: ignore[arg-type]

@@ -4,13 +4,16 @@ A thin Python layer over the Rust crate ``rrss-core``: motion laws,
 kinematics, gate (up/over/down) moves with the choice of the overlap
 ``k_mix``, pick-and-place cycles and sequences of moves, and
 fixed-period setpoints, with numpy arrays (float64) in and
-out. Units are SI: m, rad, s. Every rejected input raises
+out. Units are SI: m, rad, s. Every rejected value raises
 :class:`PlanError` (a ``ValueError``) whose message names the bad
-argument.
+argument; an argument of the wrong type raises ``TypeError``. Every
+class is an immutable value: comparable with ``==``, picklable (for
+``multiprocessing`` and ``concurrent.futures``) and copyable.
 """
 
 from ._rrss import (
     LAW_NAMES,
+    MAX_DURATION,
     ArmPeaks,
     Coefficients,
     Cycle,
@@ -31,6 +34,7 @@ from ._rrss import (
 
 __all__ = [
     "LAW_NAMES",
+    "MAX_DURATION",
     "ArmPeaks",
     "Coefficients",
     "Cycle",
