@@ -152,7 +152,7 @@ CASES = [
     ("sample dt tiny", lambda: PLAN.sample(1e-12), "dt", "too small"),
     ("gate evaluate", lambda: PLAN.evaluate([INF]), "t", "finite"),
     ("standard_move", lambda: rrss.standard_move(NAN), "work_plane_z", "finite"),
-    ("gate law length", gate(law=("345", "345")), "law", r"\(got 2 items\)"),
+    ("gate law count", gate(law=("345", "345")), "law", r"\(got 2 items\)"),
     # Issue 19, item 16: the pick and place poses go through the robot's
     # reachability test first, so an unreachable end is named with its
     # chain, not blamed on a limit of the k_mix rule.

@@ -16,6 +16,7 @@ import rrss
 
 CRATE = Path(__file__).resolve().parents[1]
 FIGURES = CRATE / "examples" / "paper_figures.py"
+POOL = CRATE / "examples" / "process_pool_sweep.py"
 BENCH = CRATE / "benches" / "bench_sampling.py"
 
 
@@ -34,6 +35,15 @@ def test_paper_figures_tables_without_matplotlib(tmp_path):
     assert "Table 1" in run.stdout and "Table 2" in run.stdout
     for law in rrss.LAW_NAMES:
         assert law in run.stdout
+
+
+def test_process_pool_sweep_runs_and_matches_the_serial_loop(tmp_path):
+    run = subprocess.run(
+        [sys.executable, str(POOL), "--workers", "2", "--check"], capture_output=True, text=True, cwd=tmp_path, timeout=600
+    )
+    assert run.returncode == 0, run.stderr
+    assert "12 cycles from 2 workers equal the serial loop's" in run.stdout
+    assert "cycles/min" in run.stdout
 
 
 def test_paper_figures_saves_pngs(tmp_path):

@@ -109,7 +109,7 @@ def test_stubtest(tmp_path):
 
 
 def test_examples_type_check_against_the_stub(tmp_path):
-    # The README example, the example script and the benchmark use the
+    # The README example, the example scripts and the benchmark use the
     # module only as the stub describes it.
     if importlib.util.find_spec("mypy") is None:
         if os.environ.get("RRSS_REQUIRE_STUBTEST") == "1":
@@ -121,7 +121,12 @@ def test_examples_type_check_against_the_stub(tmp_path):
     readme = (crate / "README.md").read_text(encoding="utf-8")
     example = tmp_path / "readme_example.py"
     example.write_text(re.findall(r"^```python[ \t]*\n(.*?)^```", readme, re.S | re.M)[0], encoding="utf-8")
-    files = [str(example), str(crate / "examples" / "paper_figures.py"), str(crate / "benches" / "bench_sampling.py")]
+    files = [
+        str(example),
+        str(crate / "examples" / "paper_figures.py"),
+        str(crate / "examples" / "process_pool_sweep.py"),
+        str(crate / "benches" / "bench_sampling.py"),
+    ]
     env = dict(os.environ, MYPY_CACHE_DIR=str(tmp_path / "mypy-cache"))
     result = subprocess.run(
         [sys.executable, "-m", "mypy", "--check-untyped-defs", "--no-incremental", "--config-file", os.devnull, *files],
