@@ -14,7 +14,7 @@
 //! bits of the arm angles (the tests bound the difference) and gives the
 //! same bits on both. The full state is the core's at every level.
 
-use crate::convert::{array, sample_count, zeros};
+use crate::convert::{array, sample_count, with_capacity};
 use crate::error::{g, Fail, Res};
 use crate::gate_args::py_fail;
 use crate::signals::{Signals, CHUNK};
@@ -147,6 +147,13 @@ macro_rules! simd_level {
 simd_level!(avx512, "avx512f,fma");
 simd_level!(avx2, "avx2,fma");
 
+/// Rows `r` of a column of `width` floats per setpoint, zeroed as the
+/// column grows to them (chunks come in order).
+fn part<'a>(column: &'a mut Vec<f64>, width: usize, r: &std::ops::Range<usize>) -> &'a mut [f64] {
+    column.resize(width * r.end, 0.0);
+    &mut column[width * r.start..]
+}
+
 // The chunks of a sample are whole blocks of the core's fill.
 const _: () = assert!(CHUNK % rrss_core::lanes::BLOCK == 0);
 
@@ -248,47 +255,50 @@ pub fn sample<'py, P: Trajectory<f64> + Sync>(
         let at_time =
             |(i, e): (u32, Error)| Fail::arg(format!("{e} (at t = {} s)", g(stream.time(i))));
         let mut signals = Signals::new();
-        let mut t = zeros(n, "t")?;
-        let mut pose = zeros(4 * n, "pose")?;
-        let mut q = zeros(4 * n, "q")?;
+        // Reserved, not touched: each chunk zeroes its part first, so
+        // that the page faults of a large output come between the checks
+        // for Ctrl-C too.
+        let mut t = with_capacity(n, "t")?;
+        let mut pose = with_capacity(4 * n, "pose")?;
+        let mut q = with_capacity(4 * n, "q")?;
         if positions_only {
-            let (pose_rows, q_rows) = (rows(&mut pose), rows(&mut q));
             signals.chunks(n, |r| {
+                let (t, pose) = (part(&mut t, 1, &r), rows(part(&mut pose, 4, &r)));
+                let q = rows(part(&mut q, 4, &r));
                 let out = Columns::Positions {
-                    t: &mut t[r.clone()],
-                    pose: &mut pose_rows[r.clone()],
-                    q: &mut q_rows[r.clone()],
+                    t,
+                    pose,
+                    q: &mut *q,
                 };
                 fill(simd, &stream, r.start as u32, out).map_err(at_time)?;
-                units.angles(drive, &mut q_rows[r]);
+                units.angles(drive, q);
                 Ok(())
             })?;
             return Ok(vec![("t", t, 1), ("pose", pose, 4), ("q", q, 4)]);
         }
-        let mut velocity = zeros(4 * n, "velocity")?;
-        let mut acceleration = zeros(4 * n, "acceleration")?;
-        let mut qd = zeros(4 * n, "qd")?;
-        let mut qdd = zeros(4 * n, "qdd")?;
-        let (pose_rows, velocity_rows, acceleration_rows) = (
-            rows(&mut pose),
-            rows(&mut velocity),
-            rows(&mut acceleration),
-        );
-        let (q_rows, qd_rows, qdd_rows) = (rows(&mut q), rows(&mut qd), rows(&mut qdd));
+        let mut velocity = with_capacity(4 * n, "velocity")?;
+        let mut acceleration = with_capacity(4 * n, "acceleration")?;
+        let mut qd = with_capacity(4 * n, "qd")?;
+        let mut qdd = with_capacity(4 * n, "qdd")?;
         signals.chunks(n, |r| {
+            let (q, qd, qdd) = (
+                rows(part(&mut q, 4, &r)),
+                rows(part(&mut qd, 4, &r)),
+                rows(part(&mut qdd, 4, &r)),
+            );
             let out = Columns::Full {
-                t: &mut t[r.clone()],
-                pose: &mut pose_rows[r.clone()],
-                velocity: &mut velocity_rows[r.clone()],
-                acceleration: &mut acceleration_rows[r.clone()],
-                q: &mut q_rows[r.clone()],
-                qd: &mut qd_rows[r.clone()],
-                qdd: &mut qdd_rows[r.clone()],
+                t: part(&mut t, 1, &r),
+                pose: rows(part(&mut pose, 4, &r)),
+                velocity: rows(part(&mut velocity, 4, &r)),
+                acceleration: rows(part(&mut acceleration, 4, &r)),
+                q: &mut *q,
+                qd: &mut *qd,
+                qdd: &mut *qdd,
             };
             fill(simd, &stream, r.start as u32, out).map_err(at_time)?;
-            units.angles(drive, &mut q_rows[r.clone()]);
-            units.rates(drive, &mut qd_rows[r.clone()]);
-            units.rates(drive, &mut qdd_rows[r]);
+            units.angles(drive, q);
+            units.rates(drive, qd);
+            units.rates(drive, qdd);
             Ok(())
         })?;
         Ok(vec![

@@ -82,5 +82,6 @@ def test_sigint_raises_keyboard_interrupt_within_half_a_second(prepare, call, wa
                 child.kill()
                 child.wait()
     assert answer.startswith("KeyboardInterrupt"), (answer, errors)
+    print(f"latency {latency:.3f} s")
     assert latency < 0.5, f"KeyboardInterrupt {latency:.3f} s after SIGINT"
     assert rest == "alive" and child.returncode == 0, (rest, errors)
