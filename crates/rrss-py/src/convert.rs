@@ -63,8 +63,9 @@ pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
 fn array_like<'py>(
     obj: &Bound<'py, PyAny>,
     name: &str,
+    what: &str,
 ) -> Res<PyArrayLike<'py, f64, IxDyn, AllowTypeChange>> {
-    let expected = format!("{name} must be a number or an array of real numbers");
+    let expected = format!("{name} must be {what}");
     if obj.is_none()
         || obj.is_instance_of::<PyString>()
         || obj.is_instance_of::<PyBytes>()
@@ -160,7 +161,13 @@ pub fn with_capacity<T>(n: usize, what: &str) -> Res<Vec<T>> {
 
 /// Converts any array-like to a float64 copy in C order.
 pub fn floats(obj: &Bound<'_, PyAny>, name: &str) -> Res<Floats> {
-    let arr = array_like(obj, name)?;
+    floats_of(obj, name, "a number or an array of real numbers")
+}
+
+/// [`floats`], with `what` the argument must be in messages ("a pose
+/// (x, y, z, theta)").
+pub fn floats_of(obj: &Bound<'_, PyAny>, name: &str, what: &str) -> Res<Floats> {
+    let arr = array_like(obj, name, what)?;
     let view = arr.as_array();
     let mut data = with_capacity(view.len(), name)?;
     data.extend(view.iter().copied());
@@ -192,7 +199,11 @@ impl Rows {
 
 /// Reads a `(4,)` or `(N, 4)` argument.
 pub fn rows4(obj: &Bound<'_, PyAny>, name: &str) -> Res<Rows> {
-    let arr = array_like(obj, name)?;
+    let arr = array_like(
+        obj,
+        name,
+        "an array of real numbers of shape (4,) or (N, 4)",
+    )?;
     let view = arr.as_array();
     let single = match view.shape() {
         [4] => true,

@@ -2,7 +2,7 @@
 //! laws and limits, the k_mix rule) into the core's inputs (core errors
 //! become messages in [`crate::error`]).
 
-use crate::convert::{array, check_duration, floats, type_name, Num, MAX_DURATION};
+use crate::convert::{array, check_duration, floats_of, type_name, Num, MAX_DURATION};
 use crate::error::{g, pose_str, Fail, Res};
 use crate::law::{law_from, PyLaw};
 use crate::robot::PyRobot;
@@ -19,7 +19,7 @@ use rrss_core::{
 
 /// Reads a pose argument of shape (4,).
 fn pose4(obj: &Bound<'_, PyAny>, name: &str) -> Res<Vector4<f64>> {
-    let f = floats(obj, name)?;
+    let f = floats_of(obj, name, "a pose (x, y, z, theta) of real numbers")?;
     if f.shape != [4] {
         return Err(Fail::arg(format!(
             "{name} must be a pose (x, y, z, theta) of shape (4,), got shape {}",
