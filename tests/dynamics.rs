@@ -638,3 +638,49 @@ fn the_fastest_cycle_keeps_the_rms_torque_to_half_a_percent() {
     let e = Cycle::fastest(&robot, &gate, &spec, 0.73, 0.5, &limits, Some(0.01)).unwrap_err();
     assert_eq!(e.param().map(|p| p.name), Some("torque_rms_max"), "{e}");
 }
+
+/// Table 2's torque column (errata E13a): on the default robot the
+/// standard move's peak motor torque is the same unblended and at
+/// k_mix = 0.73, in the traverse's acceleration hold, and falls only with
+/// deeper overlap; the peak scan agrees with a dense sampling.
+#[test]
+fn table_2_peak_torque_is_the_same_superposed_and_unblended() {
+    let robot = Robot::default();
+    let gate = GateMove::standard(robot.limits().work_plane_z);
+    let legs = GateLegs::plan(&gate, &GateSpec::uniform(Law::corrected345(), 25.0)).unwrap();
+    let peak = |k: f64| {
+        let plan = GatePlan::new(legs, k).unwrap();
+        let scanned = rrss_core::arm_peaks(&robot, &plan).unwrap().torque.unwrap();
+        let n = 20_000;
+        let dense = (0..=n)
+            .map(|i| {
+                let s = plan.state(plan.duration() * i as f64 / n as f64);
+                let tau = robot
+                    .inverse_dynamics(&s.pose, &s.velocity, &s.acceleration)
+                    .unwrap();
+                tau.motor.amax()
+            })
+            .fold(0.0, f64::max);
+        // The dense sampling is below the peak by at most its spacing; the
+        // scan is exact to its refinement (a shortfall below 1e-7).
+        assert!(
+            scanned.value >= dense * (1.0 - 1e-7) && scanned.value <= dense * (1.0 + 1e-4),
+            "k_mix {k}: scanned {} dense {dense}",
+            scanned.value
+        );
+        // In a constant-acceleration hold of the traverse (near its end,
+        // where the velocity terms have grown), the vertical legs at rest.
+        let [_, t21, t32] = plan.starts();
+        let traverse = plan.legs().legs[1].profile;
+        let a = traverse.state(scanned.time - t21).a.abs();
+        assert!(a > 25.0 * 0.999, "traverse at {a} m/s^2");
+        assert!(scanned.time > legs.durations()[0] && scanned.time < t32);
+        scanned.value
+    };
+    let (unblended, superposed, deep) = (peak(1.0), peak(0.73), peak(0.5));
+    assert!(
+        (superposed / unblended - 1.0).abs() < 1e-6,
+        "{superposed} / {unblended}"
+    );
+    assert!(deep < unblended * 0.999);
+}
