@@ -227,6 +227,9 @@ pub enum StateCols {
     Full,
 }
 
+/// The default setpoint period `--dt` (s).
+pub const DEFAULT_DT: f64 = 0.0005;
+
 /// Setpoint output.
 #[derive(Debug, Args, Clone)]
 pub struct OutputArgs {
@@ -234,7 +237,7 @@ pub struct OutputArgs {
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// Setpoint period (s).
-    #[arg(long, value_name = "S", default_value_t = 0.0005)]
+    #[arg(long, value_name = "S", default_value_t = DEFAULT_DT)]
     pub dt: f64,
     /// Units of the arm columns.
     #[arg(long, value_enum, default_value_t = Units::Rad)]
@@ -245,6 +248,41 @@ pub struct OutputArgs {
     /// Print the summary as JSON on stdout (the setpoints then need --out FILE).
     #[arg(long)]
     pub json: bool,
+    /// Largest setpoint file to write, estimated before writing (bytes; K, M, G, T suffixes are
+    /// powers of 1024; `unlimited`: no limit).
+    #[arg(long, value_name = "BYTES", default_value = "1G", value_parser = parse_size)]
+    pub max_size: MaxSize,
+}
+
+/// The largest output a run may write (`--max-size`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MaxSize(pub Option<f64>);
+
+/// `--max-size`: a number of bytes, with an optional `K`, `M`, `G` or `T`
+/// (optionally followed by `iB` or `B`), powers of 1024; or `unlimited`.
+pub fn parse_size(s: &str) -> Result<MaxSize, String> {
+    let t = s.trim();
+    if t.eq_ignore_ascii_case("unlimited") {
+        return Ok(MaxSize(None));
+    }
+    let lower = t.to_ascii_lowercase();
+    let body = lower
+        .strip_suffix("ib")
+        .or_else(|| lower.strip_suffix('b'))
+        .unwrap_or(&lower);
+    let (digits, scale) = match body.chars().last() {
+        Some('k') => (&body[..body.len() - 1], 1024f64),
+        Some('m') => (&body[..body.len() - 1], 1024f64.powi(2)),
+        Some('g') => (&body[..body.len() - 1], 1024f64.powi(3)),
+        Some('t') => (&body[..body.len() - 1], 1024f64.powi(4)),
+        _ => (body, 1.0),
+    };
+    match digits.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(MaxSize(Some(v * scale))),
+        _ => Err(format!(
+            "`{s}` is not a size: expected bytes, e.g. 500M, 2G, 1073741824, or `unlimited`"
+        )),
+    }
 }
 
 #[derive(Debug, Args)]
@@ -333,11 +371,14 @@ pub struct PlotArgs {
     #[arg(long, value_name = "FILE.svg")]
     pub out: PathBuf,
     /// Sampling period of the curves (s).
-    #[arg(long, value_name = "S", default_value_t = 0.0005)]
+    #[arg(long, value_name = "S", default_value_t = DEFAULT_DT)]
     pub dt: f64,
     /// Angle units of the arm plots.
     #[arg(long, value_enum, default_value_t = PlotUnits::Deg)]
     pub units: PlotUnits,
+    /// Largest SVG file to write, estimated before drawing (bytes, as for `plan`).
+    #[arg(long, value_name = "BYTES", default_value = "1G", value_parser = parse_size)]
+    pub max_size: MaxSize,
     /// Draw the whole cycle: the move, --dwell, the way back, --dwell.
     #[arg(long)]
     pub cycle: bool,
@@ -380,6 +421,25 @@ mod tests {
     #[test]
     fn clap_definition_is_consistent() {
         Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn sizes_parse() {
+        let g = 1024f64.powi(3);
+        for (s, want) in [
+            ("1G", Some(g)),
+            ("1GiB", Some(g)),
+            ("2.5g", Some(2.5 * g)),
+            ("500M", Some(500.0 * 1024f64.powi(2))),
+            ("1073741824", Some(g)),
+            ("4KB", Some(4096.0)),
+            ("unlimited", None),
+        ] {
+            assert_eq!(parse_size(s).unwrap(), MaxSize(want), "{s}");
+        }
+        for bad in ["", "G", "-1G", "nan", "1X", "1e999"] {
+            assert!(parse_size(bad).is_err(), "{bad}");
+        }
     }
 
     #[test]

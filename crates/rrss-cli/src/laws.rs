@@ -107,7 +107,7 @@ pub fn run(ctx: &Ctx, args: &LawsArgs) -> Result<()> {
     if !(args.distance.is_finite() && args.distance > 0.0) {
         return Err(anyhow!(
             "--distance: must be a finite length > 0 m (got {})",
-            args.distance
+            crate::show::num(args.distance)
         ));
     }
     let at = match args.at {

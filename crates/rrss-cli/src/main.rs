@@ -8,6 +8,7 @@
 #![forbid(unsafe_code)]
 
 mod args;
+mod interrupt;
 mod kmix;
 mod laws;
 mod moves;
@@ -15,6 +16,7 @@ mod output;
 mod plan;
 mod plot;
 mod setup;
+mod show;
 mod summary;
 mod table;
 

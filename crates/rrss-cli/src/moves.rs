@@ -11,7 +11,10 @@
 
 use crate::args::MovesArgs;
 use crate::plan::{check_json, report, write_setpoints};
-use crate::setup::{build_rule, build_spec, plan_move, resolve_lift, Ctx, Explain, MoveNames};
+use crate::setup::{
+    build_rule, build_spec, plan_move, resolve_lift, Cause, Ctx, Explain, MoveNames, Span,
+};
+use crate::show::num;
 use crate::summary::{MoveSummary, Summary};
 use anyhow::{anyhow, Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -21,6 +24,7 @@ use rrss_core::{GateMove, Move, Sequence, Trajectory};
 use serde::Deserialize;
 use std::io::IsTerminal;
 use std::path::Path;
+use toml::Spanned;
 
 /// One move as written in the file; `line` is for messages.
 #[derive(Clone, Debug)]
@@ -38,14 +42,15 @@ pub struct MoveSpec {
 #[serde(deny_unknown_fields)]
 struct TomlFile {
     #[serde(rename = "move", default)]
-    moves: Vec<TomlMove>,
+    moves: Vec<Spanned<TomlMove>>,
 }
 
+/// A `[[move]]` table; the spans give the lines for messages.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct TomlMove {
-    from: Option<Vec<f64>>,
-    to: Vec<f64>,
+    from: Option<Spanned<Vec<f64>>>,
+    to: Spanned<Vec<f64>>,
     lift: Option<f64>,
     descent: Option<f64>,
     dwell: Option<f64>,
@@ -66,25 +71,35 @@ fn pose(v: &[f64], what: &str) -> Result<[f64; 4]> {
     }
 }
 
-/// Parses a TOML list of moves.
+/// The line (1-based) of byte `at` of `text`.
+fn line_of(text: &str, at: usize) -> usize {
+    text.get(..at).unwrap_or(text).matches('\n').count() + 1
+}
+
+/// Parses a TOML list of moves. Errors give `file:line`; a move's label
+/// (for the messages of planning it) gives the line of its `[[move]]`.
 pub fn parse_toml(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
     let file: TomlFile = toml::from_str(text).map_err(|e| {
-        let at = e.span().map_or(String::new(), |s| {
-            let line = text.get(..s.start).unwrap_or(text).matches('\n').count() + 1;
-            format!(":{line}")
-        });
+        let at = e
+            .span()
+            .map_or(String::new(), |s| format!(":{}", line_of(text, s.start)));
         anyhow!("{origin}{at}: {}", e.message().trim())
     })?;
     let mut out = Vec::with_capacity(file.moves.len());
     for (i, m) in file.moves.into_iter().enumerate() {
-        let label = format!("{origin}: move {}", i + 1);
+        let line = header_line(text, line_of(text, m.span().start));
+        let label = format!("{origin}: move {} (line {line})", i + 1);
+        let m = m.into_inner();
+        let field = |v: &Spanned<Vec<f64>>, key: &str| {
+            let line = line_of(text, v.span().start);
+            pose(
+                v.get_ref(),
+                &format!("{origin}:{line}: move {}: {key}", i + 1),
+            )
+        };
         out.push(MoveSpec {
-            from: m
-                .from
-                .as_deref()
-                .map(|v| pose(v, &format!("{label}: from")))
-                .transpose()?,
-            to: pose(&m.to, &format!("{label}: to"))?,
+            from: m.from.as_ref().map(|v| field(v, "from")).transpose()?,
+            to: field(&m.to, "to")?,
             lift: m.lift,
             descent: m.descent,
             dwell: m.dwell,
@@ -94,8 +109,25 @@ pub fn parse_toml(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
     Ok(out)
 }
 
+/// The line of the `[[move]]` header of a table whose span starts on
+/// `line`: that line, or the closest one above it that is a header (the
+/// span of an array-of-tables entry may start at its first key).
+fn header_line(text: &str, line: usize) -> usize {
+    let lines: Vec<&str> = text.lines().collect();
+    (1..=line.min(lines.len()))
+        .rev()
+        .find(|&l| lines[l - 1].trim_start().starts_with("[[move]]"))
+        .unwrap_or(line)
+}
+
 /// Parses a CSV list of moves (columns by header name).
 pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
+    if text.trim().is_empty() {
+        return Err(anyhow!(
+            "{origin}: the file is empty (a moves CSV starts with a header row naming its columns, at least {})",
+            CSV_REQUIRED.join(",")
+        ));
+    }
     let mut r = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_reader(text.as_bytes());
@@ -164,13 +196,20 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<MoveSpec>> {
 pub fn read(path: &Path) -> Result<Vec<MoveSpec>> {
     let origin = path.display().to_string();
     let text = std::fs::read_to_string(path)
-        .map_err(|e| anyhow!("FILE {origin}: cannot read the moves file: {e}"))?;
+        .map_err(|e| anyhow!("{origin}: cannot read the moves file: {e}"))?;
     let moves = match path.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case("toml") => parse_toml(&text, &origin)?,
         _ => parse_csv(&text, &origin)?,
     };
     if moves.is_empty() {
-        return Err(anyhow!("FILE {origin}: no moves in the file"));
+        return Err(anyhow!(
+            "{origin}: no moves in the file{}",
+            if text.trim().is_empty() {
+                " (it is empty)"
+            } else {
+                ""
+            }
+        ));
     }
     Ok(moves)
 }
@@ -183,7 +222,7 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
     if !(args.dwell.is_finite() && args.dwell >= 0.0) {
         return Err(anyhow!(
             "--dwell: must be a finite time >= 0 s (got {})",
-            args.dwell
+            num(args.dwell)
         ));
     }
     let default_lift = GateMove::standard(ctx.robot().limits().work_plane_z).lift;
@@ -191,6 +230,11 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
     let mut moves = Vec::with_capacity(specs.len());
     let mut summaries = Vec::with_capacity(specs.len());
     let mut t = 0.0;
+    // What makes the sequence long: the longest move, or the longest
+    // dwell when the dwells are most of it.
+    let (mut move_time, mut dwell_time) = (0.0, 0.0);
+    let mut longest_move: Option<(f64, Cause)> = None;
+    let mut longest_dwell: Option<(f64, String)> = None;
     for m in &specs {
         let place = Vector4::from(m.to);
         let pick = match (m.from, prev) {
@@ -225,8 +269,9 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
         let dwell = m.dwell.unwrap_or(args.dwell);
         if !(dwell.is_finite() && dwell >= 0.0) {
             return Err(anyhow!(
-                "{}: dwell must be a finite time >= 0 s (got {dwell})",
-                m.label
+                "{}: dwell must be a finite time >= 0 s (got {})",
+                m.label,
+                num(dwell)
             ));
         }
         let explain = Explain {
@@ -238,6 +283,7 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
                 } else {
                     names.0.clone()
                 },
+                traverse: format!("{}: from/to", m.label),
             },
             law: Some(args.law.clone()),
             limits: Some(rule.names.clone()),
@@ -251,6 +297,20 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
                     anyhow!("{}: {e:#}", m.label)
                 }
             })?;
+        let d = planned.sel.plan.duration();
+        if longest_move.as_ref().is_none_or(|(best, _)| d > *best) {
+            let mut cause = explain.leg_cause(&planned, &spec);
+            cause.how = format!("{}: {}", m.label, cause.how);
+            longest_move = Some((d, cause));
+        }
+        if longest_dwell.as_ref().is_none_or(|(best, _)| dwell > *best) {
+            let flag = match m.dwell {
+                Some(_) => format!("{}: dwell {} s", m.label, num(dwell)),
+                None => format!("--dwell {} s", num(dwell)),
+            };
+            longest_dwell = Some((dwell, flag));
+        }
+        (move_time, dwell_time) = (move_time + d, dwell_time + dwell);
         summaries.push(MoveSummary::new(&planned, t, dwell));
         t += planned.sel.plan.duration() + dwell;
         moves.push(Move::new(planned.sel.plan, dwell));
@@ -273,7 +333,25 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
         limits: Some(rule.names.clone()),
         clearance_z: args.kmix.limits.clearance_z,
     };
-    let output = write_setpoints(ctx, &sequence, &args.output, &explain, &progress)?;
+    let cause = match (longest_move, longest_dwell) {
+        (_, Some((_, flag))) if dwell_time >= move_time => Cause {
+            flag,
+            how: "the rest after the moves".into(),
+        },
+        (Some((_, cause)), _) => cause,
+        _ => Cause {
+            flag: "--dwell".into(),
+            how: "the rest after the moves".into(),
+        },
+    };
+    let span = Span {
+        what: match specs.len() {
+            1 => "the move".into(),
+            n => format!("the {n} moves"),
+        },
+        cause,
+    };
+    let output = write_setpoints(ctx, &sequence, &args.output, &explain, &span, &progress)?;
     progress.finish_and_clear();
     let summary = Summary::new(
         "moves",
@@ -321,11 +399,13 @@ mod tests {
             .unwrap();
         assert_eq!(m[1].from, None);
         assert_eq!(m[0].to, [0.1, 0.0, -0.45, 0.2]);
+        assert_eq!(m[0].label, "m.toml: move 1 (line 1)");
+        assert_eq!(m[1].label, "m.toml: move 2 (line 4)");
         let e = parse_toml("[[move]]\nto = [0, 0]\n", "m.toml")
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains("m.toml: move 1: to") && e.contains("2 value(s)"),
+            e.contains("m.toml:2: move 1: to") && e.contains("2 value(s)"),
             "{e}"
         );
     }

@@ -1,13 +1,15 @@
 //! `rrss plan`: one gate move or a whole cycle to a setpoint file.
 
-use crate::args::{OutputArgs, PlanArgs};
+use crate::args::{MaxSize, OutputArgs, PlanArgs, DEFAULT_DT};
 use crate::output::{Sink, BUFFER};
-use crate::setup::{Ctx, Explain, Job};
+use crate::setup::{cycle_cause, Ctx, Explain, Job, Span};
+use crate::show::{self, num};
 use crate::summary::{CycleSummary, MoveSummary, Output, Summary};
 use crate::table::Table;
 use anyhow::{anyhow, Result};
 use indicatif::ProgressBar;
-use rrss_core::{Cycle, Setpoints, Trajectory};
+use rrss_core::stream::setpoints::MAX_SETPOINTS;
+use rrss_core::{Cycle, Error, Setpoints, Trajectory};
 use std::io::Write;
 
 /// Refuses `--json` unless the setpoints go to a file.
@@ -21,18 +23,129 @@ pub fn check_json(out: &OutputArgs) -> Result<()> {
     Ok(())
 }
 
-/// Writes the setpoints of `path` as CSV to `--out` (atomically) or stdout.
+/// Refuses a period that is not shorter than the path: its file would
+/// hold only the two ends, a step command.
+pub fn check_period(duration: f64, dt: f64, span: &Span) -> Result<()> {
+    if dt.is_finite() && dt > 0.0 && duration > 0.0 && dt >= duration {
+        return Err(anyhow!(
+            "--dt {} s: not shorter than {}, which lasts {} s: the setpoints would be its two ends alone \
+             (a step); give a --dt below {} s",
+            num(dt),
+            span.what,
+            num(duration),
+            num(duration)
+        ));
+    }
+    Ok(())
+}
+
+/// The setpoints of `path` at `dt`. More than the core's 2^30 setpoints
+/// is blamed on `--dt` when the path would fit at the default period,
+/// else on what makes the path that long ([`Span::cause`]).
+pub fn stream<'a, P: Trajectory<f64>>(
+    ctx: &'a Ctx,
+    path: &'a P,
+    dt: f64,
+    explain: &Explain,
+    span: &Span,
+) -> Result<Setpoints<'a, f64, P>> {
+    let duration = path.duration();
+    check_period(duration, dt, span)?;
+    Setpoints::new(ctx.robot(), path, dt).map_err(|e| match e {
+        Error::OutOfRange { param, .. } if param == "dt" => {
+            let too_many = "more than 2^30 setpoints";
+            if duration / DEFAULT_DT < f64::from(MAX_SETPOINTS) {
+                anyhow!(
+                    "--dt {} s: too small for {}, which lasts {} s: {too_many}",
+                    num(dt),
+                    span.what,
+                    num(duration)
+                )
+            } else {
+                anyhow!(
+                    "{}: {} lasts {} s ({}): {too_many} at --dt {} s",
+                    span.cause.flag,
+                    span.what,
+                    num(duration),
+                    span.cause.how,
+                    num(dt)
+                )
+            }
+        }
+        e => explain.err(e, "setpoints"),
+    })
+}
+
+/// Refuses an output whose estimated size, `rows` of `row_bytes` after
+/// `fixed` bytes, is above `--max-size`; the message gives the estimate
+/// and what makes the path long.
+#[allow(clippy::too_many_arguments)]
+pub fn check_size(
+    file: &str,
+    rows: u32,
+    row_bytes: f64,
+    fixed: f64,
+    max: MaxSize,
+    duration: f64,
+    dt: f64,
+    span: &Span,
+) -> Result<()> {
+    let Some(limit) = max.0 else {
+        return Ok(());
+    };
+    let size = fixed + f64::from(rows) * row_bytes;
+    if size <= limit {
+        return Ok(());
+    }
+    // Name the cause when even the default period would be too large.
+    let at_default = fixed + (duration / DEFAULT_DT).ceil() * row_bytes;
+    let why = if at_default > limit {
+        format!(", set by {}: {}", span.cause.flag, span.cause.how)
+    } else {
+        String::new()
+    };
+    Err(anyhow!(
+        "--max-size {}: the {file} would be about {} ({} rows of about {} bytes: {} lasts {} s at --dt {} s{why}); \
+         give a larger --max-size (or `unlimited`) or a longer --dt",
+        show::bytes(limit),
+        show::bytes(size),
+        rows,
+        num(row_bytes.round()),
+        span.what,
+        num(duration),
+        num(dt)
+    ))
+}
+
+/// Writes the setpoints of `path` as CSV to `--out` or stdout, after
+/// checking the period and the size ([`stream`], [`check_size`]).
 pub fn write_setpoints<P: Trajectory<f64>>(
     ctx: &Ctx,
     path: &P,
     out: &OutputArgs,
     explain: &Explain,
+    span: &Span,
     progress: &ProgressBar,
 ) -> Result<Output> {
-    let robot = ctx.robot();
-    let stream = Setpoints::new(robot, path, out.dt).map_err(|e| explain.err(e, "setpoints"))?;
-    progress.set_length(u64::from(stream.count_total()));
-    let mut table = Table::new(out.units, out.state, ctx.cfg.drive);
+    let stream = stream(ctx, path, out.dt, explain, span)?;
+    let rows = stream.count_total();
+    let mut table = Table::new(out.units, out.state, ctx.cfg.drive, out.dt);
+    let header = table.header();
+    let columns = header.len() as f64;
+    // Rows that fail are written nowhere: the run fails on them.
+    let row_bytes = table.row_bytes(&stream, 64).unwrap_or(20.0 * columns);
+    let header_bytes = header.iter().map(|h| h.len() + 1).sum::<usize>() as f64;
+    check_size(
+        "setpoint file",
+        rows,
+        row_bytes,
+        header_bytes,
+        out.max_size,
+        path.duration(),
+        out.dt,
+        span,
+    )?;
+    progress.set_length(u64::from(rows));
     let sink = Sink::open(out.out.as_deref(), "--out")?;
     let mut w = csv::WriterBuilder::new()
         .buffer_capacity(BUFFER)
@@ -49,7 +162,7 @@ pub fn write_setpoints<P: Trajectory<f64>>(
         },
         dt_s: out.dt,
         rows,
-        columns: table.header(),
+        columns: header,
     })
 }
 
@@ -76,7 +189,11 @@ pub fn run(ctx: &Ctx, args: &PlanArgs) -> Result<()> {
         let dwell = args.dwell.unwrap_or(0.0);
         let cyc = Cycle::try_new(fwd.sel.plan, back.sel.plan, dwell)
             .map_err(|e| explain.err(e, "cycle"))?;
-        let output = write_setpoints(ctx, &cyc, &args.output, explain, &hidden)?;
+        let span = Span {
+            what: "the cycle".into(),
+            cause: cycle_cause(explain, fwd, &back, dwell, &job.spec),
+        };
+        let output = write_setpoints(ctx, &cyc, &args.output, explain, &span, &hidden)?;
         let t_back = fwd.sel.plan.duration() + dwell;
         let moves = vec![
             MoveSummary::new(fwd, 0.0, dwell),
@@ -90,7 +207,11 @@ pub fn run(ctx: &Ctx, args: &PlanArgs) -> Result<()> {
         };
         (moves, total, Some(c), output)
     } else {
-        let output = write_setpoints(ctx, &fwd.sel.plan, &args.output, explain, &hidden)?;
+        let span = Span {
+            what: "the move".into(),
+            cause: explain.leg_cause(fwd, &job.spec),
+        };
+        let output = write_setpoints(ctx, &fwd.sel.plan, &args.output, explain, &span, &hidden)?;
         let total = fwd.sel.plan.duration();
         (vec![MoveSummary::new(fwd, 0.0, 0.0)], total, None, output)
     };

@@ -7,10 +7,12 @@
 
 use crate::args::{PlotArgs, PlotUnits};
 use crate::output::write_text;
-use crate::setup::{Ctx, Explain, Job};
+use crate::plan::{check_size, stream};
+use crate::setup::{cycle_cause, Ctx, Explain, Job, Span};
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
-use rrss_core::{Cycle, Setpoints, Trajectory};
+use rrss_core::{Cycle, Trajectory};
+use std::path::Path;
 
 /// Colours of chains 1..4.
 const CHAIN_COLORS: [RGBColor; 4] = [
@@ -29,14 +31,31 @@ struct Samples {
     arms: [Vec<[f64; 4]>; 3],
 }
 
+/// Estimated SVG bytes per sample: a point (`123,456 `) in each of the
+/// 14 curves.
+const SVG_SAMPLE_BYTES: f64 = 14.0 * 8.0;
+/// Estimated SVG bytes besides the curves: axes, labels, titles.
+const SVG_FIXED_BYTES: f64 = 200_000.0;
+
 fn sample<P: Trajectory<f64>>(
     ctx: &Ctx,
     path: &P,
-    dt: f64,
+    args: &PlotArgs,
     scale: f64,
     explain: &Explain,
+    span: &Span,
 ) -> Result<Samples> {
-    let stream = Setpoints::new(ctx.robot(), path, dt).map_err(|e| explain.err(e, "setpoints"))?;
+    let stream = stream(ctx, path, args.dt, explain, span)?;
+    check_size(
+        "SVG file",
+        stream.count_total(),
+        SVG_SAMPLE_BYTES,
+        SVG_FIXED_BYTES,
+        args.max_size,
+        path.duration(),
+        args.dt,
+        span,
+    )?;
     let n = stream.count_total() as usize;
     let mut s = Samples {
         t: Vec::with_capacity(n),
@@ -151,7 +170,21 @@ fn render(s: &Samples, units: PlotUnits, title: &str) -> Result<String> {
     Ok(svg)
 }
 
+/// Refuses an output file name with another extension than `.svg` (a
+/// name without one, such as `-` or `/dev/stdout`, is taken as it is).
+fn check_extension(out: &Path) -> Result<()> {
+    match out.extension() {
+        Some(ext) if !ext.eq_ignore_ascii_case("svg") => Err(anyhow!(
+            "--out {}: rrss plot writes SVG only; name the file *.svg (convert it to {} with another tool)",
+            out.display(),
+            ext.to_string_lossy().to_uppercase()
+        )),
+        _ => Ok(()),
+    }
+}
+
 pub fn run(ctx: &Ctx, args: &PlotArgs) -> Result<()> {
+    check_extension(&args.out)?;
     let job = Job::plan(ctx, &args.mv, &args.law, &args.kmix)?;
     let (fwd, explain, spec) = (&job.fwd, &job.explain, &job.spec);
     let scale = match args.units {
@@ -170,14 +203,25 @@ pub fn run(ctx: &Ctx, args: &PlotArgs) -> Result<()> {
             back.sel.plan.k_mix(),
             Trajectory::duration(&cyc)
         );
-        (sample(ctx, &cyc, args.dt, scale, explain)?, title)
+        let span = Span {
+            what: "the cycle".into(),
+            cause: cycle_cause(explain, fwd, &back, dwell, spec),
+        };
+        (sample(ctx, &cyc, args, scale, explain, &span)?, title)
     } else {
         let title = format!(
             "rrss: {} gate move, k_mix {k:.2}, {:.4} s",
             spec.lift.law.name(),
             fwd.sel.plan.duration()
         );
-        (sample(ctx, &fwd.sel.plan, args.dt, scale, explain)?, title)
+        let span = Span {
+            what: "the move".into(),
+            cause: explain.leg_cause(fwd, spec),
+        };
+        (
+            sample(ctx, &fwd.sel.plan, args, scale, explain, &span)?,
+            title,
+        )
     };
     let svg = render(&samples, args.units, &title)?;
     write_text(Some(&args.out), "--out", &svg)

@@ -3,13 +3,15 @@
 //! valid; this module only translates.
 
 use crate::args::{KmixChoice, KmixRuleArgs, LawArgs, LimitArgs, MoveArgs};
+use crate::show::num;
 use anyhow::{anyhow, Result};
 use nalgebra::Vector4;
 use rrss_config::Config;
 use rrss_core::error::Limit;
 use rrss_core::kmix::{self, Clearance, Constraints, KMix, KMixRule, Selection, SweepRow};
+use rrss_core::plan::LegLimit;
 use rrss_core::{
-    ArmLimits, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, LegSpec, Setpoints,
+    ArmLimits, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, LegId, LegSpec, Setpoints,
 };
 use std::path::Path;
 
@@ -44,7 +46,7 @@ impl Ctx {
 
 /// Formats a pose for messages.
 pub fn pose_str(p: &Vector4<f64>) -> String {
-    format!("({}, {}, {}, {})", p.x, p.y, p.z, p.w)
+    format!("({}, {}, {}, {})", num(p.x), num(p.y), num(p.z), num(p.w))
 }
 
 /// What to call each input of a move in messages (flags for `plan`,
@@ -54,6 +56,8 @@ pub struct MoveNames {
     pub pick: String,
     pub place: String,
     pub lift: String,
+    /// What sets the traverse's length: pick and place together.
+    pub traverse: String,
 }
 
 impl MoveNames {
@@ -66,6 +70,7 @@ impl MoveNames {
             } else {
                 "--lift".into()
             },
+            traverse: "--from/--to".into(),
         }
     }
 }
@@ -99,8 +104,11 @@ pub fn resolve_lift(
                 Ok((lift, false))
             } else {
                 Err(anyhow!(
-                    "{descent_name} {d} m disagrees with {lift_name} {lift} m: the descent is from.z + lift - to.z = {implied} m \
-                     (give the lift or the descent, or both consistently)"
+                    "{descent_name} {} m disagrees with {lift_name} {} m: the descent is from.z + lift - to.z = {} m \
+                     (give the lift or the descent, or both consistently)",
+                    num(d),
+                    num(lift),
+                    num(implied)
                 ))
             }
         }
@@ -182,15 +190,15 @@ pub fn build_rule(ctx: &Ctx, choice: KmixChoice, args: &LimitArgs) -> RuleSetup 
         ..file
     };
     let from_file = |key: &str, v: f64, unit: &str| {
-        format!("[arm_limits] {key} = {v} {unit} of {}", ctx.origin)
+        format!("[arm_limits] {key} = {} {unit} of {}", num(v), ctx.origin)
     };
     let names = LimitNames {
         qd: match args.qd_max {
-            Some(v) => format!("--qd-max {v} rad/s"),
+            Some(v) => format!("--qd-max {} rad/s", num(v)),
             None => from_file("qd_max", arms.qd_max, "rad/s"),
         },
         qdd: match args.qdd_max {
-            Some(v) => format!("--qdd-max {v} rad/s^2"),
+            Some(v) => format!("--qdd-max {} rad/s^2", num(v)),
             None => from_file("qdd_max", arms.qdd_max, "rad/s^2"),
         },
     };
@@ -230,7 +238,9 @@ impl Explain {
             return match limit {
                 Limit::ArmVelocity => self.limits.as_ref().map(|l| l.qd.clone()),
                 Limit::ArmAcceleration => self.limits.as_ref().map(|l| l.qdd.clone()),
-                Limit::Clearance => self.clearance_z.map(|z| format!("--clearance-z {z} m")),
+                Limit::Clearance => self
+                    .clearance_z
+                    .map(|z| format!("--clearance-z {} m", num(z))),
                 Limit::ArmJerk | Limit::MotorTorque => None,
             };
         }
@@ -239,6 +249,13 @@ impl Explain {
             "pick" => self.mv.pick.clone(),
             "place" => self.mv.place.clone(),
             "lift" => self.mv.lift.clone(),
+            // The length of a leg: the lift, or pick and place (the
+            // descent follows from the lift).
+            "distance" => match param.leg {
+                Some(LegId::Lift | LegId::Descent) => self.mv.lift.clone(),
+                Some(LegId::Traverse) => self.mv.traverse.clone(),
+                None => return None,
+            },
             // A leg's own flag when given (`--amax-traverse`), else the
             // one of every leg.
             "a_max" => match (param.leg, &self.law) {
@@ -252,7 +269,6 @@ impl Explain {
                 "rotation_a_max" => "--rotation-amax",
                 "rotation_v_max" => "--rotation-vmax",
                 "lambda1" => "--lambda1",
-                "distance" => "--distance",
                 "dt" => "--dt",
                 "dwell" => "--dwell",
                 "k_mix" => "--kmix",
@@ -261,7 +277,9 @@ impl Explain {
                 "qdd_max" => "--qdd-max",
                 "z_min" => "--clearance-z",
                 "radius" => "--clearance-radius",
-                _ => return Some(param.to_string()),
+                // Not a flag (the path's own velocity, a chain's angle):
+                // the context says where it failed.
+                _ => return None,
             }
             .into(),
         })
@@ -273,6 +291,88 @@ impl Explain {
             Some(name) => anyhow!("{name}: {e}"),
             None => anyhow!("{context}: {e}"),
         }
+    }
+}
+
+/// What sets most of a path's duration, for the messages that refuse a
+/// period or an output size: a flag with its value (`--amax 1e-300
+/// m/s^2`, `--dwell 1e+09 s`) and how it does (`its traverse leg takes
+/// 6.3e+148 s at this limit`).
+#[derive(Clone, Debug)]
+pub struct Cause {
+    pub flag: String,
+    pub how: String,
+}
+
+/// What a setpoint file or plot covers (`the move`, `the cycle`, `the 3
+/// moves`) and what makes it as long as it is.
+#[derive(Clone, Debug)]
+pub struct Span {
+    pub what: String,
+    pub cause: Cause,
+}
+
+impl Explain {
+    /// The limit that sets the time of the longest leg of `planned`
+    /// (the core's [`LegLimit`] of that leg), as the
+    /// flag that gave it.
+    pub fn leg_cause(&self, planned: &Planned, spec: &GateSpec<f64>) -> Cause {
+        let legs = &planned.legs.legs;
+        let (k, leg) = legs.iter().enumerate().fold((0, &legs[0]), |best, (k, l)| {
+            if l.duration() > best.1.duration() {
+                (k, l)
+            } else {
+                best
+            }
+        });
+        let id = LegId::ALL[k];
+        let amax_flag = match &self.law {
+            Some(law) if law.amax_of(id).is_some() => format!("--amax-{}", id.name()),
+            _ => "--amax".into(),
+        };
+        let flag = match leg.binding {
+            LegLimit::TranslationAcceleration => {
+                format!("{amax_flag} {} m/s^2", num(spec.leg(id).a_max))
+            }
+            LegLimit::TranslationVelocity => {
+                format!("--vmax {} m/s", num(spec.leg(id).v_max.unwrap_or(f64::NAN)))
+            }
+            LegLimit::RotationAcceleration => {
+                format!("--rotation-amax {} rad/s^2", num(spec.rotation_a_max))
+            }
+            LegLimit::RotationVelocity => format!(
+                "--rotation-vmax {} rad/s",
+                num(spec.rotation_v_max.unwrap_or(f64::NAN))
+            ),
+        };
+        Cause {
+            flag,
+            how: format!(
+                "its {} leg takes {} s at this limit",
+                id.name(),
+                num(leg.duration())
+            ),
+        }
+    }
+}
+
+/// The cause of a cycle's duration: the dwells when they are most of
+/// it, else the longer move's.
+pub fn cycle_cause(
+    explain: &Explain,
+    fwd: &Planned,
+    back: &Planned,
+    dwell: f64,
+    spec: &GateSpec<f64>,
+) -> Cause {
+    let (tf, tb) = (fwd.sel.plan.duration(), back.sel.plan.duration());
+    if 2.0 * dwell >= tf + tb {
+        Cause {
+            flag: format!("--dwell {} s", num(dwell)),
+            how: "the rest at each end".into(),
+        }
+    } else {
+        explain.leg_cause(if tb > tf { back } else { fwd }, spec)
     }
 }
 
@@ -324,8 +424,8 @@ fn first_failure(robot: &rrss_core::Robot<f64>, legs: &GateLegs<f64>) -> Option<
     let plan = GatePlan::new(*legs, 1.0).ok()?;
     let f = Setpoints::new(robot, &plan, 1e-4).ok()?.first_failure()?;
     Some(format!(
-        "on the unblended gate (k_mix = 1) the path first fails at t = {:.4} s, pose {}: {}",
-        f.t.min(plan.duration()),
+        "on the unblended gate (k_mix = 1) the path first fails at t = {} s, pose {}: {}",
+        num(f.t.min(plan.duration())),
         pose_str(&f.pose),
         f.error
     ))

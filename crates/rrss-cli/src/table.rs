@@ -1,8 +1,10 @@
 //! The setpoint CSV: columns, units and the row loop.
 //!
 //! Floats are written in the shortest form that reads back to the same
-//! f64 (ryu); positions in drive counts are whole numbers. Rows are
-//! formatted into reused stack buffers: nothing is allocated per row.
+//! f64 (ryu); positions in drive counts are whole numbers; times are the
+//! exact decimal multiples `i * dt` of the period as written ([`Period`]).
+//! Rows are formatted into reused stack buffers: nothing is allocated per
+//! row.
 
 use crate::args::{StateCols, Units};
 use anyhow::{anyhow, Result};
@@ -17,8 +19,117 @@ pub struct Table {
     pub units: Units,
     pub state: StateCols,
     pub drive: Drive,
+    period: Option<Period>,
     float: ryu::Buffer,
     int: itoa::Buffer,
+    /// The digits of a time.
+    time: [u8; 64],
+}
+
+/// The setpoint period in decimal, `dt = mantissa * 10^exp`, from the
+/// shortest digits that read back as `dt`: the times `i * dt` are then
+/// written as exact decimal multiples of the period (`0.3435` at
+/// dt = 0.0005, not the `0.34350000000000003` of the f64 product).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Period {
+    mantissa: u64,
+    exp: i32,
+}
+
+/// Longest time written in plain decimal; longer ones (periods such as
+/// 1e-300) are written as their f64.
+const MAX_TIME_DIGITS: usize = 40;
+
+impl Period {
+    /// The decimal form of `dt` (> 0, finite), or `None`.
+    pub fn of(dt: f64) -> Option<Period> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return None;
+        }
+        let mut buf = ryu::Buffer::new();
+        let text = buf.format_finite(dt);
+        let (digits, e10) = match text.split_once(['e', 'E']) {
+            Some((m, e)) => (m, e.parse::<i32>().ok()?),
+            None => (text, 0),
+        };
+        let (int, frac) = digits.split_once('.').unwrap_or((digits, ""));
+        let mut mantissa: u64 = format!("{int}{frac}").parse().ok()?;
+        let mut exp = e10 - i32::try_from(frac.len()).ok()?;
+        while mantissa != 0 && mantissa % 10 == 0 {
+            mantissa /= 10;
+            exp += 1;
+        }
+        (mantissa != 0).then_some(Period { mantissa, exp })
+    }
+
+    /// `i * dt` in decimal into `out`, with a `.0` on whole numbers (as
+    /// ryu writes them); returns its length, or `None` when it would be
+    /// longer than [`MAX_TIME_DIGITS`].
+    fn write(&self, i: u32, out: &mut [u8; 64]) -> Option<usize> {
+        let mut n = u128::from(i) * u128::from(self.mantissa);
+        let mut exp = self.exp;
+        if n == 0 {
+            out[..3].copy_from_slice(b"0.0");
+            return Some(3);
+        }
+        while n % 10 == 0 {
+            n /= 10;
+            exp += 1;
+        }
+        let mut digits = [0u8; 40];
+        let mut len = 0;
+        while n > 0 {
+            digits[len] = b'0' + (n % 10) as u8;
+            n /= 10;
+            len += 1;
+        }
+        digits[..len].reverse();
+        let digits = &digits[..len];
+        let mut k = 0;
+        let mut push = |b: u8, k: &mut usize| -> Option<()> {
+            *out.get_mut(*k)? = b;
+            *k += 1;
+            Some(())
+        };
+        if exp >= 0 {
+            let zeros = usize::try_from(exp).ok()?;
+            if len + zeros + 2 > MAX_TIME_DIGITS {
+                return None;
+            }
+            for &d in digits {
+                push(d, &mut k)?;
+            }
+            for _ in 0..zeros {
+                push(b'0', &mut k)?;
+            }
+            push(b'.', &mut k)?;
+            push(b'0', &mut k)?;
+        } else {
+            let point = usize::try_from(-exp).ok()?;
+            if point.max(len) + 2 > MAX_TIME_DIGITS {
+                return None;
+            }
+            if len > point {
+                for &d in &digits[..len - point] {
+                    push(d, &mut k)?;
+                }
+                push(b'.', &mut k)?;
+                for &d in &digits[len - point..] {
+                    push(d, &mut k)?;
+                }
+            } else {
+                push(b'0', &mut k)?;
+                push(b'.', &mut k)?;
+                for _ in 0..point - len {
+                    push(b'0', &mut k)?;
+                }
+                for &d in digits {
+                    push(d, &mut k)?;
+                }
+            }
+        }
+        Some(k)
+    }
 }
 
 const POSE: [&str; 5] = ["t_s", "x_m", "y_m", "z_m", "theta_rad"];
@@ -34,13 +145,16 @@ const CART_FULL: [&str; 8] = [
 ];
 
 impl Table {
-    pub fn new(units: Units, state: StateCols, drive: Drive) -> Self {
+    /// A table of setpoints at period `dt` (s).
+    pub fn new(units: Units, state: StateCols, drive: Drive, dt: f64) -> Self {
         Table {
             units,
             state,
             drive,
+            period: Period::of(dt),
             float: ryu::Buffer::new(),
             int: itoa::Buffer::new(),
+            time: [0; 64],
         }
     }
 
@@ -68,6 +182,22 @@ impl Table {
         }
         // `+ 0.0` writes -0.0 as 0.0.
         w.write_field(self.float.format_finite(x + 0.0))?;
+        Ok(())
+    }
+
+    /// The time of setpoint `i` of `stream`: `i * dt` in decimal, or the
+    /// f64 time when the period has no short decimal form.
+    #[inline]
+    fn time<P: Trajectory<f64>, W: Write>(
+        &mut self,
+        w: &mut csv::Writer<W>,
+        stream: &Setpoints<'_, f64, P>,
+        i: u32,
+    ) -> Result<()> {
+        match self.period.and_then(|p| p.write(i, &mut self.time)) {
+            Some(len) => w.write_field(&self.time[..len])?,
+            None => self.float(w, stream.time(i))?,
+        }
         Ok(())
     }
 
@@ -110,6 +240,73 @@ impl Table {
         Ok(())
     }
 
+    /// Writes setpoint `i` of `stream` as one row.
+    #[inline]
+    pub fn write_row<P: Trajectory<f64>, W: Write>(
+        &mut self,
+        w: &mut csv::Writer<W>,
+        stream: &Setpoints<'_, f64, P>,
+        i: u32,
+    ) -> Result<()> {
+        let at = |e: rrss_core::Error| {
+            anyhow!(
+                "setpoint {i} at t = {} s: {e} (the path leaves the workspace between the checked samples)",
+                crate::show::num(stream.time(i))
+            )
+        };
+        match self.state {
+            StateCols::Positions => {
+                let Positions { pose, q, .. } = stream.at(i).map_err(at)?;
+                self.time(w, stream, i)?;
+                for k in 0..4 {
+                    self.float(w, pose[k])?;
+                }
+                self.angles(w, &q)?;
+            }
+            StateCols::Full => {
+                let sp: Setpoint<f64> = stream.at(i).map_err(at)?;
+                self.time(w, stream, i)?;
+                for k in 0..4 {
+                    self.float(w, sp.cartesian.pose[k])?;
+                }
+                self.angles(w, &sp.joints.q)?;
+                for k in 0..4 {
+                    self.float(w, sp.cartesian.velocity[k])?;
+                }
+                for k in 0..4 {
+                    self.float(w, sp.cartesian.acceleration[k])?;
+                }
+                self.rates(w, &sp.joints.qd)?;
+                self.rates(w, &sp.joints.qdd)?;
+            }
+        }
+        w.write_record(None::<&[u8]>)?;
+        Ok(())
+    }
+
+    /// Bytes of an average row of `stream`, from `samples` rows spread
+    /// evenly over it (rows that fail are left out; `None` if all do).
+    pub fn row_bytes<P: Trajectory<f64>>(
+        &mut self,
+        stream: &Setpoints<'_, f64, P>,
+        samples: u32,
+    ) -> Option<f64> {
+        let n = stream.count_total();
+        let k = samples.clamp(1, n.max(1));
+        let (mut total, mut rows) = (0usize, 0usize);
+        for j in 0..k {
+            let i = (u64::from(j) * u64::from(n - 1) / u64::from(k.max(2) - 1)) as u32;
+            let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
+            if self.write_row(&mut w, stream, i.min(n - 1)).is_ok() {
+                if let Ok(bytes) = w.into_inner() {
+                    total += bytes.len();
+                    rows += 1;
+                }
+            }
+        }
+        (rows > 0).then(|| total as f64 / rows as f64)
+    }
+
     /// Writes every setpoint of `stream`; returns the number of rows.
     pub fn write_path<P: Trajectory<f64>, W: Write>(
         &mut self,
@@ -118,45 +315,56 @@ impl Table {
         progress: &ProgressBar,
     ) -> Result<u64> {
         let n = stream.count_total();
-        let at = |i: u32, e: rrss_core::Error| {
-            anyhow!(
-                "setpoint {i} at t = {} s: {e} (the path leaves the workspace between the checked samples)",
-                stream.time(i)
-            )
-        };
         for i in 0..n {
-            match self.state {
-                StateCols::Positions => {
-                    let Positions { t, pose, q } = stream.at(i).map_err(|e| at(i, e))?;
-                    self.float(w, t)?;
-                    for k in 0..4 {
-                        self.float(w, pose[k])?;
-                    }
-                    self.angles(w, &q)?;
-                }
-                StateCols::Full => {
-                    let sp: Setpoint<f64> = stream.at(i).map_err(|e| at(i, e))?;
-                    self.float(w, sp.t)?;
-                    for k in 0..4 {
-                        self.float(w, sp.cartesian.pose[k])?;
-                    }
-                    self.angles(w, &sp.joints.q)?;
-                    for k in 0..4 {
-                        self.float(w, sp.cartesian.velocity[k])?;
-                    }
-                    for k in 0..4 {
-                        self.float(w, sp.cartesian.acceleration[k])?;
-                    }
-                    self.rates(w, &sp.joints.qd)?;
-                    self.rates(w, &sp.joints.qdd)?;
-                }
-            }
-            w.write_record(None::<&[u8]>)?;
+            self.write_row(w, stream, i)?;
             if i % 4096 == 4095 {
                 progress.inc(4096);
             }
         }
         progress.inc(u64::from(n % 4096));
         Ok(u64::from(n))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn time(dt: f64, i: u32) -> String {
+        let mut out = [0u8; 64];
+        let p = Period::of(dt).unwrap();
+        let n = p.write(i, &mut out).unwrap();
+        String::from_utf8(out[..n].to_vec()).unwrap()
+    }
+
+    #[test]
+    fn times_are_decimal_multiples_of_the_period() {
+        assert_eq!(time(0.0005, 0), "0.0");
+        assert_eq!(time(0.0005, 1), "0.0005");
+        assert_eq!(time(0.0005, 9), "0.0045");
+        assert_eq!(time(0.0005, 687), "0.3435");
+        assert_eq!(time(0.0005, 2000), "1.0");
+        assert_eq!(time(0.001, 344), "0.344");
+        assert_eq!(time(1e-7, 3), "0.0000003");
+        assert_eq!(time(2.5, 3), "7.5");
+        assert_eq!(time(10.0, 3), "30.0");
+        assert_eq!(time(1.0 / 3.0, 3), "0.9999999999999999");
+        assert_eq!(time(0.1, u32::MAX), "429496729.5");
+        // Each reads back within an ulp of the f64 product.
+        for dt in [0.0005, 1e-4, 0.001, 1e-7, 1.0 / 3.0, 0.0123] {
+            for i in [1u32, 7, 344, 687, 99_999, 1 << 29] {
+                let t: f64 = time(dt, i).parse().unwrap();
+                let f = f64::from(i) * dt;
+                assert!(
+                    (t - f).abs() <= 2.0 * f64::EPSILON * f,
+                    "{dt} {i}: {t} vs {f}"
+                );
+            }
+        }
+        // No short decimal form: the f64 is written instead.
+        let p = Period::of(1e-300).unwrap();
+        assert_eq!(p.write(3, &mut [0; 64]), None);
+        assert_eq!(Period::of(0.0), None);
+        assert_eq!(Period::of(f64::NAN), None);
     }
 }

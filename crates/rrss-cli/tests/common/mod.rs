@@ -6,9 +6,16 @@ use assert_cmd::Command;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// The `rrss` binary built by cargo for these tests, run in `dir`.
+/// The `rrss` binary under test: the one cargo built for these tests, or
+/// `RRSS_TEST_BIN` when set (to run the tests against another build,
+/// e.g. to show that a test fails on the code before a change).
+pub fn bin() -> std::path::PathBuf {
+    std::env::var_os("RRSS_TEST_BIN").map_or_else(|| env!("CARGO_BIN_EXE_rrss").into(), Into::into)
+}
+
+/// The `rrss` binary under test ([`bin`]), run in `dir`.
 pub fn rrss(dir: &Path) -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_rrss"));
+    let mut c = Command::new(bin());
     c.current_dir(dir);
     c
 }
