@@ -13,7 +13,7 @@ const GOOD_MOVES: &str = "x0,y0,z0,x1,y1,z1\n-0.15,0,-0.45,0.15,0,-0.45\n";
 
 /// The files every case starts from.
 fn setup(dir: &Path) {
-    let files: [(&str, &str); 12] = [
+    let files: [(&str, &str); 16] = [
         ("keep.csv", "old contents, must survive\n"),
         ("keep.svg", "<svg/>\n"),
         ("unknown.toml", "[geometry]\nr1 = 0.15\nfoo = 1\n"),
@@ -32,6 +32,23 @@ fn setup(dir: &Path) {
         ("nan.csv", "x0,y0,z0,x1,y1,z1\n-0.15,0,-0.45,abc,0,-0.45\n"),
         ("empty.csv", "x0,y0,z0,x1,y1,z1\n"),
         ("far.csv", "x0,y0,z0,x1,y1,z1\n-0.15,0,-0.45,5,0,-0.45\n"),
+        // Zero bytes.
+        ("zero.csv", ""),
+        // A pose of two values, on line 5.
+        (
+            "short.toml",
+            "# moves\n\n[[move]]\nfrom = [-0.15, 0, -0.45]\nto = [0.15, 0]\n",
+        ),
+        // Move 2 (its [[move]] on line 5) is out of reach.
+        (
+            "far.toml",
+            "[[move]]\nfrom = [-0.15, 0, -0.45]\nto = [0.15, 0, -0.45]\n\n[[move]]\nto = [5, 0, -0.45]\n",
+        ),
+        // Move 2 (line 4) does not start where move 1 ends.
+        (
+            "gap.toml",
+            "[[move]]\nfrom = [-0.15, 0, -0.45]\nto = [0.15, 0, -0.45]\n[[move]]\nfrom = [0.1, 0, -0.45]\nto = [0, 0, -0.45]\n",
+        ),
     ];
     for (name, text) in files {
         fs::write(dir.join(name), text).unwrap();
@@ -172,7 +189,131 @@ const CASES: &[(&[&str], &[&str])] = &[
     ),
     (
         &["plan", "--dt", "1e-12", "--out", "keep.csv"],
-        &["--dt", "too small"],
+        &["rrss: --dt 1e-12 s: too small for the move", "0.343397 s"],
+    ),
+    // Too many setpoints is blamed on what makes the path long (issue
+    // 19, item 13), not on --dt.
+    (
+        &["plan", "--amax", "1e-300", "--out", "keep.csv"],
+        &["rrss: --amax 1e-300 m/s^2: the move lasts", "2^30"],
+    ),
+    (
+        &["plan", "--amax-traverse", "1e-300", "--out", "keep.csv"],
+        &["rrss: --amax-traverse 1e-300 m/s^2:", "traverse leg"],
+    ),
+    (
+        &["plan", "--vmax", "1e-9", "--out", "keep.csv"],
+        &["rrss: --vmax 1e-09 m/s: the move lasts 3.005e+08 s", "2^30"],
+    ),
+    (
+        &[
+            "plan",
+            "--to",
+            "0.15,0,-0.45,0.1",
+            "--rotation-amax",
+            "1e-300",
+            "--out",
+            "keep.csv",
+        ],
+        &["rrss: --rotation-amax 1e-300 rad/s^2:", "2^30"],
+    ),
+    (
+        &[
+            "plan",
+            "--to",
+            "0.15,0,-0.45,0.1",
+            "--rotation-vmax",
+            "1e-12",
+            "--out",
+            "keep.csv",
+        ],
+        &["rrss: --rotation-vmax 1e-12 rad/s:", "2^30"],
+    ),
+    (
+        &["plan", "--cycle", "--dwell", "1e9", "--out", "keep.csv"],
+        &["rrss: --dwell 1e+09 s: the cycle lasts 2e+09 s", "2^30"],
+    ),
+    (
+        &["plot", "--cycle", "--dwell", "1e9", "--out", "keep.svg"],
+        &["rrss: --dwell 1e+09 s: the cycle lasts", "2^30"],
+    ),
+    // The lift leg's length is the lift (the core's `lift.distance`).
+    (
+        &["plan", "--lift", "1e300", "--out", "keep.csv"],
+        &["rrss: --lift: lift.distance"],
+    ),
+    // Numbers in messages are short.
+    (
+        &["plan", "--from", "1e300,0,-0.45", "--out", "keep.csv"],
+        &["rrss: --from (1e+300, 0, -0.45, 0): pose unreachable"],
+    ),
+    (
+        &[
+            "plan",
+            "--lift",
+            "0.1",
+            "--descent",
+            "0.30000000000000004",
+            "--out",
+            "keep.csv",
+        ],
+        &["--descent 0.3 m disagrees with --lift 0.1 m"],
+    ),
+    // A period not shorter than the path (item 14).
+    (
+        &["plan", "--dt", "10", "--out", "keep.csv"],
+        &["rrss: --dt 10 s: not shorter than the move, which lasts 0.343397 s"],
+    ),
+    (
+        &["plan", "--dt", "0.343397", "--out", "keep.csv"],
+        &["rrss: --dt 0.343397 s: not shorter than the move"],
+    ),
+    (
+        &[
+            "plan", "--cycle", "--dwell", "1", "--dt", "5", "--out", "keep.csv",
+        ],
+        &["rrss: --dt 5 s: not shorter than the cycle, which lasts 2.68679 s"],
+    ),
+    (
+        &["moves", "m.csv", "--dt", "10", "--out", "keep.csv"],
+        &["rrss: --dt 10 s: not shorter than the move"],
+    ),
+    (
+        &["plot", "--dt", "1", "--out", "keep.svg"],
+        &["rrss: --dt 1 s: not shorter than the move"],
+    ),
+    // The size guard (item 12): estimated before writing.
+    (
+        &[
+            "plan", "--cycle", "--dwell", "1e5", "--dt", "0.001", "--out", "keep.csv",
+        ],
+        &[
+            "rrss: --max-size 1 GiB: the setpoint file would be about 19.",
+            "GiB (200000688 rows",
+            "--dwell 100000 s",
+        ],
+    ),
+    (
+        &["plan", "--cycle", "--dwell", "1e5", "--dt", "0.001"],
+        &["rrss: --max-size 1 GiB: the setpoint file would be about"],
+    ),
+    (
+        &["plan", "--max-size", "50K", "--out", "keep.csv"],
+        &["rrss: --max-size 50 KiB: the setpoint file would be about 8"],
+    ),
+    (
+        &[
+            "moves", "m.csv", "--dwell", "1e5", "--dt", "0.0001", "--out", "keep.csv",
+        ],
+        &["rrss: --max-size 1 GiB", "--dwell 100000 s"],
+    ),
+    (
+        &["plot", "--dt", "1e-8", "--out", "keep.svg"],
+        &["rrss: --max-size 1 GiB: the SVG file would be about"],
+    ),
+    (
+        &["plan", "--max-size", "lots", "--out", "keep.csv"],
+        &["--max-size", "lots"],
     ),
     (&["plan", "--dk", "0", "--out", "keep.csv"], &["--dk"]),
     (
@@ -285,7 +426,7 @@ const CASES: &[(&[&str], &[&str])] = &[
     // moves
     (
         &["moves", "missing.csv", "--out", "keep.csv"],
-        &["missing.csv", "cannot read"],
+        &["rrss: missing.csv: cannot read"],
     ),
     (
         &["moves", "gap.csv", "--out", "keep.csv"],
@@ -301,11 +442,34 @@ const CASES: &[(&[&str], &[&str])] = &[
     ),
     (
         &["moves", "empty.csv", "--out", "keep.csv"],
-        &["empty.csv", "no moves"],
+        &["rrss: empty.csv: no moves"],
     ),
     (
         &["moves", "bad.toml", "--out", "keep.csv"],
         &["bad.toml:4", "speed"],
+    ),
+    // Item 15: an empty file says so; TOML errors give lines.
+    (
+        &["moves", "zero.csv", "--out", "keep.csv"],
+        &["rrss: zero.csv: the file is empty"],
+    ),
+    (
+        &["moves", "short.toml", "--out", "keep.csv"],
+        &["rrss: short.toml:5: move 1: to:", "2 value(s)"],
+    ),
+    (
+        &["moves", "far.toml", "--out", "keep.csv"],
+        &[
+            "rrss: far.toml: move 2 (line 5): to (5, 0, -0.45, 0)",
+            "unreachable",
+        ],
+    ),
+    (
+        &["moves", "gap.toml", "--out", "keep.csv"],
+        &[
+            "rrss: gap.toml: move 2 (line 4): from",
+            "previous move ends",
+        ],
     ),
     (
         &["moves", "far.csv", "--out", "keep.csv"],
@@ -355,6 +519,15 @@ const CASES: &[(&[&str], &[&str])] = &[
         &["--to", "unreachable"],
     ),
     (&["plot", "--out", "keep.svg", "--dt", "0"], &["--dt"]),
+    // Item 15: plot writes SVG only.
+    (
+        &["plot", "--out", "x.png"],
+        &["rrss: --out x.png: rrss plot writes SVG only"],
+    ),
+    (
+        &["plot", "--out", "keep.PDF"],
+        &["--out keep.PDF", "SVG only"],
+    ),
     (
         &["plot", "--out", "keep.svg", "--units", "counts"],
         &["--units"],
@@ -363,6 +536,21 @@ const CASES: &[(&[&str], &[&str])] = &[
     (&[], &["a subcommand is required"]),
     (&["--robot", "m.csv"], &["a subcommand is required"]),
 ];
+
+/// Words no message may contain: flags that do not exist where they are
+/// named, a stray placeholder, a parameter named as its own flag.
+const NEVER: &[&str] = &[
+    "rrss: FILE ",
+    "missing column `x0`",
+    "--distance: lift.distance",
+    "velocity: velocity",
+];
+
+/// The longest run of digits in `s` (a number printed in full, such as
+/// 1e300 or 0.34350000000000003, has a long one).
+fn longest_digit_run(s: &str) -> Option<usize> {
+    s.split(|c: char| !c.is_ascii_digit()).map(str::len).max()
+}
 
 #[test]
 fn bad_inputs_exit_2_name_the_problem_and_change_no_file() {
@@ -388,6 +576,14 @@ fn bad_inputs_exit_2_name_the_problem_and_change_no_file() {
             if !err.contains(w) {
                 why.push(format!("no `{w}` in the message"));
             }
+        }
+        for w in NEVER {
+            if err.contains(w) {
+                why.push(format!("`{w}` in the message"));
+            }
+        }
+        if let Some(run) = longest_digit_run(&err).filter(|n| *n > 12) {
+            why.push(format!("a number of {run} digits in the message"));
         }
         if !out.stdout.is_empty() {
             why.push(format!(
@@ -468,4 +664,41 @@ fn success_replaces_and_failure_keeps() {
         .code(2);
     assert_eq!(fs::read(&p).unwrap(), good);
     assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+/// NEEDS THE CORE (issue 19, items 6 and 13): a peak acceleration so
+/// large that the motion law's states overflow must be refused by the
+/// core naming the leg's `a_max` (`Error::param()` = `lift.a_max`, or
+/// another leg's), which the CLI maps to `--amax` (or `--amax-LEG`).
+/// Today the core plans the legs (Ok, with infinite jerk coefficients)
+/// and the k_mix search fails on the path's own `velocity`, which no
+/// flag sets: the message cannot name the flag. Run with `--ignored`
+/// once the core's finite-result checks are in; do not weaken it.
+#[test]
+#[ignore = "needs the core to refuse an overflowing a_max naming it (issue 19, item 6)"]
+fn huge_amax_is_blamed_on_amax() {
+    let dir = tempfile::tempdir().unwrap();
+    fs::write(dir.path().join("keep.csv"), "old\n").unwrap();
+    for (args, flag) in [
+        (&["--amax", "1e300"][..], "rrss: --amax: "),
+        (&["--amax", "1e150"][..], "rrss: --amax: "),
+        (&["--amax-traverse", "1e300"][..], "rrss: --amax-traverse: "),
+    ] {
+        let out = rrss(dir.path())
+            .arg("plan")
+            .args(args)
+            .args(["--out", "keep.csv"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.starts_with(flag) && err.contains("a_max"),
+            "{args:?}: {err}"
+        );
+        assert_eq!(
+            fs::read_to_string(dir.path().join("keep.csv")).unwrap(),
+            "old\n"
+        );
+    }
 }

@@ -94,6 +94,46 @@ fn time_column_is_spaced_by_dt_and_row_count_matches_the_duration() {
     }
 }
 
+/// `t_s` reads as the period's multiples (issue 19, item 15): at dt =
+/// 0.001 the last row of the standard move is at `0.344`, not at the
+/// f64 product's `0.34400000000000003`; every time has no more decimals
+/// than dt.
+#[test]
+fn times_are_written_as_decimal_multiples_of_the_period() {
+    for (dt, decimals, extra) in [
+        ("0.001", 3, &[][..]),
+        ("0.0005", 4, &["--cycle", "--dwell", "0.1"][..]),
+        ("0.00037", 5, &[][..]),
+        ("1e-4", 4, &["--state", "full"][..]),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        rrss(dir.path())
+            .args(["plan", "--out", "p.csv", "--dt", dt])
+            .args(extra)
+            .assert()
+            .success();
+        let text = fs::read_to_string(dir.path().join("p.csv")).unwrap();
+        let dt: f64 = dt.parse().unwrap();
+        for (i, line) in text.lines().skip(1).enumerate() {
+            let t = line.split(',').next().unwrap();
+            // The exact decimal multiple: i * dt to `decimals` places
+            // (the f64 product is far closer than half a unit of the
+            // last place), without trailing zeros.
+            let exact = format!("{:.decimals$}", i as f64 * dt);
+            let exact = exact.trim_end_matches('0');
+            let exact = if exact.ends_with('.') {
+                format!("{exact}0")
+            } else {
+                exact.to_string()
+            };
+            assert_eq!(t, exact, "dt {dt}, row {i}");
+        }
+        if dt == 0.001 {
+            assert!(text.lines().last().unwrap().starts_with("0.344,"));
+        }
+    }
+}
+
 #[test]
 fn json_summary_reports_the_choice_and_the_limits() {
     let dir = tempfile::tempdir().unwrap();
@@ -296,6 +336,31 @@ fn cycle_goes_there_and_back_with_dwells() {
             assert_eq!(r[1..5], PLACE, "t = {}", r[0]);
         }
     }
+}
+
+/// The size guard estimates the file before writing it (issue 19, item
+/// 12): the default plan's 82 KiB pass a limit a little above and are
+/// refused a little below, and `unlimited` lifts the limit.
+#[test]
+fn the_size_guard_is_close_to_the_real_size() {
+    let dir = tempfile::tempdir().unwrap();
+    for (limit, ok) in [
+        ("76K", false),
+        ("0", false),
+        ("88K", true),
+        ("unlimited", true),
+    ] {
+        let out = rrss(dir.path())
+            .args(["plan", "--out", "p.csv", "--max-size", limit])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.success(), ok, "--max-size {limit}");
+        if !ok {
+            assert!(!dir.path().join("p.csv").exists(), "--max-size {limit}");
+        }
+    }
+    let real = fs::metadata(dir.path().join("p.csv")).unwrap().len();
+    assert!((76 * 1024..88 * 1024).contains(&real), "{real} bytes");
 }
 
 #[test]
