@@ -241,7 +241,7 @@ impl Explain {
                 Limit::Clearance => self
                     .clearance_z
                     .map(|z| format!("--clearance-z {} m", num(z))),
-                Limit::ArmJerk | Limit::MotorTorque | Limit::MotorRms => None,
+                Limit::ArmJerk | Limit::MotorTorque | Limit::MotorRms | Limit::ReachWindow => None,
             };
         }
         let param = e.param()?;

@@ -131,6 +131,8 @@ pub enum Limit {
     MotorRms,
     /// Obstacle clearance height (m).
     Clearance,
+    /// The reach window along a belt (m).
+    ReachWindow,
 }
 
 impl Limit {
@@ -145,6 +147,7 @@ impl Limit {
             Limit::MotorTorque => "torque_max",
             Limit::MotorRms => "torque_rms_max",
             Limit::Clearance => "z_min",
+            Limit::ReachWindow => "window_end",
         })
     }
 }
@@ -158,6 +161,7 @@ impl fmt::Display for Limit {
             Limit::MotorTorque => "motor torque limit",
             Limit::MotorRms => "RMS motor torque limit",
             Limit::Clearance => "obstacle clearance",
+            Limit::ReachWindow => "belt reach window",
         })
     }
 }

@@ -3,11 +3,13 @@
 //! ([`arm_peaks`](mod@arm_peaks), sampled by [`sampling`]), the choice of
 //! the overlap k_mix ([`kmix`]), the fastest feasible acceleration
 //! ([`scaling`]) and the fastest k_mix and per-leg accelerations
-//! ([`search`]), what a move asks of the motors ([`duty`]), and the
+//! ([`search`]), what a move asks of the motors ([`duty`]), picking from a moving belt
+//! ([`belt`]), and the
 //! time-optimal traversal of a plan's path, the bound of every plan on it
 //! ([`time_optimal`](mod@time_optimal)).
 
 pub mod arm_peaks;
+pub mod belt;
 pub mod duty;
 pub mod gate;
 pub mod kmix;
@@ -17,6 +19,7 @@ pub mod search;
 pub mod time_optimal;
 
 pub use arm_peaks::{arm_peaks, ArmLimits, ArmPeaks, Peak};
+pub use belt::{Belt, BeltPick, Item, MoveSpec, PickSpec, TrackedPlan, Tracking};
 pub use duty::{DutyUse, MotorDuty};
 pub use gate::{CartesianState, GateLegs, GateMove, GatePlan, GateSpec, Leg, LegLimit, LegSpec};
 pub use kmix::{Clearance, Constraints, KMix, KMixRule, Selection, SweepRow};

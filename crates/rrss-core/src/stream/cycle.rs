@@ -6,7 +6,7 @@ use super::Trajectory;
 use crate::error::Limit;
 use crate::lanes::{PoseBlock, BLOCK};
 use crate::plan::{
-    fastest, ArmLimits, CartesianState, GateLegs, GateMove, GatePlan, GateSpec, MotorDuty,
+    fastest, ArmLimits, CartesianState, GateLegs, GateMove, GatePlan, GateSpec, MotorDuty, Tracking,
 };
 use crate::real::{c, non_negative, positive, Real};
 use crate::robot::Robot;
@@ -53,6 +53,7 @@ impl<T: Real> Cycle<T> {
             Piece {
                 start: T::zero(),
                 plan: &self.forward,
+                tracking: Tracking::none(),
                 from: None,
                 until: Some(t_back),
             }
@@ -60,6 +61,7 @@ impl<T: Real> Cycle<T> {
             Piece {
                 start: t_back,
                 plan: &self.back,
+                tracking: Tracking::none(),
                 from: Some(t_back),
                 until: None,
             }

@@ -1,10 +1,13 @@
 //! Sequences of gate moves with dwells: a work cycle of many picks and
-//! places, one continuous trajectory, over a slice the caller owns.
+//! places, one continuous trajectory, over a slice the caller owns. A
+//! move may track a belt ([`Tracking`]): it then starts or ends moving,
+//! and its dwell follows its end velocity (a grip on the belt).
 
 use super::trajectory::{poses_one_by_one, states_one_by_one};
 use super::Trajectory;
 use crate::lanes::{PoseBlock, BLOCK};
-use crate::plan::{CartesianState, GatePlan};
+use crate::plan::belt::add_xy;
+use crate::plan::{CartesianState, GatePlan, TrackedPlan, Tracking};
 use crate::real::{c, non_negative, Real};
 use crate::Error;
 use nalgebra::Vector4;
@@ -16,13 +19,17 @@ pub fn join_tolerance<T: Real>() -> T {
     c::<T>(1e-9).max(T::default_epsilon() * c(16.0))
 }
 
-/// One move of a [`Sequence`]: a gate plan and the rest after it.
+/// One move of a [`Sequence`]: a gate plan, the belt tracking superposed
+/// on it, and the dwell after it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Move<T> {
     /// The move.
     pub plan: GatePlan<T>,
-    /// Rest at the move's place pose before the next move starts (s,
-    /// finite, >= 0).
+    /// The velocity blend superposed on the plan ([`Tracking::none`] for
+    /// a move between poses at rest).
+    pub tracking: Tracking<T>,
+    /// Time at the move's end before the next move starts (s, finite,
+    /// >= 0): at rest, or following the end velocity of the tracking.
     pub dwell: T,
     /// Start time in the sequence (s), written by [`Sequence::new`].
     start: T,
@@ -34,9 +41,32 @@ impl<T: Real> Move<T> {
     pub fn new(plan: GatePlan<T>, dwell: T) -> Self {
         Move {
             plan,
+            tracking: Tracking::none(),
             dwell,
             start: T::zero(),
         }
+    }
+
+    /// A tracked move followed by `dwell` (s) at its end velocity.
+    pub fn tracked(tracked: TrackedPlan<T>, dwell: T) -> Self {
+        Move {
+            plan: tracked.plan,
+            tracking: tracked.tracking,
+            dwell,
+            start: T::zero(),
+        }
+    }
+
+    /// Where the move starts (m, rad).
+    pub fn start_pose(&self) -> Vector4<T> {
+        self.plan.legs().gate.pick
+    }
+
+    /// Where its dwell ends (m, rad): the place pose, moved by the
+    /// tracking and by the dwell at the end velocity.
+    pub fn end_pose(&self) -> Vector4<T> {
+        let moved = self.tracking.total() + self.tracking.v1 * self.dwell;
+        add_xy(self.plan.legs().gate.place, moved)
     }
 
     /// Start time of the move in its sequence (s): the durations and
@@ -48,8 +78,9 @@ impl<T: Real> Move<T> {
 
 /// Gate moves one after another, each followed by its dwell: a
 /// [`Trajectory`] of `sum(duration + dwell)` (s), continuous in pose,
-/// velocity and acceleration (every move starts and ends at rest, where
-/// the previous one ended).
+/// velocity and acceleration (every move starts where and with the
+/// velocity the previous one ended; the gates start and end at rest and
+/// the tracking blends have no acceleration at their ends).
 ///
 /// Allocation-free: it borrows the caller's moves. Before the start it
 /// rests at the first move's pick pose, from the end on at the last
@@ -62,32 +93,36 @@ pub struct Sequence<'a, T> {
 
 impl<'a, T: Real> Sequence<'a, T> {
     /// The sequence of `moves` (at least one), in order. Checks that
-    /// every dwell is finite and >= 0 and that every move starts where the
-    /// previous one ends, to [`join_tolerance`] in every coordinate, and
-    /// writes each move's start time ([`Move::start`]).
+    /// every dwell is finite and >= 0 and that every move starts where and
+    /// with the velocity the previous one ends (with its dwell), to
+    /// [`join_tolerance`] in every coordinate (m, rad, m/s), and writes
+    /// each move's start time ([`Move::start`]).
     ///
     /// On error returns the index of the first bad move and why: its
-    /// dwell ([`Error::NonFinite`], [`Error::Negative`]) or its pick pose
-    /// ([`Error::OutOfRange`] on `pick`); an empty slice is
-    /// [`Error::OutOfRange`] on `moves` at index 0.
+    /// dwell ([`Error::NonFinite`], [`Error::Negative`]), its pick pose or
+    /// start velocity ([`Error::OutOfRange`] on `pick` or `v0`); an empty
+    /// slice is [`Error::OutOfRange`] on `moves` at index 0.
     pub fn new(moves: &'a mut [Move<T>]) -> Result<Self, (usize, Error)> {
         if moves.is_empty() {
             return Err((0, Error::out_of_range("moves", "a sequence needs a move")));
         }
         let tolerance = join_tolerance::<T>();
         let mut t = T::zero();
-        let mut end: Option<Vector4<T>> = None;
+        let mut end: Option<(Vector4<T>, nalgebra::Vector2<T>)> = None;
         for (i, m) in moves.iter_mut().enumerate() {
             let dwell = non_negative(m.dwell, "dwell").map_err(|e| (i, e))?;
-            let gate = &m.plan.legs().gate;
-            if let Some(end) = end {
+            if let Some((pose, velocity)) = end {
                 // `!(d <= tol)`: NaN fails too.
-                if !((gate.pick - end).amax() <= tolerance) {
+                if !((m.start_pose() - pose).amax() <= tolerance) {
                     let why = "must be where the previous move ends";
                     return Err((i, Error::out_of_range("pick", why)));
                 }
+                if !((m.tracking.v0 - velocity).amax() <= tolerance) {
+                    let why = "must be the velocity the previous move ends with";
+                    return Err((i, Error::out_of_range("v0", why)));
+                }
             }
-            end = Some(gate.place);
+            end = Some((m.end_pose(), m.tracking.v1));
             m.start = t;
             t += m.plan.duration() + dwell;
         }
@@ -117,6 +152,7 @@ impl<'a, T: Real> Sequence<'a, T> {
         Piece {
             start: m.start,
             plan: &m.plan,
+            tracking: m.tracking,
             from: (i > 0).then_some(m.start),
             until: moves.get(i + 1).map(|n| n.start),
         }
@@ -149,12 +185,13 @@ impl<T: Real> Trajectory<T> for Sequence<'_, T> {
 }
 
 /// A gate plan in a longer trajectory (a [`Sequence`] or a
-/// [`super::Cycle`]): where it starts (s), and the times it runs for,
-/// `from <= t < until` (`None`: unbounded on that side).
+/// [`super::Cycle`]): where it starts (s), its tracking, and the times it
+/// runs for, `from <= t < until` (`None`: unbounded on that side).
 #[derive(Clone, Copy)]
 pub(super) struct Piece<'p, T> {
     pub(super) start: T,
     pub(super) plan: &'p GatePlan<T>,
+    pub(super) tracking: Tracking<T>,
     pub(super) from: Option<T>,
     pub(super) until: Option<T>,
 }
@@ -167,16 +204,41 @@ impl<T: Real> Piece<'_, T> {
         self.from.is_none_or(|a| t >= a) & self.until.is_none_or(|b| t < b)
     }
 
-    /// The plan's state at trajectory time `t` (s).
+    /// The plan's state at trajectory time `t` (s), tracking included.
     #[inline(always)]
     pub(super) fn state(&self, t: T) -> CartesianState<T> {
-        self.plan.state(t - self.start)
+        let u = t - self.start;
+        let mut s = self.plan.state(u);
+        if !self.tracking.is_none() {
+            let d = self.tracking.state(u);
+            s.pose = add_xy(s.pose, d.d);
+            s.velocity = add_xy(s.velocity, d.v);
+            s.acceleration = add_xy(s.acceleration, d.a);
+        }
+        s
     }
 
-    /// The plan's pose at trajectory time `t` (s).
+    /// The plan's pose at trajectory time `t` (s), tracking included.
     #[inline(always)]
     pub(super) fn pose(&self, t: T) -> Vector4<T> {
-        self.plan.pose(t - self.start)
+        let u = t - self.start;
+        let pose = self.plan.pose(u);
+        if self.tracking.is_none() {
+            pose
+        } else {
+            add_xy(pose, self.tracking.displacement(u))
+        }
+    }
+
+    /// Adds the tracking's displacement at the local times `u` to the x
+    /// and y lanes of `block` (as [`Piece::pose`] does one at a time).
+    #[inline(always)]
+    fn track_block(&self, u: &[T; BLOCK], block: &mut PoseBlock<T>) {
+        for (k, &u) in u.iter().enumerate() {
+            let d = self.tracking.displacement(u);
+            block[0][k] += d.x;
+            block[1][k] += d.y;
+        }
     }
 }
 
@@ -192,7 +254,11 @@ pub(super) fn pose_block_of<'p, T: Real + 'p>(
 ) {
     let p = piece(t[0]);
     if t.iter().fold(true, |all, &t| all & p.holds(t)) {
-        p.plan.pose_block(&t.map(|t| t - p.start), block);
+        let u = t.map(|t| t - p.start);
+        p.plan.pose_block(&u, block);
+        if !p.tracking.is_none() {
+            p.track_block(&u, block);
+        }
     } else {
         poses_one_by_one(t, block, |t| piece(t).pose(t));
     }
@@ -206,7 +272,7 @@ pub(super) fn state_block_of<'p, T: Real + 'p>(
     piece: impl Fn(T) -> Piece<'p, T>,
 ) -> [PoseBlock<T>; 3] {
     let p = piece(t[0]);
-    if t.iter().fold(true, |all, &t| all & p.holds(t)) {
+    if t.iter().fold(true, |all, &t| all & p.holds(t)) && p.tracking.is_none() {
         p.plan.state_block(&t.map(|t| t - p.start))
     } else {
         states_one_by_one(t, |t| piece(t).state(t))

@@ -2,7 +2,7 @@
 
 use crate::lanes::{PoseBlock, BLOCK};
 use crate::plan::time_optimal::TimeOptimal;
-use crate::plan::{CartesianState, GatePlan};
+use crate::plan::{CartesianState, GatePlan, TrackedPlan};
 use crate::real::Real;
 use nalgebra::Vector4;
 
@@ -17,7 +17,9 @@ use nalgebra::Vector4;
 pub trait Trajectory<T: Real> {
     /// Duration (s).
     fn duration(&self) -> T;
-    /// Pose, velocity and acceleration at `t` (s), at rest outside `[0, duration]`.
+    /// Pose, velocity and acceleration at `t` (s); outside `[0, duration]`
+    /// it holds its end states (at rest, or moving on at a tracked move's
+    /// end velocity).
     fn state(&self, t: T) -> CartesianState<T>;
     /// Pose only at `t` (s): `state(t).pose` bit for bit; override where
     /// it is cheaper than `state` (the positions-only setpoint).
@@ -101,5 +103,17 @@ impl<T: Real> Trajectory<T> for TimeOptimal<'_, T> {
     }
     fn pose(&self, t: T) -> Vector4<T> {
         self.plan().pose(self.path_state(t).3)
+    }
+}
+
+impl<T: Real> Trajectory<T> for TrackedPlan<T> {
+    fn duration(&self) -> T {
+        TrackedPlan::duration(self)
+    }
+    fn state(&self, t: T) -> CartesianState<T> {
+        self.state_with_jerk(t).0
+    }
+    fn pose(&self, t: T) -> Vector4<T> {
+        TrackedPlan::pose(self, t)
     }
 }
