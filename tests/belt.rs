@@ -337,3 +337,81 @@ fn a_static_target_is_the_gate_itself() {
     assert_eq!(tracked.plan, plain);
     assert!(tracked.tracking.is_none());
 }
+
+#[test]
+fn a_queue_streams_what_a_sequence_of_the_same_moves_does() {
+    use rrss_core::stream::Queue;
+    let mut rng = Rng::new(18);
+    let belt = belt(&mut rng, 0.4);
+    let mut how = how(&mut rng);
+    how.grip = 0.03;
+    let home = Vector4::new(0.0, 0.0, -0.45, 0.0);
+    // Plan a run of picks up front (the reference).
+    let (mut from, mut free) = (home, 0.0);
+    // Moves with when they should start: a pick may wait for its item to
+    // enter the window (the sequence rests that long after the move
+    // before).
+    let mut all: Vec<(Move<f64>, f64)> = Vec::new();
+    let mut reference: Vec<Move<f64>> = Vec::new();
+    let mut waited = false;
+    while all.len() < 8 {
+        let (item, _, place) = scene(&mut rng, &belt);
+        let item = Item {
+            latch: free,
+            ..item
+        };
+        let Ok(pick) = plan_pick(&belt, &item, &from, free, &place, &how) else {
+            continue;
+        };
+        let wait = pick.start - free;
+        if wait > 0.0 && !reference.is_empty() {
+            reference.last_mut().unwrap().dwell += wait;
+            waited = true;
+        } else if wait > 0.0 {
+            continue;
+        }
+        let [approach, retreat] = moves(&pick, 0.02);
+        all.push((approach, pick.start));
+        all.push((retreat, pick.pick_time() + pick.grip));
+        reference.extend([approach, retreat]);
+        from = place;
+        free = pick.end_time() + 0.02;
+    }
+    assert!(waited, "the run should include a wait for the window");
+    let seq = Sequence::new(&mut reference).unwrap();
+    // Stream at 1 kHz, pushing a pick (both its moves) whenever two
+    // slots are free.
+    let mut queue = Queue::<f64, 3>::new(home, 0.0).unwrap();
+    let mut next = 0;
+    let dt = 1e-3;
+    for i in 0..=(seq.duration() / dt) as usize {
+        let t = i as f64 * dt;
+        while next < all.len() && queue.free() >= 2 {
+            for (k, (m, at)) in all[next..next + 2].iter().enumerate() {
+                let start = queue.push(*m, *at).unwrap();
+                assert!((start - seq.moves()[next + k].start()).abs() < 1e-12);
+            }
+            next += 2;
+        }
+        let (a, b) = (queue.state(t), seq.state(t));
+        assert!((a.pose - b.pose).amax() < 1e-12, "at {t}");
+        assert!(
+            (a.velocity - b.velocity).amax() < 1e-9
+                && (a.acceleration - b.acceleration).amax() < 1e-6
+        );
+    }
+    assert_eq!(next, all.len());
+    // Full, bad joins, and too late behind a moving end are refused.
+    let (first, second) = (all[0].0, all[1].0);
+    let mut q = Queue::<f64, 1>::new(first.start_pose(), 0.0).unwrap();
+    q.push(first, 0.0).unwrap();
+    assert_eq!(
+        q.push(second, 0.0).unwrap_err(),
+        Error::BufferTooSmall { needed: 2 }
+    );
+    let mut q = Queue::<f64, 2>::new(first.start_pose(), 0.0).unwrap();
+    assert_eq!(q.push(second, 0.0).unwrap_err().param().unwrap(), "pick");
+    q.push(first, 0.0).unwrap();
+    let late = first.plan.duration() + first.dwell + 1.0;
+    assert_eq!(q.push(second, late).unwrap_err().param().unwrap(), "at");
+}

@@ -146,6 +146,16 @@ pub struct TrackingState<T> {
     pub j: Vector2<T>,
 }
 
+impl<T: Real> TrackingState<T> {
+    /// Adds the displacement and its rates to a state's x and y.
+    #[inline(always)]
+    pub(crate) fn add_to(&self, s: &mut super::CartesianState<T>) {
+        s.pose = add_xy(s.pose, self.d);
+        s.velocity = add_xy(s.velocity, self.v);
+        s.acceleration = add_xy(s.acceleration, self.a);
+    }
+}
+
 impl<T: Real> Tracking<T> {
     /// No tracking: both velocities zero.
     pub fn none() -> Self {
@@ -273,9 +283,7 @@ impl<T: Real> TrackedPlan<T> {
         let (mut s, mut jerk) = self.plan.state_with_jerk(t);
         if !self.tracking.is_none() {
             let d = self.tracking.state(t);
-            s.pose = add_xy(s.pose, d.d);
-            s.velocity = add_xy(s.velocity, d.v);
-            s.acceleration = add_xy(s.acceleration, d.a);
+            d.add_to(&mut s);
             jerk = add_xy(jerk, d.j);
         }
         (s, jerk)

@@ -57,6 +57,12 @@ impl<T: Real> Move<T> {
         }
     }
 
+    /// The move's state at its own time `u` (s), tracking included; its
+    /// dwell after it is at rest, or follows the end velocity.
+    pub fn state(&self, u: T) -> CartesianState<T> {
+        tracked_state(&self.plan, &self.tracking, u)
+    }
+
     /// Where the move starts (m, rad).
     pub fn start_pose(&self) -> Vector4<T> {
         self.plan.legs().gate.pick
@@ -207,15 +213,7 @@ impl<T: Real> Piece<'_, T> {
     /// The plan's state at trajectory time `t` (s), tracking included.
     #[inline(always)]
     pub(super) fn state(&self, t: T) -> CartesianState<T> {
-        let u = t - self.start;
-        let mut s = self.plan.state(u);
-        if !self.tracking.is_none() {
-            let d = self.tracking.state(u);
-            s.pose = add_xy(s.pose, d.d);
-            s.velocity = add_xy(s.velocity, d.v);
-            s.acceleration = add_xy(s.acceleration, d.a);
-        }
-        s
+        tracked_state(self.plan, &self.tracking, t - self.start)
     }
 
     /// The plan's pose at trajectory time `t` (s), tracking included.
@@ -240,6 +238,17 @@ impl<T: Real> Piece<'_, T> {
             block[1][k] += d.y;
         }
     }
+}
+
+/// The state of `plan` with `tracking` superposed at the plan's time `u`
+/// (s).
+#[inline(always)]
+fn tracked_state<T: Real>(plan: &GatePlan<T>, tracking: &Tracking<T>, u: T) -> CartesianState<T> {
+    let mut s = plan.state(u);
+    if !tracking.is_none() {
+        tracking.state(u).add_to(&mut s);
+    }
+    s
 }
 
 /// [`Trajectory::pose_block`] of a trajectory whose piece at time `t` is
