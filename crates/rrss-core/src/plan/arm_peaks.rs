@@ -22,8 +22,8 @@
 //! piece (on 3,000 random plans of every law, legs of 0.5 to 2,000 m/s^2,
 //! the worst shortfall was 6e-8).
 
-use super::gate::GatePlan;
 use super::sampling::for_each_sample;
+use super::sampling::Scanned;
 use crate::error::Limit;
 use crate::maximize::golden;
 use crate::real::{c, Real};
@@ -256,9 +256,9 @@ struct Arms<T> {
 }
 
 /// The arms at time `t` of `plan`: with the torques only if wanted.
-fn arms_at<T: Real>(
+fn arms_at<T: Real, P: Scanned<T> + ?Sized>(
     robot: &Robot<T>,
-    plan: &GatePlan<T>,
+    plan: &P,
     t: T,
     torque: bool,
 ) -> Result<Arms<T>, Error> {
@@ -281,9 +281,9 @@ fn arms_at<T: Real>(
 }
 
 /// The arms' full motion at time `t` of `plan`.
-pub(crate) fn motion_at<T: Real>(
+pub(crate) fn motion_at<T: Real, P: Scanned<T> + ?Sized>(
     robot: &Robot<T>,
-    plan: &GatePlan<T>,
+    plan: &P,
     t: T,
 ) -> Result<ArmMotion<T>, Error> {
     let (s, jerk) = plan.state_with_jerk(t);
@@ -315,9 +315,9 @@ fn quantities<T: Real>(a: &Arms<T>, next: Option<(&Arms<T>, T)>) -> Quantities<T
 
 /// The largest of each quantity over the chains at time `t` (values only;
 /// zero for those not wanted).
-pub(crate) fn arm_maxima<T: Real>(
+pub(crate) fn arm_maxima<T: Real, P: Scanned<T> + ?Sized>(
     robot: &Robot<T>,
-    plan: &GatePlan<T>,
+    plan: &P,
     t: T,
     wants: Wants,
 ) -> Result<[T; 4], Error> {
@@ -326,7 +326,10 @@ pub(crate) fn arm_maxima<T: Real>(
 }
 
 /// Peak arm velocity, acceleration and jerk and motor torque along `plan`.
-pub fn arm_peaks<T: Real>(robot: &Robot<T>, plan: &GatePlan<T>) -> Result<ArmPeaks<T>, Error> {
+pub fn arm_peaks<T: Real, P: Scanned<T> + ?Sized>(
+    robot: &Robot<T>,
+    plan: &P,
+) -> Result<ArmPeaks<T>, Error> {
     match scan(robot, plan, None, Wants::ALL)? {
         Scan::Peaks(p, _) => Ok(p),
         // Not reached: without limits nothing is violated.
@@ -346,9 +349,9 @@ struct Candidate<T> {
 /// Samples and refines the peaks of what `wants` asks for beside |qd| and
 /// |qdd|; with `limits`, stops at the first sample or refined peak above
 /// a limit (the limits' own optional quantities are then followed too).
-pub(crate) fn scan<T: Real>(
+pub(crate) fn scan<T: Real, P: Scanned<T> + ?Sized>(
     robot: &Robot<T>,
-    plan: &GatePlan<T>,
+    plan: &P,
     limits: Option<&ArmLimits<T>>,
     wants: Wants,
 ) -> Result<Scan<T>, Error> {
@@ -487,9 +490,9 @@ pub(crate) fn scan<T: Real>(
 /// there is the larger one-sided limit, `|tau| + tau_c` of the torque
 /// without friction at the crossing ([`speed_crossing`]). Returns (value,
 /// time).
-fn coulomb_peak<T: Real>(
+fn coulomb_peak<T: Real, P: Scanned<T> + ?Sized>(
     robot: &Robot<T>,
-    plan: &GatePlan<T>,
+    plan: &P,
     i: usize,
     start: (T, T),
     t1: T,
@@ -511,9 +514,9 @@ fn coulomb_peak<T: Real>(
 /// sign `w0` at `t0` and of the other sign at `t1`, crosses zero, with
 /// the arms' motion there: Newton's method on the arm velocity (its slope
 /// is the acceleration), kept inside the bracket by bisection.
-pub(crate) fn speed_crossing<T: Real>(
+pub(crate) fn speed_crossing<T: Real, P: Scanned<T> + ?Sized>(
     robot: &Robot<T>,
-    plan: &GatePlan<T>,
+    plan: &P,
     i: usize,
     (mut t0, w0): (T, T),
     mut t1: T,

@@ -4,12 +4,13 @@
 //! the overlap k_mix ([`kmix`]), the fastest feasible acceleration
 //! ([`scaling`]) and the fastest k_mix and per-leg accelerations
 //! ([`search`]), what a move asks of the motors ([`duty`]), picking from a moving belt
-//! ([`belt`]), and the
+//! ([`belt`]) and a cell of many picks ([`cell`]), and the
 //! time-optimal traversal of a plan's path, the bound of every plan on it
 //! ([`time_optimal`](mod@time_optimal)).
 
 pub mod arm_peaks;
 pub mod belt;
+pub mod cell;
 pub mod duty;
 pub mod gate;
 pub mod kmix;

@@ -21,8 +21,51 @@
 //! a whole 3-4-5 or cycloidal leg in one segment gets samples for each of
 //! its bumps.
 
-use super::gate::GatePlan;
+use super::belt::TrackedPlan;
+use super::gate::{CartesianState, GatePlan};
 use crate::real::{c, Real};
+use nalgebra::Vector4;
+
+/// A trajectory whose arms' peaks can be scanned: a gate plan, or one
+/// with a belt's tracking term superposed ([`TrackedPlan`]). The scan
+/// follows the gate's pieces; the tracking blend is one smooth polynomial
+/// over the whole move and adds no breakpoint.
+pub trait Scanned<T: Real> {
+    /// The gate plan whose legs cut the scan into pieces.
+    fn gate(&self) -> &GatePlan<T>;
+    /// Pose, velocity, acceleration and jerk at `t` (s).
+    fn state_with_jerk(&self, t: T) -> (CartesianState<T>, Vector4<T>);
+    /// The pose at `t` (s).
+    fn pose(&self, t: T) -> Vector4<T>;
+}
+
+impl<T: Real> Scanned<T> for GatePlan<T> {
+    fn gate(&self) -> &GatePlan<T> {
+        self
+    }
+    #[inline(always)]
+    fn state_with_jerk(&self, t: T) -> (CartesianState<T>, Vector4<T>) {
+        GatePlan::state_with_jerk(self, t)
+    }
+    #[inline(always)]
+    fn pose(&self, t: T) -> Vector4<T> {
+        GatePlan::pose(self, t)
+    }
+}
+
+impl<T: Real> Scanned<T> for TrackedPlan<T> {
+    fn gate(&self) -> &GatePlan<T> {
+        &self.plan
+    }
+    #[inline(always)]
+    fn state_with_jerk(&self, t: T) -> (CartesianState<T>, Vector4<T>) {
+        TrackedPlan::state_with_jerk(self, t)
+    }
+    #[inline(always)]
+    fn pose(&self, t: T) -> Vector4<T> {
+        TrackedPlan::pose(self, t)
+    }
+}
 
 /// Sampling intervals per plan, shared among its pieces by length.
 pub const GRID: usize = 64;
@@ -83,10 +126,11 @@ fn feature_time<T: Real>(plan: &GatePlan<T>, t: T) -> Option<T> {
 /// (module docs), with a small signed step (s) that stays inside the
 /// sample's piece, for a one-sided difference (0 at the plan's end, at
 /// rest); stops at the first `Err`.
-pub(crate) fn for_each_sample<T: Real, E>(
-    plan: &GatePlan<T>,
+pub(crate) fn for_each_sample<T: Real, E, P: Scanned<T> + ?Sized>(
+    path: &P,
     mut f: impl FnMut(T, T) -> Result<(), E>,
 ) -> Result<(), E> {
+    let plan = path.gate();
     let total = plan.duration();
     let (ends, n) = piece_ends(plan);
     let count = |x: T| nalgebra::try_convert::<T, f64>(x.ceil()).map_or(0, |x| x.min(1e6) as usize);
