@@ -586,3 +586,150 @@ fn property_sweep_f64() {
 fn property_sweep_f32() {
     property_sweep::<f32>(cases(100_000), 1e-4);
 }
+
+/// The first error of a profile planned from (L, a_max, v_max), or the
+/// profile.
+fn planned<T: Real>(law: Law<T>, l: f64, a: f64, v: Option<f64>) -> Result<Profile<T>, Error> {
+    Profile::from_acceleration(law, t(l), t(a), v.map(t))
+}
+
+#[test]
+fn the_working_range_refuses_what_it_cannot_plan_naming_the_input() {
+    use rrss_core::{max_duration, WorkingRange};
+    assert_eq!(max_duration::<f32>(), 1e4);
+    assert_eq!(max_duration::<f64>(), 1e9);
+    let (r32, r64) = (
+        WorkingRange::<f32>::of_scalar(),
+        WorkingRange::<f64>::of_scalar(),
+    );
+    assert_eq!((r32.acceleration.min, r32.acceleration.max), (1e-6, 1e6));
+    assert_eq!((r64.duration.min, r64.duration.max), (1e-9, 1e9));
+    let law = Law::<f64>::corrected345();
+    let param = |r: Result<Profile<f64>, Error>| r.unwrap_err().param().unwrap().to_string();
+    // Issue 19's reproducers: a subnormal a_max (a 1e161 s profile of one
+    // bit of precision), a huge one (infinite coefficients), and the
+    // Python binding's 1.2e150 s plan at 1e-300.
+    for a in [5e-324, 1e155, 1e-300, f64::MAX] {
+        assert_eq!(param(planned(law, 0.3, a, None)), "a_max", "a_max {a}");
+    }
+    // Inside the range of a_max but too slow for the distance.
+    assert_eq!(param(planned(law, 1e12, 1e-12, None)), "a_max");
+    // The velocity limit: outside the range, or so small that the move
+    // lasts too long (f32's 4-5-6-7 at 3.3e-10 m/s once ended 63 times its
+    // distance away).
+    assert_eq!(param(planned(law, 0.3, 25.0, Some(1e-300))), "v_max");
+    let slow = planned::<f32>(
+        Law::Polynomial4567,
+        0.231_406_87,
+        0.129_757_84,
+        Some(3.334_076_3e-10),
+    );
+    assert_eq!(slow.unwrap_err().param().unwrap(), "v_max");
+    // Distances: beyond the range, or too short for a_max.
+    assert_eq!(param(planned(law, 1e300, 25.0, None)), "distance");
+    assert_eq!(param(planned(law, 5e-324, 25.0, None)), "distance");
+    assert_eq!(param(planned(law, 1e-30, 25.0, None)), "distance");
+    // A requested duration outside the range, or too short for the
+    // distance; a distance too short for its duration.
+    let d = |l: f64, dur: f64| Profile::from_duration(law, l, dur, None).unwrap_err();
+    assert_eq!(d(0.3, 5e-324).param().unwrap(), "duration");
+    assert_eq!(d(0.3, 1e12).param().unwrap(), "duration");
+    assert_eq!(d(1e6, 1e-8).param().unwrap(), "duration");
+    assert_eq!(d(1e-300, 1.0).param().unwrap(), "distance");
+    assert!(
+        d(0.3, 1e12).to_string().contains("1e9 s in f64"),
+        "{}",
+        d(0.3, 1e12)
+    );
+    // The edges of the range are planned, finite and exact.
+    for (l, a) in [(1e12, 1e12), (1e-3, 1e12), (1e3, 1e-6), (0.3, 1e-12)] {
+        let p = planned(law, l, a, None);
+        if let Ok(p) = p {
+            let last = p.segments().last().unwrap();
+            let end = last.state(*p.segment_durations().last().unwrap());
+            assert!((end.s - l).abs() <= 1e-12 * l, "L {l} a {a}: {}", end.s);
+        } else {
+            assert!(
+                matches!(p, Err(Error::OutOfRange { .. })),
+                "L {l} a {a}: {p:?}"
+            );
+        }
+    }
+}
+
+/// Every Ok profile of random inputs over 1e-12..1e12 (distance,
+/// acceleration, velocity, duration) is finite, keeps its limits and ends
+/// at its distance; every refusal names one of the inputs.
+fn wide_inputs<T: Real>(n: usize, tol: f64) {
+    let mut rng = Rng::new(0x7a11);
+    let mut ok = 0;
+    for case in 0..n {
+        let law: Law<T> = Law::from_name(LAW_NAMES[(rng.unit() * 7.0) as usize]).unwrap();
+        let (l, a) = (rng.log_range(1e-12, 1e12), rng.log_range(1e-12, 1e12));
+        let v = (rng.unit() < 0.5).then(|| rng.log_range(1e-12, 1e12));
+        let p = match planned::<T>(law, l, a, v) {
+            Ok(p) => p,
+            Err(e) => {
+                let name = e.param().map(|p| p.to_string());
+                assert!(
+                    matches!(name.as_deref(), Some("distance" | "a_max" | "v_max")),
+                    "case {case}: {e}"
+                );
+                continue;
+            }
+        };
+        ok += 1;
+        let (l, dur) = (f(p.distance()), f(p.duration()));
+        let last = p.segments().last().unwrap();
+        let end = last.state(*p.segment_durations().last().unwrap());
+        assert!(
+            (f(end.s) - l).abs() <= tol * l,
+            "case {case}: ends at {} of {l}",
+            f(end.s)
+        );
+        for i in 0..=200 {
+            let m = p.state(t(dur * i as f64 / 200.0));
+            let (s, vel, acc) = (f(m.s), f(m.v), f(m.a));
+            assert!(s.is_finite() && vel.is_finite() && acc.is_finite() && f(m.j).is_finite());
+            assert!(acc.abs() <= a * (1.0 + tol), "case {case}: |a| {acc} > {a}");
+            assert!(
+                v.is_none_or(|v| vel <= v * (1.0 + tol)),
+                "case {case}: v {vel}"
+            );
+        }
+    }
+    assert!(ok > n / 10, "only {ok} of {n} planned");
+}
+
+#[test]
+fn f32_and_f64_plans_over_1e_minus_12_to_1e12_are_finite_and_exact_or_refused() {
+    wide_inputs::<f32>(cases(100_000) / 20, 1e-4);
+    wide_inputs::<f64>(cases(100_000) / 20, 1e-9);
+}
+
+#[test]
+fn a_piece_shorter_than_the_times_resolution_keeps_the_limits() {
+    // 3-4-5 pieces of about 1 us at the end of a 20 s cruise, in f32,
+    // whose times resolve to 2 us: evaluated from the start times, the
+    // last pieces once ran past their own ends, where the cubic rises
+    // again (the peak acceleration came out 1.8 % above a_max).
+    let law = Law::Corrected345 {
+        lambda1: 2.028_944_8e-5f32,
+    };
+    let a_max = 27.026_236f32;
+    let p = Profile::from_acceleration(law, 0.328_426_24, a_max, Some(0.016_413_873)).unwrap();
+    assert!(
+        p.peaks().a <= a_max * (1.0 + 1e-5),
+        "{} > {a_max}",
+        p.peaks().a
+    );
+    let (segs, lengths) = (p.segments(), p.segment_durations());
+    for (seg, &len) in segs.iter().zip(lengths) {
+        for k in 0..=1000 {
+            let t = seg.start + len * (k as f32 / 1000.0) * 3.0;
+            let m = p.state(t);
+            assert!(m.a.abs() <= a_max * (1.0 + 1e-5), "|a| {} at {t}", m.a);
+            assert_eq!(m.s, p.position(t));
+        }
+    }
+}

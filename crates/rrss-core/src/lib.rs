@@ -48,7 +48,7 @@ pub mod robot;
 pub mod stream;
 
 pub use error::{Error, LegId, Limit, Param};
-pub use motion::{Coefficients, Law, MotionState, Profile};
+pub use motion::{max_duration, Coefficients, Law, MotionState, Profile, WorkingRange};
 pub use plan::kmix;
 pub use plan::{
     arm_peaks, fastest, ArmLimits, ArmPeaks, CartesianState, Clearance, Constraints, Fastest,

@@ -10,5 +10,5 @@ pub mod profile;
 pub mod segment;
 
 pub use law::Law;
-pub use profile::{Coefficients, Peaks, Profile};
+pub use profile::{max_duration, Coefficients, Peaks, Profile, Span, WorkingRange};
 pub use segment::{MotionState, Segment};

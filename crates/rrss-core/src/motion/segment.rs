@@ -157,6 +157,9 @@ impl<T: Real> Segment<T> {
 /// exact end state of each segment into the next.
 pub(crate) struct Builder<T> {
     pub(crate) segments: [Segment<T>; MAX_SEGMENTS],
+    /// The duration of each segment (s), as built: not the difference of
+    /// two start times, which rounds to the resolution of the later one.
+    pub(crate) durations: [T; MAX_SEGMENTS],
     pub(crate) len: usize,
     /// Time, position and velocity at the end of the last segment.
     pub(crate) t: T,
@@ -169,6 +172,7 @@ impl<T: Real> Builder<T> {
         let z = T::zero();
         Builder {
             segments: [Segment::empty(); MAX_SEGMENTS],
+            durations: [z; MAX_SEGMENTS],
             len: 0,
             t: z,
             s: z,
@@ -209,6 +213,7 @@ impl<T: Real> Builder<T> {
         }
         let end = seg.state(duration);
         self.segments[self.len] = seg;
+        self.durations[self.len] = duration;
         self.len += 1;
         self.t += duration;
         self.s = end.s;
@@ -232,14 +237,17 @@ impl<T: Real> Builder<T> {
     }
 }
 
-/// Finds the segment that holds time `t` (0 <= t < end) by a linear scan
-/// (at most [`MAX_SEGMENTS`] entries).
+/// Finds the index of the segment that holds time `t` (0 <= t < end) by
+/// a linear scan (at most [`MAX_SEGMENTS`] entries).
 #[inline]
-pub(crate) fn locate<T: Real>(segments: &[Segment<T>], t: T) -> Option<&Segment<T>> {
-    let mut found = segments.first()?;
-    for seg in segments.iter().skip(1) {
+pub(crate) fn locate<T: Real>(segments: &[Segment<T>], t: T) -> Option<usize> {
+    if segments.is_empty() {
+        return None;
+    }
+    let mut found = 0;
+    for (i, seg) in segments.iter().enumerate().skip(1) {
         if t >= seg.start {
-            found = seg;
+            found = i;
         } else {
             break;
         }

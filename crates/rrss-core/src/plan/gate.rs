@@ -20,11 +20,28 @@
 //! The descent must not start before the lift ends, `t32 >= T1`, so
 //! `k_mix >= 1 - T2 / (T1 + T3)` (eq. 19 for `T1 = T3`), and `k_mix >= 0`.
 
-use crate::error::{Error, LegId};
+use crate::error::{Error, LegId, Param};
 use crate::lanes::{PoseBlock, BLOCK};
+use crate::motion::profile::{
+    acceleration_limit, distance, reason, velocity_limit, OffRange, WorkingRange,
+};
 use crate::motion::{Law, Profile};
-use crate::real::{c, finite_vector, non_negative, positive, Real};
+use crate::real::{c, finite_vector, Real};
 use nalgebra::Vector4;
+
+/// A pose coordinate beyond the working range.
+const POSE_FAR: &str =
+    "has a coordinate beyond the working range of distances (1e6 in f32, 1e12 in f64; m or rad)";
+/// A lift whose leg would be shorter than the working range.
+const LIFT_SHORT: &str = "is too short for lift.a_max: the lift would last less than the working range's shortest duration (1e-5 s in f32, 1e-9 s in f64)";
+/// A traverse shorter than the working range.
+const TRAVERSE_SHORT: &str = "is too close to the pick pose: the traverse would last less than the working range's shortest duration (1e-5 s in f32, 1e-9 s in f64)";
+/// A descent shorter than the working range.
+const DESCENT_SHORT: &str = "is too close below the traverse height: the descent would last less than the working range's shortest duration (1e-5 s in f32, 1e-9 s in f64)";
+/// A traverse beyond the working range of distances.
+const TRAVERSE_FAR: &str = "is too far from the pick pose: the traverse is beyond the working range of distances (1e6 in f32, 1e12 in f64; m or rad)";
+/// A descent beyond the working range of distances.
+const DESCENT_FAR: &str = "is too far below the traverse height: the descent is beyond the working range of distances (1e6 in f32, 1e12 in f64)";
 
 /// A pick-and-place gate move. Poses are `(x, y, z, theta)` (m, rad).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -85,11 +102,18 @@ impl<T: Real> GateMove<T> {
         }
     }
 
-    /// Checks the move.
+    /// Checks the move: finite poses whose coordinates (m, rad) lie in the
+    /// working range of distances ([`crate::motion::WorkingRange`]), a
+    /// lift >= 0 in it too, and a traverse height not below the place.
     pub fn validate(&self) -> Result<(), Error> {
-        finite_vector(&self.pick, "pick")?;
-        finite_vector(&self.place, "place")?;
-        non_negative(self.lift, "lift")?;
+        let range = WorkingRange::<T>::of_scalar().distance_max;
+        for (pose, name) in [(&self.pick, "pick"), (&self.place, "place")] {
+            finite_vector(pose, name)?;
+            if !(pose.amax() <= range) {
+                return Err(Error::out_of_range(name, POSE_FAR));
+            }
+        }
+        distance(self.lift, "lift")?;
         if self.descent() < T::zero() {
             return Err(Error::out_of_range(
                 "lift",
@@ -195,9 +219,10 @@ pub struct Leg<T> {
 }
 
 impl<T: Real> Leg<T> {
-    /// Plans the displacement `delta` (m, rad) with the law and limits of
-    /// `spec` for the translation and, on the traverse, `rot` = (peak
-    /// angular acceleration, optional peak angular velocity) for theta.
+    /// Plans the displacement `delta` (m, rad) of leg `leg` with the law
+    /// and limits of `spec` for the translation and, on the traverse,
+    /// `rot` = (peak angular acceleration, optional peak angular velocity)
+    /// for theta (both checked by the caller).
     ///
     /// With a common shape of unit distance, axis k of length `L_k` peaks
     /// at `L_k` times the shape's acceleration and velocity, so the shape
@@ -205,13 +230,25 @@ impl<T: Real> Leg<T> {
     /// along the axis with the smallest acceleration ratio, at that
     /// axis's own limit, with the smallest velocity ratio scaled to its
     /// distance; every other axis then stays below its limits.
+    ///
+    /// Errors name the leg's parameters (`traverse.a_max`), the
+    /// rotation's (`rotation_v_max`), or for a distance outside the
+    /// working range ([`crate::motion::WorkingRange`]) the field of the
+    /// [`GateMove`] that sets it: `lift` for the lift, `place` for the
+    /// traverse and the descent.
     fn plan(
         spec: &LegSpec<T>,
         delta: Vector4<T>,
         rot: Option<(T, Option<T>)>,
+        leg: LegId,
     ) -> Result<Self, Error> {
-        positive(spec.a_max, "a_max")?;
-        spec.v_max.map(|v| positive(v, "v_max")).transpose()?;
+        let of_leg = |e: Error| e.of_leg(leg);
+        spec.law.validate().map_err(of_leg)?;
+        acceleration_limit(spec.a_max, "a_max").map_err(of_leg)?;
+        spec.v_max
+            .map(|v| velocity_limit(v, "v_max"))
+            .transpose()
+            .map_err(of_leg)?;
         let d = delta.xyz().norm();
         let turn = match rot {
             Some((ra, rv)) if delta.w != T::zero() => Some((delta.w.abs(), ra, rv)),
@@ -233,11 +270,50 @@ impl<T: Real> Leg<T> {
             (Some(a), _) => Some((a, LegLimit::TranslationVelocity)),
             (None, b) => b.map(|b| (b, LegLimit::RotationVelocity)),
         };
-        let free = Profile::from_acceleration(spec.law, length, a_max, None)?;
+        // Scales outside the working range, in the words of the gate.
+        let name = |limit: LegLimit| match limit {
+            LegLimit::TranslationAcceleration => Param::new("a_max").of_leg(leg),
+            LegLimit::TranslationVelocity => Param::new("v_max").of_leg(leg),
+            LegLimit::RotationAcceleration => Param::new("rotation_a_max"),
+            LegLimit::RotationVelocity => Param::new("rotation_v_max"),
+        };
+        let velocity = by_velocity.map_or(by_acceleration, |(_, l)| l);
+        let off = |o: OffRange| {
+            let (param, reason) = match o {
+                OffRange::Short { by_velocity: false } => (
+                    Param::new(if leg == LegId::Lift { "lift" } else { "place" }),
+                    match leg {
+                        LegId::Lift => LIFT_SHORT,
+                        LegId::Traverse => TRAVERSE_SHORT,
+                        LegId::Descent => DESCENT_SHORT,
+                    },
+                ),
+                OffRange::Long { by_velocity: false } => {
+                    (name(by_acceleration), reason::ACCELERATION_SLOW)
+                }
+                OffRange::Long { by_velocity: true } => (name(velocity), reason::VELOCITY_SLOW),
+                OffRange::Short { by_velocity: true } | OffRange::Weak => {
+                    (name(velocity), reason::VELOCITY_RAMP)
+                }
+            };
+            Error::OutOfRange { param, reason }
+        };
+        if length > WorkingRange::<T>::of_scalar().distance_max {
+            let reason = if leg == LegId::Traverse {
+                TRAVERSE_FAR
+            } else {
+                DESCENT_FAR
+            };
+            return Err(Error::OutOfRange {
+                param: Param::new("place"),
+                reason,
+            });
+        }
+        let free = Profile::plan(spec.law, length, a_max, None).map_err(off)?;
         let (profile, binding) = match by_velocity {
             Some((v, limit)) => {
                 let limited =
-                    Profile::from_acceleration(spec.law, length, a_max, Some(v * length))?;
+                    Profile::plan(spec.law, length, a_max, Some(v * length)).map_err(off)?;
                 if limited.duration() > free.duration() {
                     (limited, limit)
                 } else {
@@ -278,21 +354,24 @@ impl<T: Real> GateLegs<T> {
     ///
     /// An error about a leg's law or limit names the leg
     /// ([`Error::leg`]; `traverse.a_max`, `lift.lambda1`); the rotation's
-    /// limits are `rotation_a_max` and `rotation_v_max`.
+    /// limits are `rotation_a_max` and `rotation_v_max`. Limits, poses and
+    /// the legs' profiles must lie in the working range of the scalar
+    /// type ([`crate::motion::WorkingRange`]); a leg too short or too far
+    /// for it names the field of the move that sets it (`lift`, or
+    /// `place` for the traverse and the descent), never a distance the
+    /// caller did not pass.
     pub fn plan(gate: &GateMove<T>, spec: &GateSpec<T>) -> Result<Self, Error> {
         gate.validate()?;
-        positive(spec.rotation_a_max, "rotation_a_max")?;
+        acceleration_limit(spec.rotation_a_max, "rotation_a_max")?;
         if let Some(v) = spec.rotation_v_max {
-            positive(v, "rotation_v_max")?;
+            velocity_limit(v, "rotation_v_max")?;
         }
         let z = T::zero();
         let up = Vector4::new(z, z, gate.lift, z);
         let down = Vector4::new(z, z, -gate.descent(), z);
         let d = gate.place - gate.pick;
         let across = Vector4::new(d.x, d.y, z, d.w);
-        let plan = |leg: LegId, delta, rot| {
-            Leg::plan(spec.leg(leg), delta, rot).map_err(|e| e.of_leg(leg))
-        };
+        let plan = |leg: LegId, delta, rot| Leg::plan(spec.leg(leg), delta, rot, leg);
         Ok(GateLegs {
             gate: *gate,
             legs: [
