@@ -551,10 +551,886 @@ fn profiles<T: Scalar>(h: &mut Harness, n: usize) {
 }
 
 // ---------------------------------------------------------------------------
+// Gate legs and plans.
+
+fn v4<T: Scalar>(x: f64, y: f64, z: f64, w: f64) -> Vector4<T> {
+    Vector4::new(T::of(x), T::of(y), T::of(z), T::of(w))
+}
+
+/// A pick-and-place move, mostly inside the default robot's workspace.
+fn gate_move<T: Scalar>(g: &mut Gen, hostile: f64) -> GateMove<T> {
+    let mut pose = |g: &mut Gen| {
+        Vector4::new(
+            g.coordinate(-0.2, 0.2, hostile),
+            g.coordinate(-0.2, 0.2, hostile),
+            g.coordinate(-0.5, -0.4, hostile),
+            if g.chance(0.3) {
+                T::zero()
+            } else {
+                g.coordinate(-0.5, 0.5, hostile)
+            },
+        )
+    };
+    let (pick, place) = (pose(g), pose(g));
+    let lift = if g.chance(0.85) {
+        let above = (f(place.z) - f(pick.z)).max(0.0);
+        T::of(if above.is_finite() { above } else { 0.0 } + g.range(0.0, 0.06))
+    } else {
+        g.value(0.005, 0.06, 1.0)
+    };
+    GateMove { pick, place, lift }
+}
+
+/// Laws and limits of a gate move.
+fn gate_spec<T: Scalar>(g: &mut Gen, hostile: f64) -> GateSpec<T> {
+    let mut leg = |g: &mut Gen| LegSpec {
+        law: g.law(hostile),
+        a_max: g.value(5.0, 40.0, hostile),
+        v_max: g.chance(0.25).then(|| g.value(0.1, 3.0, hostile)),
+    };
+    GateSpec {
+        lift: leg(g),
+        traverse: leg(g),
+        descent: leg(g),
+        rotation_a_max: g.value(20.0, 200.0, hostile),
+        rotation_v_max: g.chance(0.25).then(|| g.value(0.5, 20.0, hostile)),
+    }
+}
+
+/// The smallest of `limit / |component|` over the axes that move: the
+/// limit of the leg's profile that keeps every axis within its own.
+fn leg_limit(parts: &[(f64, Option<f64>)]) -> Option<f64> {
+    parts
+        .iter()
+        .filter_map(|&(share, limit)| limit.filter(|_| share > 0.0).map(|l| l / share))
+        .reduce(f64::min)
+}
+
+/// Checks planned legs: each profile, and each axis within its limits.
+fn check_legs<T: Scalar>(
+    h: &mut Harness,
+    legs: &GateLegs<T>,
+    spec: &GateSpec<T>,
+    input: &dyn Fn() -> String,
+) {
+    for (i, leg) in legs.legs.iter().enumerate() {
+        let ls = [&spec.lift, &spec.traverse, &spec.descent][i];
+        let d = leg.direction;
+        if !h.finite_ok("GateLegs::plan", finite4(&d), input) {
+            return;
+        }
+        let (lin, rot) = (f(d.xyz().norm()), f(d.w.abs()));
+        let rotation = i == 1;
+        let limits = ProfileLimits {
+            a: leg_limit(&[
+                (lin, Some(f(ls.a_max))),
+                (
+                    if rotation { rot } else { 0.0 },
+                    Some(f(spec.rotation_a_max)),
+                ),
+            ]),
+            v: leg_limit(&[
+                (lin, ls.v_max.map(f)),
+                (if rotation { rot } else { 0.0 }, spec.rotation_v_max.map(f)),
+            ]),
+        };
+        let leg_input = || format!("leg {i} of {}", input());
+        check_profile(h, &leg.profile, limits, &leg_input);
+    }
+    let k = f(legs.k_mix_min());
+    h.check(
+        (0.0..=1.0).contains(&k),
+        "GateLegs::k_mix_min outside [0, 1]",
+        || format!("{k}: {}", input()),
+    );
+}
+
+/// Checks a plan: finite, exact at both ends, the pose and the block
+/// paths bit for bit with the state.
+fn check_plan<T: Scalar>(h: &mut Harness, plan: &GatePlan<T>, input: &dyn Fn() -> String) -> bool {
+    let (dur, gate) = (plan.duration(), plan.legs().gate);
+    let starts = plan.starts();
+    if !h.finite_ok(
+        "GatePlan::new",
+        dur.is_finite() && starts.iter().all(|s| s.is_finite()) && plan.k_mix().is_finite(),
+        input,
+    ) {
+        return false;
+    }
+    let zero = Vector4::zeros();
+    for t in [dur, dur * T::of(2.0) + T::one()] {
+        if let Some(s) = h.call("GatePlan::state", input, || plan.state(t)) {
+            h.check(
+                same4(&s.pose, &gate.place) && s.velocity == zero && s.acceleration == zero,
+                "GatePlan: the end is not the place pose at rest",
+                || format!("{s:?} at {:e}: {}", f(t), input()),
+            );
+        }
+    }
+    if let Some(s) = h.call("GatePlan::state", input, || plan.state(T::zero())) {
+        h.check(
+            s.pose == gate.pick && s.velocity == zero,
+            "GatePlan: the start is not the pick pose at rest",
+            || format!("{s:?}: {}", input()),
+        );
+    }
+    let mut times: Vec<T> = (0..=47)
+        .map(|i| dur * T::of(i as f64 / 44.0 - 0.02))
+        .collect();
+    plan.for_each_breakpoint(|t| times.push(t));
+    times.push(T::of(f64::NAN));
+    for &t in &times {
+        let Some((s, jerk)) = h.call("GatePlan::state_with_jerk", input, || {
+            plan.state_with_jerk(t)
+        }) else {
+            continue;
+        };
+        if f(t).is_nan() {
+            continue;
+        }
+        if !h.check(
+            finite4(&s.pose) && finite4(&s.velocity) && finite4(&s.acceleration) && finite4(&jerk),
+            "GatePlan::state: not finite",
+            || format!("{s:?}, jerk {jerk:?} at {:e}: {}", f(t), input()),
+        ) {
+            return false;
+        }
+        if let Some(pose) = h.call("GatePlan::pose", input, || plan.pose(t)) {
+            h.check(
+                same4(&pose, &s.pose),
+                "GatePlan::pose != state(t).pose",
+                || format!("t {:e}: {pose:?} vs {:?}: {}", f(t), s.pose, input()),
+            );
+        }
+    }
+    check_blocks(h, plan, &times, input);
+    true
+}
+
+/// `pose_block` and `state_block` of a trajectory against `pose` and
+/// `state`, bit for bit, on blocks of `times`.
+fn check_blocks<T: Scalar, P: Trajectory<T>>(
+    h: &mut Harness,
+    path: &P,
+    times: &[T],
+    input: &dyn Fn() -> String,
+) {
+    for chunk in times.chunks(BLOCK) {
+        let t: [T; BLOCK] = std::array::from_fn(|k| chunk[k % chunk.len()]);
+        let mut poses = [[T::zero(); BLOCK]; 4];
+        if h.call("Trajectory::pose_block", input, || {
+            path.pose_block(&t, &mut poses)
+        })
+        .is_none()
+        {
+            continue;
+        }
+        let Some([x, xd, xdd]) = h.call("Trajectory::state_block", input, || path.state_block(&t))
+        else {
+            continue;
+        };
+        let lane = |b: &[[T; BLOCK]; 4], k: usize| Vector4::new(b[0][k], b[1][k], b[2][k], b[3][k]);
+        for (k, &t) in t.iter().enumerate() {
+            let s = path.state(t);
+            let ok = same4(&lane(&poses, k), &path.pose(t))
+                && same4(&lane(&x, k), &s.pose)
+                && same4(&lane(&xd, k), &s.velocity)
+                && same4(&lane(&xdd, k), &s.acceleration);
+            h.check(
+                ok,
+                "Trajectory: a block path is not the one-pose path bit for bit",
+                || format!("lane {k} at t {:e}: {}", f(t), input()),
+            );
+        }
+    }
+}
+
+/// Plans random gates; returns a few plans on the default robot's
+/// workspace for the streams.
+fn gates<T: Scalar>(h: &mut Harness, n: usize) {
+    let robot = Robot::<T>::default();
+    for _ in 0..n {
+        let hostile = if h.rng.chance(0.5) { 0.0 } else { 0.05 };
+        let gate: GateMove<T> = gate_move(&mut h.rng, hostile);
+        let spec: GateSpec<T> = gate_spec(&mut h.rng, hostile);
+        let input = move || format!("{} GateLegs::plan({gate:?}, {spec:?})", T::NAME);
+        let Some(Ok(legs)) = h.call("GateLegs::plan", input, || GateLegs::plan(&gate, &spec))
+        else {
+            continue;
+        };
+        check_legs(h, &legs, &spec, &input);
+        let k: T = if h.rng.chance(0.9) {
+            let lo = f(legs.k_mix_min());
+            T::of(lo + (1.0 - lo) * h.rng.unit())
+        } else {
+            h.rng.value(0.5, 1.0, 1.0)
+        };
+        let input = move || {
+            format!(
+                "{} GatePlan::new(k_mix {k:?}) of {gate:?}, {spec:?}",
+                T::NAME
+            )
+        };
+        let Some(Ok(plan)) = h.call("GatePlan::new", input, || GatePlan::new(legs, k)) else {
+            continue;
+        };
+        if !check_plan(h, &plan, &input) {
+            continue;
+        }
+        streams(h, &robot, &plan, &spec, &input);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Setpoint streams, cycles and sequences.
+
+/// Checks the stream of `path` at a random period: its times, its last
+/// setpoint (`end`, at rest), `at` of both kinds, `fill` of both kinds
+/// and the iterator, bit for bit.
+fn check_stream<T: Scalar, P: Trajectory<T>>(
+    h: &mut Harness,
+    robot: &Robot<T>,
+    path: &P,
+    end: Vector4<T>,
+    input: &dyn Fn() -> String,
+) {
+    let dt: T = if h.rng.chance(0.95) {
+        T::of(
+            h.rng.log_range(2e-5, 0.3)
+                * if h.rng.chance(0.5) {
+                    1.0
+                } else {
+                    f(path.duration()).max(1e-3)
+                },
+        )
+    } else {
+        h.rng.value(1e-4, 1e-2, 1.0)
+    };
+    let input = || format!("Setpoints::new(dt {dt:?}) of {}", input());
+    let Some(Ok(stream)) = h.call("Setpoints::new", input, || Setpoints::new(robot, path, dt))
+    else {
+        return;
+    };
+    let n = stream.count_total();
+    let dur = path.duration();
+    if !h.check(n >= 1, "Setpoints: no setpoint", input) {
+        return;
+    }
+    let last = n - 1;
+    let t_last = stream.time(last);
+    h.check(
+        t_last >= dur && (last == 0 || stream.time(last - 1) < dur),
+        "Setpoints: the last setpoint is not the first at or after the end",
+        || {
+            format!(
+                "t[{last}] = {:e}, t[{}] = {:e}, T = {:e}: {}",
+                f(t_last),
+                last.saturating_sub(1),
+                f(stream.time(last.saturating_sub(1))),
+                f(dur),
+                input()
+            )
+        },
+    );
+    h.check(
+        same(stream.time(0), T::zero()),
+        "Setpoints: t[0] != 0",
+        input,
+    );
+    for i in [1, last / 2, last.saturating_sub(1)] {
+        if i < last {
+            h.check(
+                stream.time(i + 1) > stream.time(i),
+                "Setpoints: times not increasing",
+                || {
+                    format!(
+                        "t[{i}] = {:e}, t[{}] = {:e}: {}",
+                        f(stream.time(i)),
+                        i + 1,
+                        f(stream.time(i + 1)),
+                        input()
+                    )
+                },
+            );
+        }
+    }
+    // The last setpoint: exactly the end pose, at rest.
+    if let Some(Ok(s)) = h.call("Setpoints::at", input, || stream.at::<Setpoint<T>>(last)) {
+        let zero = Vector4::zeros();
+        h.check(
+            same4(&s.cartesian.pose, &end)
+                && s.cartesian.velocity == zero
+                && s.cartesian.acceleration == zero
+                && s.joints.qd == zero
+                && s.joints.qdd == zero,
+            "Setpoints: the last setpoint is not the end pose at rest",
+            || format!("{s:?}: {}", input()),
+        );
+        h.finite_ok("Setpoints::at", finite4(&s.joints.q), input);
+    }
+    // at of both kinds, and fill of both kinds over a random range.
+    let a = h.rng.below(n as usize) as u32;
+    let b = (a + 1 + h.rng.below(40) as u32).min(n);
+    let len = (b - a) as usize;
+    let z4 = Vector4::zeros();
+    let (mut t, mut pose, mut q) = (vec![T::zero(); len], vec![z4; len], vec![z4; len]);
+    let (mut t2, mut c) = (vec![T::zero(); len], vec![vec![z4; len]; 6]);
+    let fused = h.rng.chance(0.3);
+    let filled = h.call("Setpoints::fill", input, || {
+        let out = Columns::Positions {
+            t: &mut t,
+            pose: &mut pose,
+            q: &mut q,
+        };
+        if fused {
+            stream.fill(a, out, Fused)
+        } else {
+            stream.fill(a, out, Separate)
+        }
+    });
+    let full = h.call("Setpoints::fill", input, || {
+        let [p, v, ac, qq, qd, qdd] = &mut c[..] else {
+            unreachable!()
+        };
+        let out = Columns::Full {
+            t: &mut t2,
+            pose: p,
+            velocity: v,
+            acceleration: ac,
+            q: qq,
+            qd,
+            qdd,
+        };
+        stream.fill(a, out, Separate)
+    });
+    let mut first_error = None;
+    for (k, i) in (a..b).enumerate() {
+        let (Some(p), Some(sp)) = (
+            h.call("Setpoints::at", input, || stream.at::<Positions<T>>(i)),
+            h.call("Setpoints::at", input, || stream.at::<Setpoint<T>>(i)),
+        ) else {
+            return;
+        };
+        if let (Ok(p), Ok(sp)) = (&p, &sp) {
+            h.check(
+                same(p.t, sp.t) && same4(&p.pose, &sp.cartesian.pose) && same4(&p.q, &sp.joints.q),
+                "Setpoints::at: Positions and Setpoint differ",
+                || format!("setpoint {i}: {p:?} vs {sp:?}: {}", input()),
+            );
+            let finite = finite4(&sp.joints.qd)
+                && finite4(&sp.joints.qdd)
+                && finite4(&sp.cartesian.velocity);
+            h.finite_ok("Setpoints::at", finite, || {
+                format!("setpoint {i}: {sp:?}: {}", input())
+            });
+        }
+        if first_error.is_none() {
+            if let Err(e) = &sp {
+                first_error = Some((i, *e));
+            }
+        }
+        let before_error = first_error.is_none_or(|(j, _)| i < j);
+        if let (Ok(p), Some(Ok(()) | Err(_))) = (&p, &filled) {
+            let positions_ok = match &filled {
+                Some(Err((j, _))) => i < *j,
+                _ => true,
+            };
+            if positions_ok && !fused {
+                h.check(
+                    same(t[k], p.t) && same4(&pose[k], &p.pose) && same4(&q[k], &p.q),
+                    "Setpoints::fill (positions) != at bit for bit",
+                    || {
+                        format!(
+                            "setpoint {i}: {:?} {:?} vs {p:?}: {}",
+                            pose[k],
+                            q[k],
+                            input()
+                        )
+                    },
+                );
+            }
+        }
+        if let (Ok(sp), Some(r)) = (&sp, &full) {
+            let full_ok = match r {
+                Err((j, _)) => i < *j,
+                Ok(()) => true,
+            };
+            if full_ok && before_error {
+                let got = [&c[0][k], &c[1][k], &c[2][k], &c[3][k], &c[4][k], &c[5][k]];
+                let want = [
+                    &sp.cartesian.pose,
+                    &sp.cartesian.velocity,
+                    &sp.cartesian.acceleration,
+                    &sp.joints.q,
+                    &sp.joints.qd,
+                    &sp.joints.qdd,
+                ];
+                let ok = same(t2[k], sp.t) && got.iter().zip(want).all(|(g, w)| same4(g, w));
+                h.check(ok, "Setpoints::fill (full) != at bit for bit", || {
+                    format!("setpoint {i}: {got:?} vs {sp:?}: {}", input())
+                });
+            }
+        }
+    }
+    // The full fill fails where at fails first, with its error.
+    if let Some(r) = &full {
+        let want = first_error.map(|(i, e)| (i, e));
+        let got = r.err();
+        h.check(
+            got == want,
+            "Setpoints::fill (full): error not at's first",
+            || format!("{got:?} vs {want:?}: {}", input()),
+        );
+    }
+    // The iterator's first items are at's.
+    if h.rng.chance(0.2) {
+        let items: Option<Vec<_>> = h.call("Setpoints::next", input, || {
+            Setpoints::new(robot, path, dt).map_or(Vec::new(), |s| s.take(3).collect())
+        });
+        for (i, item) in items.into_iter().flatten().enumerate() {
+            let want = stream.at::<Setpoint<T>>(i as u32);
+            let ok = match (&item, &want) {
+                (Ok(x), Ok(y)) => {
+                    same(x.t, y.t)
+                        && same4(&x.joints.q, &y.joints.q)
+                        && same4(&x.joints.qdd, &y.joints.qdd)
+                }
+                (Err(x), Err(y)) => x == y,
+                _ => false,
+            };
+            h.check(ok, "Setpoints: the iterator is not at", || {
+                format!("item {i}: {item:?} vs {want:?}: {}", input())
+            });
+        }
+    }
+    if n <= 3000 && h.rng.chance(0.1) {
+        let failure = h.call("Setpoints::first_failure", input, || stream.first_failure());
+        if let Some(failure) = failure {
+            let want = (0..n).find_map(|i| stream.at::<Setpoint<T>>(i).err().map(|e| (i, e)));
+            let got = failure.map(|x| (x.index, x.error));
+            h.check(
+                got == want,
+                "Setpoints::first_failure is not at's first error",
+                || format!("{got:?} vs {want:?}: {}", input()),
+            );
+        }
+    }
+}
+
+/// The plan's stream, and those of a cycle and a sequence made of it.
+fn streams<T: Scalar>(
+    h: &mut Harness,
+    robot: &Robot<T>,
+    plan: &GatePlan<T>,
+    spec: &GateSpec<T>,
+    input: &dyn Fn() -> String,
+) {
+    let gate = plan.legs().gate;
+    check_stream(h, robot, plan, gate.place, input);
+    // The way back, and a cycle of both.
+    let back_gate = gate.reversed();
+    let Some(Ok(back_legs)) = h.call("GateLegs::plan", input, || GateLegs::plan(&back_gate, spec))
+    else {
+        return;
+    };
+    let k = T::of(h.rng.unit());
+    let k = k.max(back_legs.k_mix_min());
+    let Some(Ok(back)) = h.call("GatePlan::new", input, || GatePlan::new(back_legs, k)) else {
+        return;
+    };
+    let dwell: T = if h.rng.chance(0.8) {
+        if h.rng.chance(0.3) {
+            T::zero()
+        } else {
+            T::of(h.rng.log_range(1e-4, 1.0))
+        }
+    } else {
+        h.rng.value(0.01, 1.0, 1.0)
+    };
+    let cycle_input = || format!("Cycle (dwell {dwell:?}) of {}", input());
+    if let Some(Ok(cycle)) = h.call("Cycle::try_new", cycle_input, || {
+        Cycle::try_new(*plan, back, dwell)
+    }) {
+        let d = Trajectory::duration(&cycle);
+        let cpm = cycle.cycles_per_minute();
+        if h.finite_ok(
+            "Cycle::try_new",
+            d.is_finite() && cpm.is_finite(),
+            cycle_input,
+        ) {
+            let times: Vec<T> = (0..=40)
+                .map(|i| d * T::of(i as f64 / 37.0 - 0.03))
+                .collect();
+            check_blocks(h, &cycle, &times, &cycle_input);
+            check_stream(h, robot, &cycle, gate.pick, &cycle_input);
+        }
+    }
+    // A sequence: there, back, there again, with dwells.
+    let mut moves = vec![
+        Move::new(*plan, dwell),
+        Move::new(back, T::zero()),
+        Move::new(*plan, dwell),
+    ];
+    let n = 1 + h.rng.below(3);
+    let seq_input = || format!("Sequence of {n} (dwell {dwell:?}) of {}", input());
+    let r = h.call("Sequence::new", seq_input, || {
+        Sequence::new(&mut moves[..n]).map(|s| (Trajectory::duration(&s), s.moves().len()))
+    });
+    if let Some(Ok((d, _))) = r {
+        let seq = Sequence::new(&mut moves[..n]).unwrap();
+        if h.finite_ok("Sequence::new", d.is_finite(), seq_input) {
+            let times: Vec<T> = (0..=40)
+                .map(|i| d * T::of(i as f64 / 37.0 - 0.03))
+                .collect();
+            check_blocks(h, &seq, &times, &seq_input);
+            let end = if n % 2 == 1 { gate.place } else { gate.pick };
+            check_stream(h, robot, &seq, end, &seq_input);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// The robot: kinematics and dynamics.
+
+/// A robot: mostly the default, else random dimensions, limits, masses
+/// and drives, hostile now and then (a refused one falls back to the
+/// default, after its refusal is checked to name a parameter).
+fn robot<T: Scalar>(h: &mut Harness, hostile: f64) -> Robot<T> {
+    if h.rng.chance(0.5) {
+        return Robot::default();
+    }
+    let g0 = rrss_core::Geometry::<f64>::default();
+    let s = h.rng.log_range(0.01, 100.0);
+    let mut dim = |g: &mut Gen, x: f64| -> T {
+        if g.chance(hostile) {
+            g.value(x * s, x * s, 1.0)
+        } else {
+            T::of(x * s * g.range(0.8, 1.25))
+        }
+    };
+    let geometry = rrss_core::Geometry {
+        r1: dim(&mut h.rng, g0.r1),
+        r2: dim(&mut h.rng, g0.r2),
+        l1: dim(&mut h.rng, g0.l1),
+        l2: dim(&mut h.rng, g0.l2),
+        zeta1: T::of(g0.zeta1 * h.rng.range(0.8, 1.2)),
+        zeta2: h.rng.coordinate(-0.5, 0.5, hostile),
+        zeta3: h.rng.coordinate(-0.5, 0.5, hostile),
+    };
+    let l0 = RobotLimits::<f64>::default();
+    let limits = RobotLimits {
+        alpha_min: T::of(l0.alpha_min * h.rng.range(0.5, 1.5)),
+        alpha_max: h.rng.coordinate(0.5, 2.0, hostile),
+        min_transmission: if h.rng.chance(0.2) {
+            T::zero()
+        } else {
+            h.rng.coordinate(0.0, 0.3, hostile)
+        },
+        min_parallel: if h.rng.chance(0.2) {
+            T::zero()
+        } else {
+            h.rng.coordinate(0.0, 0.2, hostile)
+        },
+        work_plane_z: T::of(l0.work_plane_z * s),
+        branch: if h.rng.chance(0.8) {
+            Branch::ElbowOut
+        } else {
+            Branch::ElbowIn
+        },
+    };
+    let input = || format!("{} Robot::try_new({geometry:?}, {limits:?})", T::NAME);
+    let Some(Ok(mut r)) = h.call("Robot::try_new", input, || Robot::try_new(geometry, limits))
+    else {
+        return Robot::default();
+    };
+    if h.rng.chance(0.3) {
+        let b = Bodies::<T>::default();
+        let mut m =
+            |g: &mut Gen, x: T| -> T { g.value(f(x).max(1e-3), f(x).max(1e-3), hostile.max(0.1)) };
+        let bodies = Bodies {
+            platform_mass: m(&mut h.rng, b.platform_mass),
+            payload_mass: m(&mut h.rng, b.payload_mass),
+            arm_mass: m(&mut h.rng, b.arm_mass),
+            arm_inertia: m(&mut h.rng, b.arm_inertia),
+            rod_mass: m(&mut h.rng, b.rod_mass),
+            gravity: m(&mut h.rng, b.gravity),
+            ..b
+        };
+        let mo = Motor::<T>::default();
+        let motor = Motor {
+            rotor_inertia: m(&mut h.rng, mo.rotor_inertia),
+            viscous: m(&mut h.rng, T::of(0.01)),
+            coulomb: m(&mut h.rng, T::of(0.05)),
+            ..mo
+        };
+        let dynamics = Dynamics { bodies, motor };
+        let input = || format!("{} with_dynamics({dynamics:?})", T::NAME);
+        if let Some(Ok(with)) = h.call("Robot::with_dynamics", input, || r.with_dynamics(dynamics))
+        {
+            r = with;
+        }
+    }
+    if h.rng.chance(0.3) {
+        let drive = Drive {
+            counts_per_rev: match h.rng.below(4) {
+                0 => 0,
+                1 => u64::MAX,
+                _ => 1 << h.rng.below(40),
+            },
+            gear_ratio: h.rng.value(1.0, 100.0, hostile.max(0.1)),
+            sign: [1, -1, if h.rng.chance(0.05) { 0 } else { 1 }, -1],
+            zero_offset: [
+                h.rng.coordinate(-1.0, 1.0, hostile),
+                T::zero(),
+                T::zero(),
+                T::zero(),
+            ],
+        };
+        let input = || format!("{} with_drive({drive:?})", T::NAME);
+        if let Some(Ok(with)) = h.call("Robot::with_drive", input, || r.with_drive(drive)) {
+            let d = with.drive();
+            for axis in 0..4 {
+                let alpha = T::of(h.rng.range(-1.0, 1.5));
+                let counts = d.counts(axis, alpha);
+                let back = d.angle(axis, counts);
+                h.finite_ok(
+                    "Drive (validated)",
+                    counts.is_finite() && d.counts_per_rad(axis).is_finite() && back.is_finite(),
+                    || format!("axis {axis} at {alpha:?}: {counts:?}: {}", input()),
+                );
+            }
+            r = with;
+        }
+    }
+    r
+}
+
+/// A pose near the robot's work plane (scaled to its size), a hostile
+/// coordinate now and then.
+fn pose<T: Scalar>(g: &mut Gen, robot: &Robot<T>, hostile: f64) -> Vector4<T> {
+    let size = (f(robot.geometry().l1) + f(robot.geometry().l2)) / 0.65;
+    let z = f(robot.limits().work_plane_z);
+    Vector4::new(
+        g.coordinate(-0.3 * size, 0.3 * size, hostile),
+        g.coordinate(-0.3 * size, 0.3 * size, hostile),
+        g.coordinate(z - 0.15 * size, z + 0.15 * size, hostile),
+        g.coordinate(-0.8, 0.8, hostile),
+    )
+}
+
+/// A rate vector of ordinary magnitude `scale`, hostile now and then.
+fn rate<T: Scalar>(g: &mut Gen, scale: f64, hostile: f64) -> Vector4<T> {
+    let mut c = || {
+        if g.chance(hostile) {
+            g.signed(scale, scale, 1.0)
+        } else {
+            T::of(g.range(-scale, scale))
+        }
+    };
+    Vector4::new(c(), c(), c(), c())
+}
+
+fn kinematics<T: Scalar>(h: &mut Harness, n: usize) {
+    let mut robot_now: Robot<T> = Robot::default();
+    for case in 0..n {
+        if case % 64 == 0 {
+            robot_now = robot(h, 0.1);
+        }
+        let robot = robot_now;
+        let hostile = if h.rng.chance(0.7) { 0.0 } else { 0.1 };
+        let x: Vector4<T> = pose(&mut h.rng, &robot, hostile);
+        let size = f(robot.geometry().l1) + f(robot.geometry().l2);
+        let (xd, xdd, xddd): (Vector4<T>, Vector4<T>, Vector4<T>) = (
+            rate(&mut h.rng, 2.0 * size, hostile),
+            rate(&mut h.rng, 50.0 * size, hostile),
+            rate(&mut h.rng, 2000.0 * size, hostile),
+        );
+        let g = *robot.geometry();
+        let lim = *robot.limits();
+        let input = move || {
+            format!(
+                "{} robot {g:?} {lim:?} at {x:?}, rates {xd:?} {xdd:?} {xddd:?}",
+                T::NAME
+            )
+        };
+        let Some(q) = h.call("Robot::inverse", input, || robot.inverse(&x)) else {
+            continue;
+        };
+        if let Ok(q) = q {
+            h.finite_ok("Robot::inverse", finite4(&q), input);
+        }
+        let js = h.call("Robot::joint_state", input, || {
+            robot.joint_state(&x, &xd, &xdd)
+        });
+        if let (Some(Ok(j)), Ok(q)) = (&js, &q) {
+            h.finite_ok(
+                "Robot::joint_state",
+                finite4(&j.q) && finite4(&j.qd) && finite4(&j.qdd),
+                || format!("{j:?}: {}", input()),
+            );
+            h.check(
+                same4(&j.q, q),
+                "Robot::joint_state: q is not inverse's",
+                input,
+            );
+        }
+        if let (Some(Ok(_)), Err(e)) = (&js, &q) {
+            h.fail("Robot::joint_state: Ok where inverse fails", || {
+                format!("{e}: {}", input())
+            });
+        }
+        if let Some(Ok(q2)) = h.call("Robot::inverse_checked", input, || {
+            robot.inverse_checked(&x)
+        }) {
+            h.check(
+                q.as_ref().is_ok_and(|q| same4(q, &q2)),
+                "Robot::inverse_checked is not inverse",
+                input,
+            );
+        }
+        let jj = h.call("Robot::joint_jerk", input, || {
+            robot.joint_jerk(&x, &xd, &xdd, &xddd)
+        });
+        if let Some(Ok((j, jerk))) = &jj {
+            h.finite_ok(
+                "Robot::joint_jerk",
+                finite4(&j.qd) && finite4(&j.qdd) && finite4(jerk),
+                || format!("{jerk:?}: {}", input()),
+            );
+        }
+        let id = h.call("Robot::inverse_dynamics", input, || {
+            robot.inverse_dynamics(&x, &xd, &xdd)
+        });
+        if let Some(Ok(t)) = &id {
+            h.finite_ok(
+                "Robot::inverse_dynamics",
+                finite4(&t.arm) && finite4(&t.motor) && finite4(&t.motor_speed),
+                || format!("{t:?}: {}", input()),
+            );
+        }
+        let am = h.call("Robot::arm_motion", input, || {
+            robot.arm_motion(&x, &xd, &xdd, &xddd)
+        });
+        if let Some(Ok(m)) = &am {
+            let finite = finite4(&m.joints.qdd) && finite4(&m.qddd) && finite4(&m.torques.motor);
+            h.finite_ok("Robot::arm_motion", finite, || {
+                format!("{m:?}: {}", input())
+            });
+            let same_parts = matches!(&js, Some(Ok(j)) if same4(&j.qdd, &m.joints.qdd))
+                && matches!(&jj, Some(Ok((_, jerk))) if same4(jerk, &m.qddd))
+                && matches!(&id, Some(Ok(t)) if same4(&t.motor, &m.torques.motor));
+            h.check(
+                same_parts,
+                "Robot::arm_motion is not joint_state, joint_jerk and inverse_dynamics",
+                || format!("{m:?} vs {js:?} {jj:?} {id:?}: {}", input()),
+            );
+        }
+        // The error a state fails with names what is wrong with it: a
+        // joint state that passes is not refused by the dynamics as a
+        // parallel singularity.
+        let names =
+            |e: &Error, names: &[&str]| e.param().is_some_and(|p| names.iter().any(|&n| p == n));
+        if let (Some(Ok(_)), Some(Err(e))) = (&js, &id) {
+            let named = names(e, &["bodies", "velocity", "acceleration"]);
+            h.check(
+                named,
+                "Robot::inverse_dynamics fails where joint_state passes, naming no input",
+                || format!("{e}: {}", input()),
+            );
+        }
+        if let (Some(Ok(_)), Some(Err(e))) = (&js, &jj) {
+            let named = names(e, &["jerk", "velocity", "acceleration"]);
+            h.check(
+                named,
+                "Robot::joint_jerk fails where joint_state passes, naming no input",
+                || format!("{e}: {}", input()),
+            );
+        }
+        if case % 4 == 0 {
+            if let Some(Ok(jac)) = h.call("Robot::jacobian", input, || robot.jacobian(&x)) {
+                h.finite_ok("Robot::jacobian", jac.iter().all(|v| v.is_finite()), || {
+                    format!("{jac:?}: {}", input())
+                });
+            }
+            if let Some(Ok(c)) = h.call("Robot::conditioning", input, || robot.conditioning(&x)) {
+                let ok = f(c.condition).is_finite()
+                    && f(c.parallel).is_finite()
+                    && finite4(&c.transmission);
+                h.finite_ok("Robot::conditioning", ok, || format!("{c:?}: {}", input()));
+            }
+        }
+        // Forward kinematics of the angles: a pose whose angles are these.
+        if case % 8 == 0 {
+            if let Ok(q) = q {
+                let options = if h.rng.chance(0.7) {
+                    ForwardOptions::default()
+                } else {
+                    ForwardOptions {
+                        tolerance: h.rng.value(1e-6, 1e-3, hostile),
+                        max_iterations: h.rng.below(80) as u32,
+                        seed: h
+                            .rng
+                            .chance(0.5)
+                            .then(|| x + rate(&mut h.rng, 0.01 * size, hostile)),
+                    }
+                };
+                let fk_input = || format!("forward({q:?}, {options:?}) of {}", input());
+                if let Some(Ok(x_fk)) =
+                    h.call("Robot::forward", fk_input, || robot.forward(&q, &options))
+                {
+                    h.finite_ok("Robot::forward", finite4(&x_fk), fk_input);
+                    let back = robot.inverse(&x_fk);
+                    let tol = f(options.tolerance);
+                    let ok = back.is_ok_and(|b| (0..4).all(|i| (f(b[i]) - f(q[i])).abs() <= tol));
+                    h.check(
+                        ok,
+                        "Robot::forward: the pose's angles are not the given ones",
+                        || format!("{x_fk:?} -> {back:?}: {}", fk_input()),
+                    );
+                }
+            }
+        }
+        // Many poses at once: inverse pose by pose, bit for bit.
+        if case % 16 == 0 {
+            let m = 1 + h.rng.below(40);
+            let poses: Vec<Vector4<T>> = (0..m)
+                .map(|_| pose(&mut h.rng, &robot, hostile * 0.2))
+                .collect();
+            let mut out = vec![Vector4::zeros(); m];
+            let many_input = || format!("inverse_many({poses:?}) of {}", input());
+            if let Some(r) = h.call("Robot::inverse_many", many_input, || {
+                robot.inverse_many(&poses, &mut out)
+            }) {
+                let want = poses
+                    .iter()
+                    .enumerate()
+                    .find_map(|(i, p)| robot.inverse(p).err().map(|e| (i, e)));
+                h.check(
+                    r.err() == want,
+                    "Robot::inverse_many: error not inverse's first",
+                    || format!("{r:?} vs {want:?}: {}", many_input()),
+                );
+                let upto = want.map_or(m, |(i, _)| i);
+                for i in 0..upto {
+                    let one = robot.inverse(&poses[i]).unwrap();
+                    h.check(
+                        same4(&one, &out[i]),
+                        "Robot::inverse_many is not inverse bit for bit",
+                        || format!("pose {i}: {:?} vs {one:?}: {}", out[i], many_input()),
+                    );
+                }
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
 // main
 
 fn run<T: Scalar>(h: &mut Harness, scale: usize) {
     profiles::<T>(h, scale * 10);
+    gates::<T>(h, scale * 2);
+    kinematics::<T>(h, scale * 40);
 }
 
 fn main() {

@@ -45,7 +45,10 @@ impl<T: Real> Default for Drive<T> {
 }
 
 impl<T: Real> Drive<T> {
-    /// Checks the table.
+    /// Checks the table: counts per revolution and gear ratio > 0, signs
+    /// +-1, finite offsets, and finite counts of every arm angle in
+    /// [-pi, pi] (the gear ratio times the counts per revolution, and the
+    /// offsets, small enough for the scalar type).
     pub fn validate(&self) -> Result<(), Error> {
         if self.counts_per_rev == 0 {
             return Err(Error::NotPositive {
@@ -53,6 +56,14 @@ impl<T: Real> Drive<T> {
             });
         }
         positive(self.gear_ratio, "gear_ratio")?;
+        // The counts of every arm angle in [-pi, pi] must be finite.
+        let per_rad = self.gear_ratio * self.counts_per_rev_t() / T::two_pi();
+        if !(per_rad.is_finite() && (T::one() / per_rad).is_finite()) {
+            return Err(Error::out_of_range(
+                "gear_ratio",
+                "is out of scale with counts_per_rev: the counts per radian (or the radians per count) overflow the scalar type",
+            ));
+        }
         const SIGN: [&str; 4] = [
             "of axis 1 must be 1 or -1",
             "of axis 2 must be 1 or -1",
@@ -65,13 +76,23 @@ impl<T: Real> Drive<T> {
             "of axis 3 must be finite (got NaN or infinity)",
             "of axis 4 must be finite (got NaN or infinity)",
         ];
+        const HUGE: [&str; 4] = [
+            "of axis 1 is too large: the counts of the arm angles overflow the scalar type",
+            "of axis 2 is too large: the counts of the arm angles overflow the scalar type",
+            "of axis 3 is too large: the counts of the arm angles overflow the scalar type",
+            "of axis 4 is too large: the counts of the arm angles overflow the scalar type",
+        ];
         for axis in 0..4 {
             let s = self.sign[axis];
             if s != 1 && s != -1 {
                 return Err(Error::out_of_range("sign", SIGN[axis]));
             }
-            if !self.zero_offset[axis].is_finite() {
+            let offset = self.zero_offset[axis];
+            if !offset.is_finite() {
                 return Err(Error::out_of_range("zero_offset", OFFSET[axis]));
+            }
+            if !((offset.abs() + T::pi()) * per_rad).is_finite() {
+                return Err(Error::out_of_range("zero_offset", HUGE[axis]));
             }
         }
         Ok(())

@@ -158,8 +158,42 @@ impl<T: Real> Robot<T> {
         self.torques(&level, xd, xdd)
     }
 
-    /// The torques of the module docs from a solved joint level.
+    /// The torques of the module docs from a solved joint level: finite,
+    /// or an error naming what overflows them (the bodies, when even the
+    /// torques at rest overflow; else the larger of the rates).
     pub(super) fn torques(
+        &self,
+        k: &JointLevel<T>,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+    ) -> Result<Torques<T>, Error> {
+        let out = self.torque_values(k, xd, xdd)?;
+        let finite = |t: &Torques<T>| t.motor.iter().chain(t.arm.iter()).all(|v| v.is_finite());
+        if finite(&out) {
+            return Ok(out);
+        }
+        let zero = Vector4::zeros();
+        let mut rest = *k;
+        rest.state.qd = zero;
+        rest.state.qdd = zero;
+        if !self
+            .torque_values(&rest, &zero, &zero)
+            .is_ok_and(|t| finite(&t))
+        {
+            return Err(Error::out_of_range(
+                "bodies",
+                "are too heavy for the scalar type: the torques that hold the robot at rest overflow",
+            ));
+        }
+        Err(Error::out_of_range(
+            self.largest_rate(&k.chains, &[(xd, "velocity"), (xdd, "acceleration")]),
+            "is too large for the robot's masses: the torques it needs overflow the scalar type",
+        ))
+    }
+
+    /// The torques of [`Robot::torques`], finite or not;
+    /// [`Error::ParallelSingularity`] where `J_x` is singular.
+    fn torque_values(
         &self,
         k: &JointLevel<T>,
         xd: &Vector4<T>,
@@ -213,16 +247,7 @@ impl<T: Real> Robot<T> {
             out.motor[i] =
                 tau / gear + m.rotor_inertia * gear * k.state.qdd[i] + m.viscous * speed + coulomb;
         }
-        if out
-            .motor
-            .iter()
-            .chain(out.arm.iter())
-            .all(|v| v.is_finite())
-        {
-            Ok(out)
-        } else {
-            Err(Error::ParallelSingularity)
-        }
+        Ok(out)
     }
 }
 

@@ -223,13 +223,65 @@ impl<T: Real> Robot<T> {
             return Err(Error::ParallelSingularity);
         }
         // With min_transmission = 0 a chain may sit exactly on its serial
-        // singularity (D = 0), where its rates are not finite.
+        // singularity (D = 0), where its rates are not finite; elsewhere
+        // only rates too large for the scalar type make them overflow.
         for i in 0..4 {
             if !(out.state.qd[i].is_finite() && out.state.qdd[i].is_finite()) {
-                return Err(Error::SerialSingularity { chain: i as u8 + 1 });
+                let inputs = [(xd, "velocity"), (xdd, "acceleration")];
+                return Err(self.rate_overflow(&chains, i, &inputs));
             }
         }
         Ok(out)
+    }
+
+    /// Why the rates of chain `i` (0..3) are not finite: a serial
+    /// singularity where its row of `J` is not finite (`D = 0`, possible
+    /// with `min_transmission = 0`), else the input that overflows them.
+    pub(super) fn rate_overflow(
+        &self,
+        chains: &[Chain<T>; 4],
+        i: usize,
+        inputs: &[(&Vector4<T>, &'static str)],
+    ) -> Error {
+        let l1 = self.geometry().l1;
+        let k = &chains[i];
+        let row = k.jx_row(l1, T::one()) / k.den(l1);
+        if !row.iter().all(|v| v.is_finite()) {
+            return Error::SerialSingularity { chain: i as u8 + 1 };
+        }
+        Error::out_of_range(
+            self.largest_rate(chains, inputs),
+            "is too large: the arm rates it gives overflow the scalar type",
+        )
+    }
+
+    /// Of the pose's derivatives `inputs` (of order 1, 2, 3: velocity,
+    /// acceleration, jerk), the one with the largest rate scale
+    /// `(|J| |x^(n)|)^(1/n)` (1/s) over the chains: the one whose products
+    /// overflow first (the cube of the arm velocity beside the arm jerk).
+    pub(super) fn largest_rate(
+        &self,
+        chains: &[Chain<T>; 4],
+        inputs: &[(&Vector4<T>, &'static str)],
+    ) -> &'static str {
+        let l1 = self.geometry().l1;
+        let mut worst: Option<(T, &'static str)> = None;
+        for (n, (x, name)) in inputs.iter().enumerate() {
+            let mut scale = T::zero();
+            for k in chains {
+                let row = k.jx_row(l1, T::one()) / k.den(l1);
+                let s = row
+                    .iter()
+                    .zip(x.iter())
+                    .fold(T::zero(), |s, (r, x)| s + r.abs() * x.abs());
+                scale = scale.max(s);
+            }
+            let per_order = scale.ln() / crate::real::c((n + 1) as f64);
+            if worst.is_none_or(|(w, _)| per_order > w) {
+                worst = Some((per_order, name));
+            }
+        }
+        worst.map_or("velocity", |(_, name)| name)
     }
 
     /// The 4x4 Jacobian `J` of eq. (5): `alpha' = J x'` (rows in rad per

@@ -62,7 +62,8 @@ impl<T: Real> Robot<T> {
         for (i, k) in level.chains.iter().enumerate() {
             jerk[i] = self.chain_jerk(k, xd, xdd, xddd, state.qd[i], state.qdd[i]);
             if !jerk[i].is_finite() {
-                return Err(Error::SerialSingularity { chain: i as u8 + 1 });
+                let inputs = [(xd, "velocity"), (xdd, "acceleration"), (xddd, "jerk")];
+                return Err(self.rate_overflow(&level.chains, i, &inputs));
             }
         }
         Ok(jerk)

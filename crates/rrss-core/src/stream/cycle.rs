@@ -4,7 +4,7 @@ use super::sequence::{pose_block_of, state_block_of, Piece};
 use super::Trajectory;
 use crate::lanes::{PoseBlock, BLOCK};
 use crate::plan::{CartesianState, GateMove, GatePlan};
-use crate::real::{c, non_negative, Real};
+use crate::real::{c, Real};
 use crate::Error;
 use nalgebra::Vector4;
 
@@ -20,10 +20,11 @@ pub struct Cycle<T> {
 }
 
 impl<T: Real> Cycle<T> {
-    /// A cycle of two plans and a dwell (s, >= 0). The back plan must
-    /// start where the forward plan ends.
+    /// A cycle of two plans and a dwell (s, from 0 to
+    /// [`crate::motion::max_duration`], the longest plan). The back plan
+    /// must start where the forward plan ends.
     pub fn try_new(forward: GatePlan<T>, back: GatePlan<T>, dwell: T) -> Result<Self, Error> {
-        let dwell = non_negative(dwell, "dwell")?;
+        let dwell = super::sequence::dwell(dwell)?;
         let (f, b): (&GateMove<T>, &GateMove<T>) = (&forward.legs().gate, &back.legs().gate);
         if f.place != b.pick || f.pick != b.place {
             return Err(Error::out_of_range(
@@ -50,6 +51,7 @@ impl<T: Real> Cycle<T> {
                 plan: &self.forward,
                 from: None,
                 until: Some(t_back),
+                end: None,
             }
         } else {
             Piece {
@@ -57,6 +59,7 @@ impl<T: Real> Cycle<T> {
                 plan: &self.back,
                 from: Some(t_back),
                 until: None,
+                end: Some(Trajectory::duration(self)),
             }
         }
     }

@@ -4,10 +4,24 @@
 use super::trajectory::{poses_one_by_one, states_one_by_one};
 use super::Trajectory;
 use crate::lanes::{PoseBlock, BLOCK};
+use crate::motion::max_duration;
 use crate::plan::{CartesianState, GatePlan};
 use crate::real::{c, non_negative, Real};
 use crate::Error;
 use nalgebra::Vector4;
+
+/// A dwell (s): finite, >= 0 and at most [`max_duration`], the longest
+/// plan (so that a cycle's or a sequence's duration stays finite).
+pub(super) fn dwell<T: Real>(dwell: T) -> Result<T, Error> {
+    if non_negative(dwell, "dwell")? <= max_duration() {
+        Ok(dwell)
+    } else {
+        Err(Error::out_of_range(
+            "dwell",
+            "is longer than the longest plan (max_duration: 1e4 s in f32, 1e9 s in f64)",
+        ))
+    }
+}
 
 /// How far (m, rad; every coordinate) a move of a [`Sequence`] may start
 /// from where the previous move ends: 1e-9 in f64; in f32 16 epsilon
@@ -22,7 +36,7 @@ pub struct Move<T> {
     /// The move.
     pub plan: GatePlan<T>,
     /// Rest at the move's place pose before the next move starts (s,
-    /// finite, >= 0).
+    /// finite, from 0 to [`crate::motion::max_duration`]).
     pub dwell: T,
     /// Start time in the sequence (s), written by [`Sequence::new`].
     start: T,
@@ -67,7 +81,8 @@ impl<'a, T: Real> Sequence<'a, T> {
     /// writes each move's start time ([`Move::start`]).
     ///
     /// On error returns the index of the first bad move and why: its
-    /// dwell ([`Error::NonFinite`], [`Error::Negative`]) or its pick pose
+    /// dwell ([`Error::NonFinite`], [`Error::Negative`], or
+    /// [`Error::OutOfRange`] beyond [`crate::motion::max_duration`]) or its pick pose
     /// ([`Error::OutOfRange`] on `pick`); an empty slice is
     /// [`Error::OutOfRange`] on `moves` at index 0.
     pub fn new(moves: &'a mut [Move<T>]) -> Result<Self, (usize, Error)> {
@@ -78,7 +93,7 @@ impl<'a, T: Real> Sequence<'a, T> {
         let mut t = T::zero();
         let mut end: Option<Vector4<T>> = None;
         for (i, m) in moves.iter_mut().enumerate() {
-            let dwell = non_negative(m.dwell, "dwell").map_err(|e| (i, e))?;
+            let dwell = dwell(m.dwell).map_err(|e| (i, e))?;
             let gate = &m.plan.legs().gate;
             if let Some(end) = end {
                 // `!(d <= tol)`: NaN fails too.
@@ -114,11 +129,13 @@ impl<'a, T: Real> Sequence<'a, T> {
         let i = self.move_at(t);
         let moves = self.moves;
         let m = &moves[i.min(moves.len() - 1)];
+        let last = i + 1 >= moves.len();
         Piece {
             start: m.start,
             plan: &m.plan,
             from: (i > 0).then_some(m.start),
             until: moves.get(i + 1).map(|n| n.start),
+            end: last.then_some(self.duration),
         }
     }
 }
@@ -157,6 +174,10 @@ pub(super) struct Piece<'p, T> {
     pub(super) plan: &'p GatePlan<T>,
     pub(super) from: Option<T>,
     pub(super) until: Option<T>,
+    /// The end of the whole trajectory (s), for its last piece: from it
+    /// on the plan is at its end, although `t - start` may round below
+    /// the plan's duration there.
+    pub(super) end: Option<T>,
 }
 
 impl<T: Real> Piece<'_, T> {
@@ -167,16 +188,26 @@ impl<T: Real> Piece<'_, T> {
         self.from.is_none_or(|a| t >= a) & self.until.is_none_or(|b| t < b)
     }
 
+    /// The plan's time at trajectory time `t` (s): `t - start`, and the
+    /// plan's end from the trajectory's end on.
+    #[inline(always)]
+    fn local(&self, t: T) -> T {
+        match self.end {
+            Some(end) if t >= end => self.plan.duration(),
+            _ => t - self.start,
+        }
+    }
+
     /// The plan's state at trajectory time `t` (s).
     #[inline(always)]
     pub(super) fn state(&self, t: T) -> CartesianState<T> {
-        self.plan.state(t - self.start)
+        self.plan.state(self.local(t))
     }
 
     /// The plan's pose at trajectory time `t` (s).
     #[inline(always)]
     pub(super) fn pose(&self, t: T) -> Vector4<T> {
-        self.plan.pose(t - self.start)
+        self.plan.pose(self.local(t))
     }
 }
 
@@ -192,7 +223,7 @@ pub(super) fn pose_block_of<'p, T: Real + 'p>(
 ) {
     let p = piece(t[0]);
     if t.iter().fold(true, |all, &t| all & p.holds(t)) {
-        p.plan.pose_block(&t.map(|t| t - p.start), block);
+        p.plan.pose_block(&t.map(|t| p.local(t)), block);
     } else {
         poses_one_by_one(t, block, |t| piece(t).pose(t));
     }
@@ -207,7 +238,7 @@ pub(super) fn state_block_of<'p, T: Real + 'p>(
 ) -> [PoseBlock<T>; 3] {
     let p = piece(t[0]);
     if t.iter().fold(true, |all, &t| all & p.holds(t)) {
-        p.plan.state_block(&t.map(|t| t - p.start))
+        p.plan.state_block(&t.map(|t| p.local(t)))
     } else {
         states_one_by_one(t, |t| piece(t).state(t))
     }

@@ -164,8 +164,11 @@ pub struct Failure<T> {
 
 /// The setpoints of a trajectory at a fixed period.
 ///
-/// Setpoint `i` is at `t_i = i dt` for `i = 0 ..= ceil(T / dt)`: the last
-/// one is at or just after the end, exactly on the final pose at rest.
+/// Setpoint `i` is at `t_i = i dt` (computed in the scalar type,
+/// [`Setpoints::time`]) for `i = 0 ..= n`, with `n` the first index whose
+/// time is at or after the trajectory's end `T`: `ceil(T / dt)`, or one
+/// more where `dt ceil(T / dt)` rounds below `T`. So the last setpoint is
+/// exactly on the final pose at rest.
 /// As an iterator it yields every full-state [`Setpoint`] in turn and
 /// stops after the first error.
 #[derive(Clone, Debug)]
@@ -180,24 +183,57 @@ pub struct Setpoints<'a, T: Real, P> {
 /// Most setpoints one stream may have.
 pub const MAX_SETPOINTS: u32 = 1 << 30;
 
+/// Most setpoints one stream may have in the scalar type `T`: 2^30
+/// ([`MAX_SETPOINTS`]) in f64, 2^22 in f32, where the times `i dt` of
+/// more setpoints would no longer increase from one to the next (the
+/// integer `i` and the step `dt` would fall below the resolution of the
+/// time, `epsilon` times it).
+pub fn max_setpoints<T: Real>() -> u32 {
+    // 2^k with 2^k epsilon <= 1/2.
+    let mut n = MAX_SETPOINTS;
+    while n > 1 && c::<T>(f64::from(n)) * T::default_epsilon() > c(0.5) {
+        n /= 2;
+    }
+    n
+}
+
 impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
-    /// A stream of `path` at period `dt` (s, > 0).
+    /// A stream of `path` at period `dt` (s, > 0), of at most
+    /// [`max_setpoints`] setpoints.
     pub fn new(robot: &'a Robot<T>, path: &'a P, dt: T) -> Result<Self, Error> {
         let dt = positive(dt, "dt")?;
-        let intervals = (path.duration() / dt).ceil();
+        let duration = path.duration();
+        let intervals = (duration / dt).ceil();
         let intervals = nalgebra::try_convert::<T, f64>(intervals).unwrap_or(f64::INFINITY);
-        if !(intervals < MAX_SETPOINTS as f64) {
-            return Err(Error::out_of_range(
+        let most = max_setpoints::<T>();
+        let too_many = || {
+            Error::out_of_range(
                 "dt",
-                "is too small for the duration: more than 2^30 setpoints",
-            ));
+                "is too small for the duration: more than 2^30 setpoints (2^22 in f32)",
+            )
+        };
+        if !(intervals < f64::from(most - 1)) {
+            return Err(too_many());
+        }
+        // The first time at or after the end: `ceil(T / dt)` rounded in
+        // the scalar type may be one interval short (`dt ceil(T / dt)`
+        // below T) or, where T / dt rounds up past an integer, one too
+        // many. Below `max_setpoints` dt exceeds the resolution of the
+        // times, so a step or two settles it.
+        let mut last = intervals as u32;
+        for _ in 0..2 {
+            if last > 0 && time(dt, last - 1) >= duration {
+                last -= 1;
+            } else if time(dt, last) < duration {
+                last += 1;
+            }
         }
         Ok(Setpoints {
             robot,
             path,
             dt,
             next: 0,
-            count: intervals as u32 + 1,
+            count: last + 1,
         })
     }
 
@@ -206,10 +242,10 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
         self.count
     }
 
-    /// Time (s) of setpoint `i`.
+    /// Time (s) of setpoint `i`: `i dt`.
     #[inline]
     pub fn time(&self, i: u32) -> T {
-        self.dt * c(i as f64)
+        time(self.dt, i)
     }
 
     /// Setpoint `i`, at `t_i = i dt`, as [`Setpoint`] (the full state, the
@@ -400,6 +436,12 @@ impl<'a, T: Real, P: Trajectory<T>> Setpoints<'a, T, P> {
             })
         })
     }
+}
+
+/// The time of setpoint `i` of a stream of period `dt` (s): `i dt`.
+#[inline(always)]
+fn time<T: Real>(dt: T, i: u32) -> T {
+    dt * c(i as f64)
 }
 
 impl<T: Real, P: Trajectory<T>> Iterator for Setpoints<'_, T, P> {
