@@ -268,7 +268,9 @@ impl Harness {
             .entry(name.to_string())
             .or_insert((f64::NEG_INFINITY, String::new()));
         if value > e.0 {
-            *e = (value, input());
+            let mut at = input();
+            at.truncate(400);
+            *e = (value, at);
         }
     }
 
@@ -1425,12 +1427,369 @@ fn kinematics<T: Scalar>(h: &mut Harness, n: usize) {
 }
 
 // ---------------------------------------------------------------------------
+// Planning: k_mix rules, arm peaks, the fastest acceleration, motor duty.
+
+/// Largest |qd|, |qdd|, |qddd| and |motor torque| of `plan`, sampled ten
+/// times finer than `arm_peaks` does (at least 40 intervals per piece
+/// between breakpoints, 640 over the plan, one-sided limits at every
+/// breakpoint); `None` where some sample is outside the workspace.
+fn fine_peaks<T: Scalar>(
+    h: &mut Harness,
+    robot: &Robot<T>,
+    plan: &GatePlan<T>,
+    input: &dyn Fn() -> String,
+) -> Option<[f64; 4]> {
+    let total = plan.duration();
+    let mut ends = vec![T::zero(), total];
+    plan.for_each_breakpoint(|t| {
+        if t > T::zero() && t < total {
+            ends.push(t)
+        }
+    });
+    ends.sort_by(|a, b| f(*a).total_cmp(&f(*b)));
+    let mut times = Vec::new();
+    for w in ends.windows(2) {
+        let len = w[1] - w[0];
+        if !(len > T::zero()) {
+            continue;
+        }
+        let n = ((640.0 * f(len) / f(total)).ceil() as usize).max(40);
+        times.push(w[0] + len * T::of(1e-9));
+        for i in 1..n {
+            times.push(w[0] + len * T::of(i as f64 / n as f64));
+        }
+        times.push(w[1] - len * T::of(1e-9));
+    }
+    times.push(total);
+    let mut peaks = [0.0f64; 4];
+    for t in times {
+        let (s, jerk) = plan.state_with_jerk(t);
+        let m = h.call("Robot::arm_motion", input, || {
+            robot.arm_motion(&s.pose, &s.velocity, &s.acceleration, &jerk)
+        })?;
+        let m = m.ok()?;
+        let values = [m.joints.qd, m.joints.qdd, m.qddd, m.torques.motor];
+        for (p, v) in peaks.iter_mut().zip(values) {
+            *p = p.max(f(v.amax()));
+        }
+    }
+    Some(peaks)
+}
+
+/// Arm limits, ordinary for the default robot, hostile now and then.
+fn arm_limits<T: Scalar>(g: &mut Gen, hostile: f64) -> ArmLimits<T> {
+    ArmLimits {
+        qd_max: g.value(4.0, 30.0, hostile),
+        qdd_max: g.value(60.0, 600.0, hostile),
+        qddd_max: g.chance(0.3).then(|| g.value(5e3, 2e5, hostile)),
+        torque_max: g.chance(0.3).then(|| g.value(0.2, 5.0, hostile)),
+    }
+}
+
+/// Checks that `plan`'s arms keep `limits` on a 10x finer sampling, and
+/// that `peaks` (from `arm_peaks` or a selection) miss none of them.
+fn check_arm_limits<T: Scalar>(
+    h: &mut Harness,
+    robot: &Robot<T>,
+    plan: &GatePlan<T>,
+    limits: Option<&ArmLimits<T>>,
+    peaks: Option<&rrss_core::ArmPeaks<T>>,
+    api: &str,
+    input: &dyn Fn() -> String,
+) {
+    let Some(fine) = fine_peaks(h, robot, plan, input) else {
+        return;
+    };
+    let tol = if T::NAME == "f32" { 2e-3 } else { 1e-4 };
+    if let Some(l) = limits {
+        let bounds = [Some(l.qd_max), Some(l.qdd_max), l.qddd_max, l.torque_max];
+        for (q, (b, v)) in bounds.iter().zip(fine).enumerate() {
+            if let Some(b) = b {
+                h.measure(
+                    &format!("{} {api}: fine peak / limit, quantity {q}", T::NAME),
+                    v / f(*b),
+                    input,
+                );
+                h.check(
+                    v <= f(*b) * (1.0 + tol),
+                    &format!("{api} ({}): an arm limit broken between samples", T::NAME),
+                    || format!("quantity {q}: {v:e} > {:e}: {}", f(*b), input()),
+                );
+            }
+        }
+    }
+    if let Some(p) = peaks {
+        let got = [
+            Some(p.qd),
+            Some(p.qdd),
+            p.qddd.map(|j| j.value),
+            p.torque.map(|t| t.value),
+        ];
+        for (q, (g, v)) in got.iter().zip(fine).enumerate() {
+            if let Some(g) = g {
+                let g = f(*g);
+                h.check(g.is_finite(), &format!("{api}: peaks not finite"), input);
+                h.measure(
+                    &format!("{} {api}: fine peak / reported, quantity {q}", T::NAME),
+                    v / g.max(1e-300),
+                    input,
+                );
+                h.check(
+                    v <= g * (1.0 + tol) + 1e-9,
+                    &format!("{api} ({}): a peak missed", T::NAME),
+                    || format!("quantity {q}: fine {v:e} > reported {g:e}: {}", input()),
+                );
+            }
+        }
+    }
+}
+
+fn planning<T: Scalar>(h: &mut Harness, n: usize) {
+    for case in 0..n {
+        let hostile = if h.rng.chance(0.6) { 0.0 } else { 0.03 };
+        let robot: Robot<T> = if h.rng.chance(0.85) {
+            Robot::default()
+        } else {
+            robot(h, 0.0)
+        };
+        let mut gate: GateMove<T> = gate_move(&mut h.rng, hostile);
+        if h.rng.chance(0.2) {
+            gate = GateMove::standard(robot.limits().work_plane_z);
+        }
+        let mut spec: GateSpec<T> = gate_spec(&mut h.rng, hostile);
+        if h.rng.chance(0.3) {
+            spec = GateSpec::uniform(Law::corrected345(), T::of(25.0));
+        }
+        let input = move || format!("{} {gate:?} {spec:?}", T::NAME);
+        let Some(Ok(legs)) = h.call("GateLegs::plan", input, || GateLegs::plan(&gate, &spec))
+        else {
+            continue;
+        };
+        // The grid, against an independent count.
+        let dk: T = match h.rng.below(5) {
+            0..=2 => T::of(kmix::DEFAULT_DK),
+            3 => T::of(h.rng.log_range(0.004, 0.3)),
+            _ => h.rng.value(1e-3, 0.1, 0.5),
+        };
+        let grid_input = move || format!("dk {dk:?} of {}", input());
+        let grid = h.call("kmix::grid_len", grid_input, || kmix::grid_len(&legs, dk));
+        if T::NAME == "f64" {
+            if let Some(r) = grid {
+                let (lo, d) = (f(legs.k_mix_min()), f(dk));
+                let steps = ((1.0 - lo) / d + 1e-9).floor();
+                let expected = steps
+                    + 1.0
+                    + if lo + d * steps < 1.0 - d * 1e-6 {
+                        1.0
+                    } else {
+                        0.0
+                    };
+                if d > 0.0 && d <= 1.0 && expected <= kmix::MAX_GRID as f64 {
+                    h.check(
+                        r == Ok(expected as usize),
+                        "kmix::grid_len: not the grid's number of points",
+                        || format!("{r:?} for {expected}: {}", grid_input()),
+                    );
+                }
+            }
+        }
+        let Some(Ok(len)) = grid else {
+            continue;
+        };
+        let rule: KMix<T> = match h.rng.below(8) {
+            0 | 1 => KMix::Fixed(if h.rng.chance(0.8) {
+                let lo = f(legs.k_mix_min());
+                T::of(lo + (1.0 - lo) * h.rng.unit())
+            } else {
+                h.rng.value(0.5, 1.0, 1.0)
+            }),
+            2 => KMix::Entropy,
+            3 => KMix::EntropyLiteral,
+            _ => KMix::Constrained(Constraints {
+                arms: arm_limits(&mut h.rng, hostile),
+                clearance: h.rng.chance(0.3).then(|| Clearance {
+                    z_min: gate.pick.z + gate.lift * T::of(h.rng.range(-0.5, 0.9)),
+                    radius: if h.rng.chance(0.9) {
+                        T::of(h.rng.range(0.0, 0.1))
+                    } else {
+                        h.rng.value(0.01, 0.1, 1.0)
+                    },
+                }),
+            }),
+        };
+        if len > 400 && !matches!(rule, KMix::Fixed(_)) {
+            continue;
+        }
+        let mut rows = vec![SweepRow::default(); if h.rng.chance(0.1) { len / 2 } else { len }];
+        let select_input = || format!("select({rule:?}) of {}", grid_input());
+        let chosen = h.call("kmix::select", select_input, || {
+            kmix::select(&robot, &legs, &rule, dk, &mut rows)
+        });
+        let Some(Ok(chosen)) = chosen else {
+            continue;
+        };
+        if !check_plan(h, &chosen.plan, &select_input) {
+            continue;
+        }
+        if matches!(rule, KMix::Entropy | KMix::EntropyLiteral) {
+            let finite = rows.iter().all(|r| {
+                [r.k_mix, r.duration, r.peak_qd, r.peak_qdd, r.score]
+                    .iter()
+                    .all(|v| v.is_finite())
+            });
+            h.finite_ok("kmix::sweep", finite, select_input);
+        }
+        let limits = match &rule {
+            KMix::Constrained(c) => Some(c.arms),
+            _ => None,
+        };
+        if case % 2 == 0 || limits.is_some() {
+            check_arm_limits(
+                h,
+                &robot,
+                &chosen.plan,
+                limits.as_ref(),
+                Some(&chosen.peaks),
+                "kmix::select",
+                &select_input,
+            );
+        }
+        if let KMix::Constrained(Constraints {
+            clearance: Some(cl),
+            ..
+        }) = rule
+        {
+            let z = h.call("kmix::clearance_z", select_input, || {
+                kmix::clearance_z(&chosen.plan, &cl)
+            });
+            if let Some(Some(z)) = z {
+                h.check(
+                    f(z) >= f(cl.z_min) - 1e-9,
+                    "kmix::select (constrained): below the clearance",
+                    || format!("{:e} < {:e}: {}", f(z), f(cl.z_min), select_input()),
+                );
+            }
+        }
+        // arm_peaks and the motor duty of the plan.
+        if case % 3 == 0 {
+            if let Some(Ok(p)) = h.call("arm_peaks", select_input, || {
+                arm_peaks(&robot, &chosen.plan)
+            }) {
+                let finite = [
+                    Some(p.qd),
+                    Some(p.qdd),
+                    p.qddd.map(|j| j.value),
+                    p.torque.map(|t| t.value),
+                ]
+                .iter()
+                .all(|v| v.is_none_or(|v| v.is_finite()));
+                h.finite_ok("arm_peaks", finite, select_input);
+            }
+            if let Some(Ok(d)) = h.call("MotorDuty::of_plan", select_input, || {
+                rrss_core::plan::MotorDuty::of_plan(&robot, &chosen.plan)
+            }) {
+                let rms = d.rms_torque();
+                let u = d.use_of(&robot.dynamics().motor);
+                let finite = f(d.duration).is_finite()
+                    && [
+                        d.peak_torque,
+                        d.peak_torque_time,
+                        d.torque_squared,
+                        d.peak_speed,
+                        rms,
+                        u.peak_torque,
+                        u.rms_torque,
+                        u.speed,
+                    ]
+                    .iter()
+                    .all(finite4);
+                h.finite_ok("MotorDuty::of_plan", finite, || {
+                    format!("{d:?}: {}", select_input())
+                });
+                let rest_torque = rate(&mut h.rng, 1.0, 0.3);
+                let rest_time: T = h.rng.value(0.01, 1.0, 0.3);
+                let _ = h.call("MotorDuty::rest", select_input, || {
+                    let rest = rrss_core::plan::MotorDuty::rest(rest_torque, rest_time);
+                    let joined = d.then(&rest).then(&d);
+                    (joined.rms_torque(), joined.use_of(&robot.dynamics().motor))
+                });
+            }
+        }
+        // The fastest acceleration the arms allow, without velocity limits.
+        if case % 5 == 0 {
+            let mut fast = spec;
+            for leg in [&mut fast.lift, &mut fast.traverse, &mut fast.descent] {
+                leg.v_max = None;
+            }
+            fast.rotation_v_max = None;
+            let limits: ArmLimits<T> = arm_limits(&mut h.rng, hostile);
+            let k = chosen.plan.k_mix();
+            let fast_input = || {
+                format!(
+                    "fastest(k_mix {k:?}, {limits:?}) of {fast:?} {}",
+                    select_input()
+                )
+            };
+            if let Some(Ok(r)) = h.call("fastest", fast_input, || {
+                fastest(&robot, &gate, &fast, k, &limits)
+            }) {
+                h.finite_ok(
+                    "fastest",
+                    f(r.scale).is_finite() && f(r.scale) > 0.0,
+                    fast_input,
+                );
+                if check_plan(h, &r.plan, &fast_input) {
+                    check_arm_limits(
+                        h,
+                        &robot,
+                        &r.plan,
+                        Some(&limits),
+                        Some(&r.peaks),
+                        "fastest",
+                        &fast_input,
+                    );
+                }
+            }
+        }
+        // entropy_scores of arbitrary rows, and clearance_z of an arbitrary
+        // clearance: no panic.
+        if case % 4 == 0 {
+            let mut rows: Vec<SweepRow<T>> = (0..h.rng.below(6))
+                .map(|_| SweepRow {
+                    k_mix: h.rng.value(0.5, 1.0, 0.2),
+                    duration: h.rng.value(0.1, 1.0, 0.2),
+                    peak_qd: h.rng.value(1.0, 20.0, 0.2),
+                    peak_qdd: h.rng.value(10.0, 300.0, 0.2),
+                    score: T::zero(),
+                })
+                .collect();
+            let before = rows.clone();
+            let _ = h.call(
+                "kmix::entropy_scores",
+                || format!("{before:?}"),
+                || kmix::entropy_scores(&mut rows),
+            );
+            let cl = Clearance {
+                z_min: h.rng.signed(0.3, 0.5, 0.3),
+                radius: h.rng.value(0.01, 0.2, 0.3),
+            };
+            let _ = h.call(
+                "kmix::clearance_z",
+                || format!("{cl:?} of {}", select_input()),
+                || kmix::clearance_z(&chosen.plan, &cl),
+            );
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
 // main
 
 fn run<T: Scalar>(h: &mut Harness, scale: usize) {
     profiles::<T>(h, scale * 10);
     gates::<T>(h, scale * 2);
     kinematics::<T>(h, scale * 40);
+    planning::<T>(h, scale / 2);
 }
 
 fn main() {

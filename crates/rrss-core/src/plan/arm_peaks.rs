@@ -7,7 +7,9 @@
 //! sample the arms' angles come with their first three derivatives, so
 //! each chain's `|qd|` and `|qdd|` come with their slopes, `sign(qd) qdd`
 //! and `sign(qdd) qddd`; the jerk's and the torque's slopes are one-sided
-//! differences over a ten-thousandth of the sample interval (a second
+//! differences over a ten-thousandth of the sample interval in f64 (in
+//! f32 over 3.5e-3 of it, and never below the resolution of the time:
+//! [`super::sampling`]; a second
 //! evaluation per sample, only when they are wanted). A local maximum
 //! between two samples shows as a slope that changes from rising to
 //! falling, whatever its height at the samples: such brackets whose

@@ -201,6 +201,29 @@ pub enum LegLimit {
     RotationVelocity,
 }
 
+impl LegLimit {
+    /// The parameter of leg `leg` that sets this limit: its `a_max` or
+    /// `v_max` (`traverse.a_max`), or the rotation's `rotation_a_max` or
+    /// `rotation_v_max`.
+    fn param(self, leg: LegId) -> Param {
+        match self {
+            LegLimit::TranslationAcceleration => Param::new("a_max").of_leg(leg),
+            LegLimit::TranslationVelocity => Param::new("v_max").of_leg(leg),
+            LegLimit::RotationAcceleration => Param::new("rotation_a_max"),
+            LegLimit::RotationVelocity => Param::new("rotation_v_max"),
+        }
+    }
+}
+
+/// Units of the scalar's epsilon of a gate's duration that every phase of
+/// its legs in which the acceleration varies must last ([`GateLegs::plan`]).
+const RESOLVED: f64 = 4096.0;
+
+/// A leg's phases too short beside the other legs to resolve.
+const UNRESOLVED: &str = "is too small beside the other legs: the plan's times would not resolve their shortest phases in this scalar type (below 4096 epsilon of the move's duration; use f64, or closer limits)";
+/// A leg's 3-4-5 pieces too short beside its own cruise to resolve.
+const UNRESOLVED_PIECES: &str = "is too small for the leg's cruise: the 3-4-5 pieces would last less than 4096 epsilon of the move's duration in this scalar type (use f64, or a larger lambda1)";
+
 /// One planned leg: its displacement is `direction * profile.s(t)`.
 ///
 /// Translation and rotation follow one profile shape, so the leg is a
@@ -271,12 +294,7 @@ impl<T: Real> Leg<T> {
             (None, b) => b.map(|b| (b, LegLimit::RotationVelocity)),
         };
         // Scales outside the working range, in the words of the gate.
-        let name = |limit: LegLimit| match limit {
-            LegLimit::TranslationAcceleration => Param::new("a_max").of_leg(leg),
-            LegLimit::TranslationVelocity => Param::new("v_max").of_leg(leg),
-            LegLimit::RotationAcceleration => Param::new("rotation_a_max"),
-            LegLimit::RotationVelocity => Param::new("rotation_v_max"),
-        };
+        let name = |limit: LegLimit| limit.param(leg);
         let velocity = by_velocity.map_or(by_acceleration, |(_, l)| l);
         let off = |o: OffRange| {
             let (param, reason) = match o {
@@ -372,7 +390,7 @@ impl<T: Real> GateLegs<T> {
         let d = gate.place - gate.pick;
         let across = Vector4::new(d.x, d.y, z, d.w);
         let plan = |leg: LegId, delta, rot| Leg::plan(spec.leg(leg), delta, rot, leg);
-        Ok(GateLegs {
+        let legs = GateLegs {
             gate: *gate,
             legs: [
                 plan(LegId::Lift, up, None)?,
@@ -383,7 +401,56 @@ impl<T: Real> GateLegs<T> {
                 )?,
                 plan(LegId::Descent, down, None)?,
             ],
-        })
+        };
+        legs.check_resolution()?;
+        Ok(legs)
+    }
+
+    /// The times of a plan resolve to epsilon of its duration (at most
+    /// `T1 + T2 + T3`): every phase of a leg in which its acceleration
+    /// varies must last [`RESOLVED`] units of it, or the samples of the
+    /// arm peaks and their differences fall below the resolution of the
+    /// time (in f32, where a leg far shorter than the others, or a 3-4-5
+    /// piece far shorter than its leg's cruise, would; in f64 only at
+    /// ratios of 1e12). Blames the limit that makes the longest leg long,
+    /// or the `lambda1` of a leg too short for its own cruise.
+    fn check_resolution(&self) -> Result<(), Error> {
+        let [t1, t2, t3] = self.durations();
+        let floor = (t1 + t2 + t3) * T::default_epsilon() * c(RESOLVED);
+        let longest = (0..3).fold(0, |m, i| {
+            if self.legs[i].duration() > self.legs[m].duration() {
+                i
+            } else {
+                m
+            }
+        });
+        for (i, leg) in self.legs.iter().enumerate() {
+            let p = &leg.profile;
+            let short = p
+                .segments()
+                .iter()
+                .zip(p.segment_durations())
+                .any(|(s, &d)| {
+                    let varies = s.harmonic.amplitude != T::zero()
+                        || s.poly[3..].iter().any(|&k| k != T::zero());
+                    varies && d < floor
+                });
+            if !short {
+                continue;
+            }
+            let id = LegId::ALL[i];
+            return Err(match p.law() {
+                Law::Corrected345 { .. } if i == longest => Error::OutOfRange {
+                    param: Param::new("lambda1").of_leg(id),
+                    reason: UNRESOLVED_PIECES,
+                },
+                _ => Error::OutOfRange {
+                    param: self.legs[longest].binding.param(LegId::ALL[longest]),
+                    reason: UNRESOLVED,
+                },
+            });
+        }
+        Ok(())
     }
 
     /// Leg durations T1, T2, T3 (s).

@@ -34,11 +34,23 @@ pub const PER_FEATURE: usize = 2;
 /// Most breakpoints of a plan: 3 legs of up to 7 segments, plus leg ends.
 const MAX_BREAKS: usize = 3 * (crate::motion::segment::MAX_SEGMENTS + 1);
 /// Where a piece's one-sided limits are sampled, as a share of its length
-/// after its start and before its end.
+/// after its start and before its end (but at least [`RESOLUTION`] units
+/// in the last place of the time: in f32 a share of 1e-9 would land on the
+/// breakpoint itself).
 const ONE_SIDED: f64 = 1e-9;
 /// The step of the one-sided differences the callers take, as a share of
-/// the sample interval.
+/// the sample interval (but at least [`DIFFERENCE_ROUNDING`] times the
+/// square root of the scalar's epsilon, and [`RESOLUTION`] units in the
+/// last place of the time: in f32 a ten-thousandth of a millisecond
+/// interval is below the resolution of the time, and the differences
+/// would be rounding noise).
 const DIFFERENCE_STEP: f64 = 1e-4;
+/// See [`DIFFERENCE_STEP`]: 10 sqrt(epsilon) is 3.5e-3 in f32 (and below
+/// 1e-4 in f64, which keeps its step).
+const DIFFERENCE_ROUNDING: f64 = 10.0;
+/// Units in the last place of a time that the offsets above keep at the
+/// least.
+const RESOLUTION: f64 = 16.0;
 
 /// The breakpoints of `plan` strictly inside it, sorted, with 0 and the
 /// plan's end: the ends of its pieces; returns how many.
@@ -99,12 +111,20 @@ pub(crate) fn for_each_sample<T: Real, E>(
             .map_or(0, |tau| count(len / tau * c(PER_FEATURE as f64)));
         let k = by_share.max(by_feature).max(MIN_PER_PIECE);
         let h = len / c(k as f64);
-        let (edge, step) = (len * c(ONE_SIDED), h * c(DIFFERENCE_STEP));
-        f(a + edge, step)?;
+        // Offsets from a piece's ends and the differences' step, resolved
+        // in the scalar type (module docs of the constants), inside the
+        // piece.
+        let ulps = |t: T| t.abs() * T::default_epsilon() * c(RESOLUTION);
+        let (start, end) = (ulps(a), ulps(b));
+        let edge = |at: T| (len * c(ONE_SIDED)).max(at).min(len * c(0.25));
+        let share =
+            c::<T>(DIFFERENCE_STEP).max(T::default_epsilon().sqrt() * c(DIFFERENCE_ROUNDING));
+        let step = (h * share).max(end).min(h * c(0.5));
+        f(a + edge(start), step)?;
         for i in 1..k {
             f(a + h * c(i as f64), step)?;
         }
-        f(b - edge, -step)?;
+        f(b - edge(end), -step)?;
     }
     f(total, T::zero())
 }
