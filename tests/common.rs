@@ -126,3 +126,45 @@ pub fn three_moves<T: rrss_core::Real>() -> Vec<GatePlan<T>> {
         })
         .collect()
 }
+
+/// [`fine_peaks`] of a plan in any scalar type, sampled in that type
+/// (the one-sided limits a few units in the last place of the time off
+/// the breakpoints, where 1e-10 of a piece is below it), as f64.
+pub fn fine_peaks_in<T: rrss_core::Real>(robot: &Robot<T>, plan: &GatePlan<T>) -> [f64; 4] {
+    let f = |x: T| -> f64 { nalgebra::try_convert(x).unwrap() };
+    let c = |x: f64| -> T { nalgebra::convert(x) };
+    let total = plan.duration();
+    let mut ends = vec![T::zero(), total];
+    plan.for_each_breakpoint(|t| {
+        if t > T::zero() && t < total {
+            ends.push(t)
+        }
+    });
+    ends.sort_by(|a, b| f(*a).total_cmp(&f(*b)));
+    let mut peaks = [0.0f64; 4];
+    let mut at = |t: T| {
+        let (s, jerk) = plan.state_with_jerk(t);
+        let m = robot
+            .arm_motion(&s.pose, &s.velocity, &s.acceleration, &jerk)
+            .unwrap();
+        let values = [m.joints.qd, m.joints.qdd, m.qddd, m.torques.motor];
+        for (p, v) in peaks.iter_mut().zip(values) {
+            *p = p.max(f(v.amax()));
+        }
+    };
+    for w in ends.windows(2) {
+        let len = w[1] - w[0];
+        if !(len > T::zero()) {
+            continue;
+        }
+        let n = ((640.0 * f(len) / f(total)).ceil() as usize).max(40);
+        let edge = (len * c(1e-10)).max(w[1].abs() * T::default_epsilon() * c(16.0)).min(len * c(0.25));
+        at(w[0] + edge);
+        for i in 1..n {
+            at(w[0] + len * c(i as f64 / n as f64));
+        }
+        at(w[1] - edge);
+    }
+    at(total);
+    peaks
+}

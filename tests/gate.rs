@@ -453,3 +453,97 @@ fn bad_gates_are_refused_naming_the_parameter() {
     let plan = GatePlan::new(legs, 1.0).unwrap();
     assert!((plan.pose(plan.duration() / 2.0).z - (ok.pick.z + ok.lift)).abs() < 1e-12);
 }
+
+#[test]
+fn moves_outside_the_working_range_name_pick_place_or_lift() {
+    // Issue 19 item 10: huge coordinates were refused as
+    // "distance must be finite", a parameter the caller never passed.
+    let spec = GateSpec::uniform(Law::corrected345(), 25.0);
+    let ok = GateMove::standard(-0.45);
+    let at = |x: f64| Vector4::new(x, 0.0, -0.45, 0.0);
+    let cases = [
+        (GateMove { pick: at(1e300), ..ok }, "pick"),
+        (GateMove { place: at(-1e300), ..ok }, "place"),
+        (GateMove { pick: at(f64::MAX), place: at(-f64::MAX), ..ok }, "pick"),
+        // Coordinates inside the range, the traverse beyond it.
+        (GateMove { pick: at(6e11), place: at(-6e11), ..ok }, "place"),
+        // A traverse too short to plan at 25 m/s^2 (it would last 1e-16 s).
+        (GateMove { pick: at(0.0), place: at(1e-31), ..ok }, "place"),
+        // A lift too short, or too long.
+        (GateMove { lift: 1e-30, ..ok }, "lift"),
+        (GateMove { lift: 1e300, ..ok }, "lift"),
+    ];
+    for (gate, name) in cases {
+        let e = GateLegs::plan(&gate, &spec).unwrap_err();
+        assert_eq!(e.param(), Some(Param::new(name)), "{gate:?}: {e}");
+    }
+    // A descent too short for its acceleration limit.
+    let mut fast = spec;
+    fast.descent.a_max = 1e11;
+    let low = GateMove { place: Vector4::new(0.15, 0.0, -0.45 + 0.025 - 1e-15, 0.0), ..ok };
+    assert_eq!(GateLegs::plan(&low, &fast).unwrap_err().param().unwrap(), "place");
+    // Limits outside the working range name themselves, with their leg.
+    let mut bad = spec;
+    bad.traverse.a_max = 1e155;
+    let e = GateLegs::plan(&ok, &bad).unwrap_err();
+    assert_eq!(e.param().unwrap(), "traverse.a_max", "{e}");
+    for (rot_a, rot_v, name) in [
+        (f64::MAX, None, "rotation_a_max"),
+        (100.0, Some(f64::MAX), "rotation_v_max"),
+    ] {
+        let bad = GateSpec { rotation_a_max: rot_a, rotation_v_max: rot_v, ..spec };
+        let e = GateLegs::plan(&ok, &bad).unwrap_err();
+        assert_eq!(e.param().unwrap(), name, "{e}");
+    }
+    // Random gates with extreme coordinates and limits: a refusal never
+    // names a leg's distance.
+    let mut rng = Rng::new(1010);
+    for _ in 0..20_000 {
+        let mut v = |rng: &mut Rng| {
+            let x = rng.log_range(1e-40, 1e40);
+            if rng.unit() < 0.5 { -x } else { x }
+        };
+        let gate = GateMove {
+            pick: Vector4::new(v(&mut rng), v(&mut rng), v(&mut rng), v(&mut rng)),
+            place: Vector4::new(v(&mut rng), v(&mut rng), v(&mut rng), v(&mut rng)),
+            lift: v(&mut rng).abs(),
+        };
+        let spec = GateSpec::uniform(Law::corrected345(), rng.log_range(1e-20, 1e20));
+        if let Err(e) = GateLegs::plan(&gate, &spec) {
+            let p = e.param().map(|p| p.name);
+            assert!(p != Some("distance") && p != Some("duration"), "{gate:?}: {e}");
+        }
+    }
+}
+
+#[test]
+fn legs_too_short_for_the_scalar_to_resolve_beside_the_others_are_refused() {
+    // In f32 a 500 s traverse (its rotation limit 1e-5 rad/s^2) beside
+    // lifts of a tenth of a second: times resolve to 6e-5 s there, and
+    // the arm jerk's peak in the lift's short pieces was missed by 16 %.
+    let gate = GateMove::<f32> {
+        pick: Vector4::new(-0.112_051_55, -0.196_820_59, -0.418_353_53, 0.351_469_1),
+        place: Vector4::new(-0.153_155_1, -0.100_011_155, -0.494_175_76, 0.0),
+        lift: 0.057_627_59,
+    };
+    let mut spec = GateSpec::uniform(Law::corrected345(), 8.0f32);
+    spec.rotation_a_max = 9.596_458e-6;
+    let e = GateLegs::plan(&gate, &spec).unwrap_err();
+    assert_eq!(e.param().unwrap(), "rotation_a_max", "{e}");
+    // The same in f64 resolves.
+    let g64 = GateMove::<f64> {
+        pick: gate.pick.map(f64::from),
+        place: gate.place.map(f64::from),
+        lift: f64::from(gate.lift),
+    };
+    let mut s64 = GateSpec::uniform(Law::corrected345(), 8.0);
+    s64.rotation_a_max = 9.596_458e-6;
+    GateLegs::plan(&g64, &s64).unwrap();
+    // A 345-corrected leg whose short 3-4-5 pieces sit at the ends of a
+    // long cruise names its lambda1.
+    let mut spec = GateSpec::uniform(Law::Corrected345 { lambda1: 1e-6f32 }, 25.0);
+    spec.traverse.v_max = Some(1e-3);
+    let flat = GateMove { lift: 0.0, ..GateMove::standard(-0.45f32) };
+    let e = GateLegs::plan(&flat, &spec).unwrap_err();
+    assert_eq!(e.param().unwrap(), "traverse.lambda1", "{e}");
+}

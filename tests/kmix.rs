@@ -511,3 +511,78 @@ fn a_torque_limit_below_the_weight_is_refused() {
     let e = fastest(&robot, &legs.gate, &spec, 0.73, &limits).unwrap_err();
     assert_eq!(e.param().map(|p| p.name), Some("torque_max"), "{e}");
 }
+
+#[test]
+fn a_grid_of_exactly_the_most_points_is_allowed() {
+    // Issue 19 item 21: dk = 1e-5 from k_mix_min = 0 is exactly 100001
+    // points, and was refused as "more than 100001 grid points".
+    let (_, legs) = standard_legs();
+    assert_eq!(legs.k_mix_min(), 0.0);
+    assert_eq!(grid_len(&legs, 1e-5), Ok(kmix::MAX_GRID));
+    assert_eq!(grid_len(&legs, 2e-5), Ok(50_001));
+    // One point more (the last step short of 1, then 1 itself) is refused.
+    for dk in [1.0 / 100_000.5, 0.99e-5] {
+        let e = grid_len(&legs, dk).unwrap_err();
+        assert_eq!(e.param().unwrap(), "dk", "{dk}: {e}");
+    }
+}
+
+#[test]
+fn f32_arm_peaks_miss_nothing_a_finer_sampling_finds() {
+    // In f32 the one-sided limits at 1e-9 of a piece fell on the
+    // breakpoints themselves and the slope differences below the
+    // resolution of the time: peaks were missed by 0.8 % (acceleration)
+    // to 18 % (jerk). Every law, legs of very different durations.
+    let robot = Robot::<f32>::default();
+    let mut rng = Rng::new(32);
+    let mut checked = 0;
+    let mut plan_of = |rng: &mut Rng| {
+        let mut law = || Law::<f32>::from_name(LAW_NAMES[(rng.unit() * 7.0) as usize]).unwrap();
+        let (l0, l1, l2) = (law(), law(), law());
+        let mut leg = |law, rng: &mut Rng| LegSpec {
+            law,
+            a_max: rng.log_range(0.5, 2000.0) as f32,
+            v_max: (rng.unit() < 0.3).then(|| rng.log_range(0.1, 3.0) as f32),
+        };
+        let spec = GateSpec {
+            lift: leg(l0, rng),
+            traverse: leg(l1, rng),
+            descent: leg(l2, rng),
+            rotation_a_max: 100.0,
+            rotation_v_max: None,
+        };
+        let gate = GateMove {
+            lift: rng.range(0.005, 0.05) as f32,
+            ..GateMove::standard(-0.45)
+        };
+        let legs = GateLegs::plan(&gate, &spec).ok()?;
+        GatePlan::new(legs, rng.range(legs.k_mix_min().into(), 1.0) as f32).ok()
+    };
+    // The harness's case: 232.3 rad/s^2 reported, 234.2 found.
+    let spec = GateSpec {
+        lift: LegSpec { law: Law::ModifiedTrapezoid, a_max: 10.083_886f32, v_max: None },
+        traverse: LegSpec { law: Law::ModifiedTrapezoid, a_max: 24.264_011, v_max: None },
+        descent: LegSpec { law: Law::ConstantAcceleration, a_max: 35.527_752, v_max: None },
+        rotation_a_max: 196.752_14,
+        rotation_v_max: Some(9.723_834),
+    };
+    let legs = GateLegs::plan(&GateMove::standard(-0.45), &spec).unwrap();
+    let mut plans = vec![GatePlan::new(legs, 0.0).unwrap(), GatePlan::new(legs, 0.5).unwrap()];
+    while plans.len() < 60 {
+        if let Some(p) = plan_of(&mut rng) {
+            plans.push(p);
+        }
+    }
+    for plan in plans {
+        let Ok(p) = arm_peaks(&robot, &plan) else {
+            continue;
+        };
+        checked += 1;
+        let fine = rrss_tests::fine_peaks_in(&robot, &plan);
+        let ours = [p.qd, p.qdd, p.qddd.unwrap().value, p.torque.unwrap().value];
+        for (name, (&ours, fine)) in ["qd", "qdd", "qddd", "torque"].iter().zip(ours.iter().zip(fine)) {
+            assert!(f64::from(ours) >= fine * (1.0 - 1e-3), "{name} {ours} vs {fine}: {plan:?}");
+        }
+    }
+    assert!(checked > 30);
+}

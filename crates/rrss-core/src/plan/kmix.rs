@@ -198,15 +198,18 @@ impl<T: Real> Grid<T> {
         let k_min = legs.k_mix_min();
         let steps = ((T::one() - k_min) / dk + c(1e-9)).floor();
         let steps = nalgebra::try_convert::<T, f64>(steps).unwrap_or(f64::INFINITY);
-        if !(steps < (MAX_GRID - 1) as f64) {
-            return Err(Error::out_of_range(
-                "dk",
-                "is too small: more than 100001 grid points",
-            ));
+        let too_many = || Error::out_of_range("dk", "is too small: more than 100001 grid points");
+        // `steps` intervals of dk from k_min, and 1 itself if the last
+        // one falls short of it: the points, at most MAX_GRID of them.
+        if !(steps < MAX_GRID as f64) {
+            return Err(too_many());
         }
         let mut len = steps as usize + 1;
         if k_min + dk * c(steps) < T::one() - dk * c(1e-6) {
             len += 1;
+        }
+        if len > MAX_GRID {
+            return Err(too_many());
         }
         Ok(Grid { k_min, dk, len })
     }
