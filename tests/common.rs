@@ -158,7 +158,9 @@ pub fn fine_peaks_in<T: rrss_core::Real>(robot: &Robot<T>, plan: &GatePlan<T>) -
             continue;
         }
         let n = ((640.0 * f(len) / f(total)).ceil() as usize).max(40);
-        let edge = (len * c(1e-10)).max(w[1].abs() * T::default_epsilon() * c(16.0)).min(len * c(0.25));
+        let edge = (len * c(1e-10))
+            .max(w[1].abs() * T::default_epsilon() * c(16.0))
+            .min(len * c(0.25));
         at(w[0] + edge);
         for i in 1..n {
             at(w[0] + len * c(i as f64 / n as f64));

@@ -523,21 +523,38 @@ fn torques_that_overflow_name_the_bodies_or_the_rates() {
     let z = Vector4::zeros();
     let heavy = |bodies: Bodies<f64>| {
         Robot::default()
-            .with_dynamics(Dynamics { bodies, motor: Motor::default() })
+            .with_dynamics(Dynamics {
+                bodies,
+                motor: Motor::default(),
+            })
             .unwrap()
     };
     let d = Bodies::<f64>::default();
     for bodies in [
-        Bodies { platform_mass: f64::MAX, ..d },
-        Bodies { rod_mass: f64::MAX, ..d },
-        Bodies { gravity: f64::MAX, ..d },
+        Bodies {
+            platform_mass: f64::MAX,
+            ..d
+        },
+        Bodies {
+            rod_mass: f64::MAX,
+            ..d
+        },
+        Bodies {
+            gravity: f64::MAX,
+            ..d
+        },
     ] {
         let e = heavy(bodies).inverse_dynamics(&x, &z, &z).unwrap_err();
         assert_eq!(e.param().unwrap(), "bodies", "{e}");
     }
     // Ordinary weight, an acceleration the masses cannot take.
-    let robot = heavy(Bodies { payload_mass: 1e10, ..d });
-    robot.joint_state(&x, &z, &Vector4::new(0.0, 0.0, 1e300, 0.0)).unwrap();
+    let robot = heavy(Bodies {
+        payload_mass: 1e10,
+        ..d
+    });
+    robot
+        .joint_state(&x, &z, &Vector4::new(0.0, 0.0, 1e300, 0.0))
+        .unwrap();
     let e = robot
         .inverse_dynamics(&x, &z, &Vector4::new(0.0, 0.0, 1e300, 0.0))
         .unwrap_err();
@@ -554,16 +571,50 @@ fn drives_whose_counts_overflow_are_refused() {
     // infinite (or whose angles of a count were NaN).
     let d = Drive::<f64>::default();
     let refused = |drive: Drive<f64>| {
-        Robot::<f64>::default().with_drive(drive).unwrap_err().param().unwrap().to_string()
+        Robot::<f64>::default()
+            .with_drive(drive)
+            .unwrap_err()
+            .param()
+            .unwrap()
+            .to_string()
     };
-    assert_eq!(refused(Drive { gear_ratio: 1e300, counts_per_rev: u64::MAX, ..d }), "gear_ratio");
-    assert_eq!(refused(Drive { gear_ratio: 5e-324, counts_per_rev: 1, ..d }), "gear_ratio");
-    assert_eq!(refused(Drive { zero_offset: [0.0, -f64::MAX, 0.0, 0.0], ..d }), "zero_offset");
+    assert_eq!(
+        refused(Drive {
+            gear_ratio: 1e300,
+            counts_per_rev: u64::MAX,
+            ..d
+        }),
+        "gear_ratio"
+    );
+    assert_eq!(
+        refused(Drive {
+            gear_ratio: 5e-324,
+            counts_per_rev: 1,
+            ..d
+        }),
+        "gear_ratio"
+    );
+    assert_eq!(
+        refused(Drive {
+            zero_offset: [0.0, -f64::MAX, 0.0, 0.0],
+            ..d
+        }),
+        "zero_offset"
+    );
     let e = Robot::<f64>::default()
-        .with_drive(Drive { zero_offset: [0.0, 0.0, 1e305, 0.0], ..d })
+        .with_drive(Drive {
+            zero_offset: [0.0, 0.0, 1e305, 0.0],
+            ..d
+        })
         .unwrap_err();
     assert!(e.to_string().contains("axis 3"), "{e}");
-    let ok = Robot::<f32>::default().with_drive(Drive { gear_ratio: 100.0, counts_per_rev: 1 << 24, ..Drive::default() }).unwrap();
+    let ok = Robot::<f32>::default()
+        .with_drive(Drive {
+            gear_ratio: 100.0,
+            counts_per_rev: 1 << 24,
+            ..Drive::default()
+        })
+        .unwrap();
     for axis in 0..4 {
         let c = ok.drive().counts(axis, 1.5);
         assert!(c.is_finite() && ok.drive().angle(axis, c).is_finite());

@@ -462,13 +462,46 @@ fn moves_outside_the_working_range_name_pick_place_or_lift() {
     let ok = GateMove::standard(-0.45);
     let at = |x: f64| Vector4::new(x, 0.0, -0.45, 0.0);
     let cases = [
-        (GateMove { pick: at(1e300), ..ok }, "pick"),
-        (GateMove { place: at(-1e300), ..ok }, "place"),
-        (GateMove { pick: at(f64::MAX), place: at(-f64::MAX), ..ok }, "pick"),
+        (
+            GateMove {
+                pick: at(1e300),
+                ..ok
+            },
+            "pick",
+        ),
+        (
+            GateMove {
+                place: at(-1e300),
+                ..ok
+            },
+            "place",
+        ),
+        (
+            GateMove {
+                pick: at(f64::MAX),
+                place: at(-f64::MAX),
+                ..ok
+            },
+            "pick",
+        ),
         // Coordinates inside the range, the traverse beyond it.
-        (GateMove { pick: at(6e11), place: at(-6e11), ..ok }, "place"),
+        (
+            GateMove {
+                pick: at(6e11),
+                place: at(-6e11),
+                ..ok
+            },
+            "place",
+        ),
         // A traverse too short to plan at 25 m/s^2 (it would last 1e-16 s).
-        (GateMove { pick: at(0.0), place: at(1e-31), ..ok }, "place"),
+        (
+            GateMove {
+                pick: at(0.0),
+                place: at(1e-31),
+                ..ok
+            },
+            "place",
+        ),
         // A lift too short, or too long.
         (GateMove { lift: 1e-30, ..ok }, "lift"),
         (GateMove { lift: 1e300, ..ok }, "lift"),
@@ -480,8 +513,14 @@ fn moves_outside_the_working_range_name_pick_place_or_lift() {
     // A descent too short for its acceleration limit.
     let mut fast = spec;
     fast.descent.a_max = 1e11;
-    let low = GateMove { place: Vector4::new(0.15, 0.0, -0.45 + 0.025 - 1e-15, 0.0), ..ok };
-    assert_eq!(GateLegs::plan(&low, &fast).unwrap_err().param().unwrap(), "place");
+    let low = GateMove {
+        place: Vector4::new(0.15, 0.0, -0.45 + 0.025 - 1e-15, 0.0),
+        ..ok
+    };
+    assert_eq!(
+        GateLegs::plan(&low, &fast).unwrap_err().param().unwrap(),
+        "place"
+    );
     // Limits outside the working range name themselves, with their leg.
     let mut bad = spec;
     bad.traverse.a_max = 1e155;
@@ -491,7 +530,11 @@ fn moves_outside_the_working_range_name_pick_place_or_lift() {
         (f64::MAX, None, "rotation_a_max"),
         (100.0, Some(f64::MAX), "rotation_v_max"),
     ] {
-        let bad = GateSpec { rotation_a_max: rot_a, rotation_v_max: rot_v, ..spec };
+        let bad = GateSpec {
+            rotation_a_max: rot_a,
+            rotation_v_max: rot_v,
+            ..spec
+        };
         let e = GateLegs::plan(&ok, &bad).unwrap_err();
         assert_eq!(e.param().unwrap(), name, "{e}");
     }
@@ -501,7 +544,11 @@ fn moves_outside_the_working_range_name_pick_place_or_lift() {
     for _ in 0..20_000 {
         let mut v = |rng: &mut Rng| {
             let x = rng.log_range(1e-40, 1e40);
-            if rng.unit() < 0.5 { -x } else { x }
+            if rng.unit() < 0.5 {
+                -x
+            } else {
+                x
+            }
         };
         let gate = GateMove {
             pick: Vector4::new(v(&mut rng), v(&mut rng), v(&mut rng), v(&mut rng)),
@@ -511,7 +558,10 @@ fn moves_outside_the_working_range_name_pick_place_or_lift() {
         let spec = GateSpec::uniform(Law::corrected345(), rng.log_range(1e-20, 1e20));
         if let Err(e) = GateLegs::plan(&gate, &spec) {
             let p = e.param().map(|p| p.name);
-            assert!(p != Some("distance") && p != Some("duration"), "{gate:?}: {e}");
+            assert!(
+                p != Some("distance") && p != Some("duration"),
+                "{gate:?}: {e}"
+            );
         }
     }
 }
@@ -543,7 +593,10 @@ fn legs_too_short_for_the_scalar_to_resolve_beside_the_others_are_refused() {
     // long cruise names its lambda1.
     let mut spec = GateSpec::uniform(Law::Corrected345 { lambda1: 1e-6f32 }, 25.0);
     spec.traverse.v_max = Some(1e-3);
-    let flat = GateMove { lift: 0.0, ..GateMove::standard(-0.45f32) };
+    let flat = GateMove {
+        lift: 0.0,
+        ..GateMove::standard(-0.45f32)
+    };
     let e = GateLegs::plan(&flat, &spec).unwrap_err();
     assert_eq!(e.param().unwrap(), "traverse.lambda1", "{e}");
 }

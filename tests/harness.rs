@@ -796,7 +796,11 @@ fn check_stream<T: Scalar, P: Trajectory<T>>(
     end: Vector4<T>,
     input: &dyn Fn() -> String,
 ) {
-    let dt: T = if h.rng.chance(0.95) {
+    let dt: T = if h.rng.chance(0.3) {
+        // A period that divides the duration: `dt ceil(T / dt)` may round
+        // below T.
+        path.duration() / T::of((1 + h.rng.below(20_000)) as f64)
+    } else if h.rng.chance(0.95) {
         T::of(
             h.rng.log_range(2e-5, 0.3)
                 * if h.rng.chance(0.5) {
@@ -855,6 +859,33 @@ fn check_stream<T: Scalar, P: Trajectory<T>>(
                 },
             );
         }
+    }
+    // Indices and ranges past the end: errors (or the rest at the end),
+    // no overflow.
+    for i in [n, n.saturating_add(1), u32::MAX] {
+        let _ = h.call("Setpoints::at", input, || stream.at::<Positions<T>>(i));
+        let _ = h.call("Setpoints::time", input, || stream.time(i));
+        let (mut t, mut pose, mut q) = (
+            vec![T::zero(); 3],
+            vec![Vector4::zeros(); 3],
+            vec![Vector4::zeros(); 2],
+        );
+        let r = h.call("Setpoints::fill", input, || {
+            stream.fill(
+                i,
+                Columns::Positions {
+                    t: &mut t,
+                    pose: &mut pose,
+                    q: &mut q,
+                },
+                Separate,
+            )
+        });
+        h.check(
+            matches!(r, Some(Err(_))),
+            "Setpoints::fill: Ok past the end or into a short slice",
+            input,
+        );
     }
     // The last setpoint: exactly the end pose, at rest.
     if let Some(Ok(s)) = h.call("Setpoints::at", input, || stream.at::<Setpoint<T>>(last)) {
@@ -1500,7 +1531,7 @@ fn check_arm_limits<T: Scalar>(
     let Some(fine) = fine_peaks(h, robot, plan, input) else {
         return;
     };
-    let tol = if T::NAME == "f32" { 2e-3 } else { 1e-4 };
+    let tol = if T::NAME == "f32" { 5e-4 } else { 1e-6 };
     if let Some(l) = limits {
         let bounds = [Some(l.qd_max), Some(l.qdd_max), l.qddd_max, l.torque_max];
         for (q, (b, v)) in bounds.iter().zip(fine).enumerate() {
@@ -1566,9 +1597,11 @@ fn planning<T: Scalar>(h: &mut Harness, n: usize) {
             continue;
         };
         // The grid, against an independent count.
-        let dk: T = match h.rng.below(5) {
+        let dk: T = match h.rng.below(6) {
             0..=2 => T::of(kmix::DEFAULT_DK),
             3 => T::of(h.rng.log_range(0.004, 0.3)),
+            // Near the largest grid.
+            4 => T::of((1.0 - f(legs.k_mix_min())) / (1e5 + h.rng.range(-3.0, 3.0).round())),
             _ => h.rng.value(1e-3, 0.1, 0.5),
         };
         let grid_input = move || format!("dk {dk:?} of {}", input());
@@ -1785,32 +1818,67 @@ fn planning<T: Scalar>(h: &mut Harness, n: usize) {
 // ---------------------------------------------------------------------------
 // main
 
+/// Runs one section and prints its calls and time.
+fn section(h: &mut Harness, name: &str, run: impl FnOnce(&mut Harness)) {
+    let (calls, start) = (h.calls, Instant::now());
+    run(h);
+    println!(
+        "  {name:<22} {:>10} calls {:>7.2} s",
+        h.calls - calls,
+        start.elapsed().as_secs_f64()
+    );
+}
+
 fn run<T: Scalar>(h: &mut Harness, scale: usize) {
-    profiles::<T>(h, scale * 10);
-    gates::<T>(h, scale * 2);
-    kinematics::<T>(h, scale * 40);
-    planning::<T>(h, scale / 2);
+    let name = |what: &str| format!("{} {what}", T::NAME);
+    section(h, &name("motion laws"), |h| profiles::<T>(h, scale * 10));
+    section(h, &name("gates and streams"), |h| gates::<T>(h, scale * 2));
+    section(h, &name("kinematics"), |h| kinematics::<T>(h, scale * 160));
+    section(h, &name("planning"), |h| planning::<T>(h, scale));
+}
+
+/// The harness catches and reports a panic and a failed check (a
+/// checker that finds nothing must fail too).
+fn self_test() {
+    let mut h = Harness::new(1);
+    let r: Option<()> = h.call("self-test", || "the input".into(), || panic!("on purpose"));
+    let reported = h.failures.get("self-test: panic").map(|(n, e)| {
+        (
+            *n,
+            e[0].contains("on purpose") && e[0].contains("the input"),
+        )
+    });
+    assert!(
+        r.is_none() && reported == Some((1, true)),
+        "the harness missed a panic: {reported:?}"
+    );
+    h.check(false, "self-test: check", String::new);
+    assert_eq!(h.failures.len(), 2);
 }
 
 fn main() {
     std::panic::set_hook(Box::new(|info| {
         PANIC.with(|p| *p.borrow_mut() = info.to_string());
     }));
-    let scale = cases(100_000) / 100;
+    self_test();
+    let scale = cases(100_000) / 50;
     let start = Instant::now();
     let mut h = Harness::new(0x19_19);
     run::<f64>(&mut h, scale);
     run::<f32>(&mut h, scale);
     let elapsed = start.elapsed().as_secs_f64();
     println!(
-        "harness: {} calls in {elapsed:.1} s (RRSS_CASES scale {scale})",
-        h.calls
+        "harness: {} calls of {} entry points in {elapsed:.1} s (scale {scale}: RRSS_CASES / 50)",
+        h.calls,
+        h.by_api.len()
     );
-    for (api, n) in &h.by_api {
-        println!("  {n:>10}  {api}");
-    }
-    for (name, (v, at)) in &h.worst {
-        println!("  worst {name}: {v:e} at {at}");
+    if std::env::var_os("RRSS_HARNESS_VERBOSE").is_some() {
+        for (api, n) in &h.by_api {
+            println!("  {n:>10}  {api}");
+        }
+        for (name, (v, at)) in &h.worst {
+            println!("  worst {name}: {v:e} at {at}");
+        }
     }
     if h.failures.is_empty() {
         println!("harness: no failures");

@@ -615,18 +615,44 @@ fn rates_too_large_for_the_scalar_name_the_input_not_a_singularity() {
     let robot = Robot::<f64>::default();
     let x = Vector4::new(0.05, -0.02, -0.45, 0.1);
     let (z, m) = (Vector4::zeros(), f64::MAX);
-    let named = |r: Result<rrss_core::JointState<f64>, Error>| r.unwrap_err().param().unwrap().to_string();
-    assert_eq!(named(robot.joint_state(&x, &Vector4::new(0.0, 0.0, 0.0, m), &z)), "velocity");
-    assert_eq!(named(robot.joint_state(&x, &Vector4::new(1e300, 0.0, 0.0, 0.0), &z)), "velocity");
-    assert_eq!(named(robot.joint_state(&x, &z, &Vector4::new(0.0, 0.0, -m, 0.0))), "acceleration");
-    let jerk = |xd, xdd, xddd| robot.joint_jerk(&x, &xd, &xdd, &xddd).unwrap_err().param().unwrap().to_string();
+    let named =
+        |r: Result<rrss_core::JointState<f64>, Error>| r.unwrap_err().param().unwrap().to_string();
+    assert_eq!(
+        named(robot.joint_state(&x, &Vector4::new(0.0, 0.0, 0.0, m), &z)),
+        "velocity"
+    );
+    assert_eq!(
+        named(robot.joint_state(&x, &Vector4::new(1e300, 0.0, 0.0, 0.0), &z)),
+        "velocity"
+    );
+    assert_eq!(
+        named(robot.joint_state(&x, &z, &Vector4::new(0.0, 0.0, -m, 0.0))),
+        "acceleration"
+    );
+    let jerk = |xd, xdd, xddd| {
+        robot
+            .joint_jerk(&x, &xd, &xdd, &xddd)
+            .unwrap_err()
+            .param()
+            .unwrap()
+            .to_string()
+    };
     assert_eq!(jerk(z, z, Vector4::new(0.0, 0.0, -m, 0.0)), "jerk");
-    assert_eq!(jerk(Vector4::new(0.3, 0.0, 0.0, 1e3), Vector4::new(0.0, 0.0, 0.0, -1e306), z), "acceleration");
+    assert_eq!(
+        jerk(
+            Vector4::new(0.3, 0.0, 0.0, 1e3),
+            Vector4::new(0.0, 0.0, 0.0, -1e306),
+            z
+        ),
+        "acceleration"
+    );
     assert_eq!(jerk(Vector4::new(0.0, 1e110, 0.0, 0.0), z, z), "velocity");
     // f32 overflows far sooner.
     let r32 = Robot::<f32>::default();
     let x32 = x.map(|v| v as f32);
-    let e = r32.joint_state(&x32, &Vector4::new(0.0, 0.0, 0.0, 1e30), &Vector4::zeros()).unwrap_err();
+    let e = r32
+        .joint_state(&x32, &Vector4::new(0.0, 0.0, 0.0, 1e30), &Vector4::zeros())
+        .unwrap_err();
     assert_eq!(e.param().unwrap(), "velocity", "{e}");
     // An exact serial singularity (min_transmission = 0) still is one.
     let open = with_limits(RobotLimits {
@@ -640,7 +666,12 @@ fn rates_too_large_for_the_scalar_name_the_input_not_a_singularity() {
     let mut singular = 0;
     for _ in 0..2000 {
         let (inside, _) = random_reachable(&mut rng, &Robot::default());
-        let dir = Vector4::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), 0.0);
+        let dir = Vector4::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            0.0,
+        );
         let (mut lo, mut hi) = (0.0, 2.0);
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);

@@ -560,14 +560,29 @@ fn f32_arm_peaks_miss_nothing_a_finer_sampling_finds() {
     };
     // The harness's case: 232.3 rad/s^2 reported, 234.2 found.
     let spec = GateSpec {
-        lift: LegSpec { law: Law::ModifiedTrapezoid, a_max: 10.083_886f32, v_max: None },
-        traverse: LegSpec { law: Law::ModifiedTrapezoid, a_max: 24.264_011, v_max: None },
-        descent: LegSpec { law: Law::ConstantAcceleration, a_max: 35.527_752, v_max: None },
+        lift: LegSpec {
+            law: Law::ModifiedTrapezoid,
+            a_max: 10.083_886f32,
+            v_max: None,
+        },
+        traverse: LegSpec {
+            law: Law::ModifiedTrapezoid,
+            a_max: 24.264_011,
+            v_max: None,
+        },
+        descent: LegSpec {
+            law: Law::ConstantAcceleration,
+            a_max: 35.527_752,
+            v_max: None,
+        },
         rotation_a_max: 196.752_14,
         rotation_v_max: Some(9.723_834),
     };
     let legs = GateLegs::plan(&GateMove::standard(-0.45), &spec).unwrap();
-    let mut plans = vec![GatePlan::new(legs, 0.0).unwrap(), GatePlan::new(legs, 0.5).unwrap()];
+    let mut plans = vec![
+        GatePlan::new(legs, 0.0).unwrap(),
+        GatePlan::new(legs, 0.5).unwrap(),
+    ];
     while plans.len() < 60 {
         if let Some(p) = plan_of(&mut rng) {
             plans.push(p);
@@ -580,8 +595,14 @@ fn f32_arm_peaks_miss_nothing_a_finer_sampling_finds() {
         checked += 1;
         let fine = rrss_tests::fine_peaks_in(&robot, &plan);
         let ours = [p.qd, p.qdd, p.qddd.unwrap().value, p.torque.unwrap().value];
-        for (name, (&ours, fine)) in ["qd", "qdd", "qddd", "torque"].iter().zip(ours.iter().zip(fine)) {
-            assert!(f64::from(ours) >= fine * (1.0 - 1e-3), "{name} {ours} vs {fine}: {plan:?}");
+        for (name, (&ours, fine)) in ["qd", "qdd", "qddd", "torque"]
+            .iter()
+            .zip(ours.iter().zip(fine))
+        {
+            assert!(
+                f64::from(ours) >= fine * (1.0 - 1e-3),
+                "{name} {ours} vs {fine}: {plan:?}"
+            );
         }
     }
     assert!(checked > 30);

@@ -402,8 +402,8 @@ fn the_first_failure_is_the_streams_first_error() {
 #[test]
 fn the_last_setpoint_is_the_place_pose_at_rest_for_every_period() {
     // Issue 19 item 3: `dt ceil(T / dt)` rounds below T for some periods
-    // (314 of 19,999 on the standard plan), and the last setpoint then
-    // fell short of the place pose.
+    // (314 of the 19,999 periods T / n on the standard plan), and the
+    // last setpoint then fell short of the place pose.
     fn check<T: rrss_core::Real>(plan: &GatePlan<T>, robot: &Robot<T>, dt: T) -> bool {
         let stream = Setpoints::new(robot, plan, dt).unwrap();
         let last = stream.count_total() - 1;
@@ -417,15 +417,23 @@ fn the_last_setpoint_is_the_place_pose_at_rest_for_every_period() {
     }
     let (robot, legs) = standard_legs();
     let plan = GatePlan::new(legs, 0.73).unwrap();
+    let t = plan.duration();
     let bad: Vec<f64> = (1..20_000)
-        .map(|i| i as f64 * 1e-6)
+        .flat_map(|i| [t / i as f64, i as f64 * 1e-6])
         .filter(|&dt| !check(&plan, &robot, dt))
         .collect();
-    assert!(bad.is_empty(), "{} periods fall short, e.g. {:?}", bad.len(), &bad[..bad.len().min(5)]);
+    assert!(
+        bad.is_empty(),
+        "{} periods fall short, e.g. {:?}",
+        bad.len(),
+        &bad[..bad.len().min(5)]
+    );
     let robot32 = Robot::<f32>::default();
     let plan32 = three_moves::<f32>()[0];
     for i in 1..20_000 {
-        assert!(check(&plan32, &robot32, i as f32 * 1e-6), "f32 dt {}", i as f32 * 1e-6);
+        for dt in [plan32.duration() / i as f32, i as f32 * 1e-6] {
+            assert!(check(&plan32, &robot32, dt), "f32 dt {dt}");
+        }
     }
 }
 
@@ -434,14 +442,19 @@ fn a_cycles_and_a_sequences_end_is_exactly_their_final_pose_at_rest() {
     // From the end on, `t - start` of the last move may round below its
     // duration: the cycle's end was then not exactly the pick pose.
     let (robot, legs) = standard_legs();
-    let back = GateLegs::plan(&legs.gate.reversed(), &GateSpec::uniform(Law::corrected345(), 25.0)).unwrap();
+    let back = GateLegs::plan(
+        &legs.gate.reversed(),
+        &GateSpec::uniform(Law::corrected345(), 25.0),
+    )
+    .unwrap();
     let zero = Vector4::zeros();
     let mut bad = 0;
     for i in 0..2000 {
         let k = 0.3 + 0.7 * i as f64 / 2000.0;
         let dwell = [0.0, 1e-3 * i as f64, 0.1][i % 3];
         let forward = GatePlan::new(legs, k).unwrap();
-        let cycle = Cycle::try_new(forward, GatePlan::new(back, 1.0 - k / 2.0).unwrap(), dwell).unwrap();
+        let cycle =
+            Cycle::try_new(forward, GatePlan::new(back, 1.0 - k / 2.0).unwrap(), dwell).unwrap();
         let end = cycle.state(Trajectory::duration(&cycle));
         if end.pose != legs.gate.pick || end.velocity != zero || end.acceleration != zero {
             bad += 1;
@@ -452,7 +465,11 @@ fn a_cycles_and_a_sequences_end_is_exactly_their_final_pose_at_rest() {
         let mut moves = [Move::new(forward, dwell), Move::new(cycle.back, 0.0)];
         let seq = Sequence::new(&mut moves).unwrap();
         let end = seq.state(seq.duration());
-        assert_eq!((end.pose, end.velocity), (legs.gate.pick, zero), "k {k} dwell {dwell}");
+        assert_eq!(
+            (end.pose, end.velocity),
+            (legs.gate.pick, zero),
+            "k {k} dwell {dwell}"
+        );
         assert_eq!(seq.pose(seq.duration() * 2.0), legs.gate.pick);
     }
     assert_eq!(bad, 0, "{bad} of 2000 cycles end off the pick pose");
@@ -465,7 +482,11 @@ fn dwells_beyond_the_longest_plan_are_refused_naming_the_dwell() {
     let (_, legs) = standard_legs();
     let plan = GatePlan::new(legs, 0.73).unwrap();
     let back = GatePlan::new(
-        GateLegs::plan(&legs.gate.reversed(), &GateSpec::uniform(Law::corrected345(), 25.0)).unwrap(),
+        GateLegs::plan(
+            &legs.gate.reversed(),
+            &GateSpec::uniform(Law::corrected345(), 25.0),
+        )
+        .unwrap(),
         0.73,
     )
     .unwrap();
@@ -485,7 +506,10 @@ fn f32_streams_keep_their_times_increasing() {
     // Beyond 2^22 setpoints the f32 times i dt stop increasing from one
     // setpoint to the next: such streams are refused naming dt.
     use rrss_core::stream::setpoints::max_setpoints;
-    assert_eq!((max_setpoints::<f32>(), max_setpoints::<f64>()), (1 << 22, 1 << 30));
+    assert_eq!(
+        (max_setpoints::<f32>(), max_setpoints::<f64>()),
+        (1 << 22, 1 << 30)
+    );
     let robot = Robot::<f32>::default();
     let plan = three_moves::<f32>()[0];
     let mut moves = [Move::new(plan, 600.0)];

@@ -217,12 +217,12 @@ impl LegLimit {
 
 /// Units of the scalar's epsilon of a gate's duration that every phase of
 /// its legs in which the acceleration varies must last ([`GateLegs::plan`]).
-const RESOLVED: f64 = 4096.0;
+const RESOLVED: f64 = 16384.0;
 
 /// A leg's phases too short beside the other legs to resolve.
-const UNRESOLVED: &str = "is too small beside the other legs: the plan's times would not resolve their shortest phases in this scalar type (below 4096 epsilon of the move's duration; use f64, or closer limits)";
+const UNRESOLVED: &str = "is too small beside the other legs: the plan's times would not resolve their shortest phases in this scalar type (below 16384 epsilon of the move's duration; use f64, or closer limits)";
 /// A leg's 3-4-5 pieces too short beside its own cruise to resolve.
-const UNRESOLVED_PIECES: &str = "is too small for the leg's cruise: the 3-4-5 pieces would last less than 4096 epsilon of the move's duration in this scalar type (use f64, or a larger lambda1)";
+const UNRESOLVED_PIECES: &str = "is too small for the leg's cruise: the 3-4-5 pieces would last less than 16384 epsilon of the move's duration in this scalar type (use f64, or a larger lambda1)";
 
 /// One planned leg: its displacement is `direction * profile.s(t)`.
 ///

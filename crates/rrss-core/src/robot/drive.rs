@@ -91,7 +91,12 @@ impl<T: Real> Drive<T> {
             if !offset.is_finite() {
                 return Err(Error::out_of_range("zero_offset", OFFSET[axis]));
             }
-            if !((offset.abs() + T::pi()) * per_rad).is_finite() {
+            // As `counts` computes it: (alpha - offset) gear counts / 2 pi.
+            let span = (offset.abs() + T::pi()) * self.gear_ratio * self.counts_per_rev_t();
+            // And back to the angle: (alpha - offset) + offset.
+            if !((span / T::two_pi()).is_finite()
+                && ((offset.abs() + T::pi()) * c(4.0)).is_finite())
+            {
                 return Err(Error::out_of_range("zero_offset", HUGE[axis]));
             }
         }
