@@ -9,7 +9,8 @@
 #   bash scripts/test-all.sh            # everything
 #   RRSS_SKIP=python,embedded bash scripts/test-all.sh   # leave parts out locally
 #
-# RRSS_CASES sets the size of the seeded property sweeps (default 100000).
+# RRSS_CASES sets the size of the seeded property sweeps and of the random
+# harness (default 100000).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -37,6 +38,12 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p rrss-core -p rrss-config -p rr
 
 step "cargo test (core, property sweeps, CLI, config) --release"
 cargo test --release
+
+step "random harness of the core's API (tests/harness.rs; overflow checks, debug assertions)"
+# At least 1e7 calls (1.8e7 at the default RRSS_CASES of 100000), f32 and
+# f64; prints the calls and the time. About 2 minutes here: 1.5-2 min to
+# build the `harness` profile, 10-15 s to run.
+cargo test --profile harness -p rrss-tests --test harness
 
 step "no_std build of rrss-core for thumbv7em-none-eabihf (libm, no alloc)"
 cargo build -p rrss-core --no-default-features --features libm --target thumbv7em-none-eabihf --release

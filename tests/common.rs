@@ -154,7 +154,7 @@ pub fn fine_peaks_in<T: rrss_core::Real>(robot: &Robot<T>, plan: &GatePlan<T>) -
     };
     for w in ends.windows(2) {
         let len = w[1] - w[0];
-        if !(len > T::zero()) {
+        if len <= T::zero() {
             continue;
         }
         let n = ((640.0 * f(len) / f(total)).ceil() as usize).max(40);

@@ -542,7 +542,7 @@ fn moves_outside_the_working_range_name_pick_place_or_lift() {
     // names a leg's distance.
     let mut rng = Rng::new(1010);
     for _ in 0..20_000 {
-        let mut v = |rng: &mut Rng| {
+        let v = |rng: &mut Rng| {
             let x = rng.log_range(1e-40, 1e40);
             if rng.unit() < 0.5 {
                 -x

@@ -493,7 +493,7 @@ fn profiles<T: Scalar>(h: &mut Harness, n: usize) {
             h.check(
                 p.distance() == distance,
                 "Profile: distance not the one asked for",
-                || input(),
+                input,
             );
         }
         // The same move in a given duration.
@@ -555,13 +555,9 @@ fn profiles<T: Scalar>(h: &mut Harness, n: usize) {
 // ---------------------------------------------------------------------------
 // Gate legs and plans.
 
-fn v4<T: Scalar>(x: f64, y: f64, z: f64, w: f64) -> Vector4<T> {
-    Vector4::new(T::of(x), T::of(y), T::of(z), T::of(w))
-}
-
 /// A pick-and-place move, mostly inside the default robot's workspace.
 fn gate_move<T: Scalar>(g: &mut Gen, hostile: f64) -> GateMove<T> {
-    let mut pose = |g: &mut Gen| {
+    let pose = |g: &mut Gen| {
         Vector4::new(
             g.coordinate(-0.2, 0.2, hostile),
             g.coordinate(-0.2, 0.2, hostile),
@@ -585,7 +581,7 @@ fn gate_move<T: Scalar>(g: &mut Gen, hostile: f64) -> GateMove<T> {
 
 /// Laws and limits of a gate move.
 fn gate_spec<T: Scalar>(g: &mut Gen, hostile: f64) -> GateSpec<T> {
-    let mut leg = |g: &mut Gen| LegSpec {
+    let leg = |g: &mut Gen| LegSpec {
         law: g.law(hostile),
         a_max: g.value(5.0, 40.0, hostile),
         v_max: g.chance(0.25).then(|| g.value(0.1, 3.0, hostile)),
@@ -1007,7 +1003,7 @@ fn check_stream<T: Scalar, P: Trajectory<T>>(
     }
     // The full fill fails where at fails first, with its error.
     if let Some(r) = &full {
-        let want = first_error.map(|(i, e)| (i, e));
+        let want = first_error;
         let got = r.err();
         h.check(
             got == want,
@@ -1099,7 +1095,7 @@ fn streams<T: Scalar>(
         }
     }
     // A sequence: there, back, there again, with dwells.
-    let mut moves = vec![
+    let mut moves = [
         Move::new(*plan, dwell),
         Move::new(back, T::zero()),
         Move::new(*plan, dwell),
@@ -1134,7 +1130,7 @@ fn robot<T: Scalar>(h: &mut Harness, hostile: f64) -> Robot<T> {
     }
     let g0 = rrss_core::Geometry::<f64>::default();
     let s = h.rng.log_range(0.01, 100.0);
-    let mut dim = |g: &mut Gen, x: f64| -> T {
+    let dim = |g: &mut Gen, x: f64| -> T {
         if g.chance(hostile) {
             g.value(x * s, x * s, 1.0)
         } else {
@@ -1178,7 +1174,7 @@ fn robot<T: Scalar>(h: &mut Harness, hostile: f64) -> Robot<T> {
     };
     if h.rng.chance(0.3) {
         let b = Bodies::<T>::default();
-        let mut m =
+        let m =
             |g: &mut Gen, x: T| -> T { g.value(f(x).max(1e-3), f(x).max(1e-3), hostile.max(0.1)) };
         let bodies = Bodies {
             platform_mass: m(&mut h.rng, b.platform_mass),
@@ -1481,7 +1477,7 @@ fn fine_peaks<T: Scalar>(
     let mut times = Vec::new();
     for w in ends.windows(2) {
         let len = w[1] - w[0];
-        if !(len > T::zero()) {
+        if len <= T::zero() {
             continue;
         }
         let n = ((640.0 * f(len) / f(total)).ceil() as usize).max(40);

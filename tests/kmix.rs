@@ -536,10 +536,10 @@ fn f32_arm_peaks_miss_nothing_a_finer_sampling_finds() {
     let robot = Robot::<f32>::default();
     let mut rng = Rng::new(32);
     let mut checked = 0;
-    let mut plan_of = |rng: &mut Rng| {
+    let plan_of = |rng: &mut Rng| {
         let mut law = || Law::<f32>::from_name(LAW_NAMES[(rng.unit() * 7.0) as usize]).unwrap();
         let (l0, l1, l2) = (law(), law(), law());
-        let mut leg = |law, rng: &mut Rng| LegSpec {
+        let leg = |law, rng: &mut Rng| LegSpec {
             law,
             a_max: rng.log_range(0.5, 2000.0) as f32,
             v_max: (rng.unit() < 0.3).then(|| rng.log_range(0.1, 3.0) as f32),
