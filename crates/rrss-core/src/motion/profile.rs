@@ -233,6 +233,18 @@ pub struct Peaks<T> {
     pub j: Option<T>,
 }
 
+/// Local time `u` (s) of a segment, at most its `length` (s): a compare
+/// and a select, not `min` (a library call where the FPU has no minimum,
+/// as the Cortex-M4F's; `u` is never NaN here).
+#[inline(always)]
+fn within<T: Real>(u: T, length: T) -> T {
+    if u > length {
+        length
+    } else {
+        u
+    }
+}
+
 /// What a law's unit shape (peak acceleration 1, time scale 1, no
 /// cruise) covers: its distance `K` and its peak (mid-move) velocity `G`.
 fn unit_shape<T: Real>(law: &Law<T>) -> (T, T) {
@@ -240,7 +252,7 @@ fn unit_shape<T: Real>(law: &Law<T>) -> (T, T) {
     let half: T = c(0.5);
     let mid = locate(&b.segments[..b.len], half).map_or(T::zero(), |i| {
         let s = &b.segments[i];
-        s.state((half - s.start).min(b.durations[i])).v
+        s.state(within(half - s.start, b.durations[i])).v
     });
     (b.s, mid)
 }
@@ -433,8 +445,8 @@ impl<T: Real> Profile<T> {
     #[inline(always)]
     fn local(&self, t: T) -> Option<(&Segment<T>, T)> {
         let i = locate(self.segments(), t)?;
-        let seg = &self.segments[i];
-        Some((seg, (t - seg.start).min(self.lengths[i])))
+        let (seg, &length) = (self.segments().get(i)?, self.lengths.get(i)?);
+        Some((seg, within(t - seg.start, length)))
     }
 
     /// Exact state at time `t` (s). Before the start (and for NaN) the
@@ -492,7 +504,7 @@ impl<T: Real> Profile<T> {
                 let mut u = [zero; BLOCK];
                 for (s, t) in s.chunks_mut(BLOCK).zip(t.chunks(BLOCK)) {
                     for (u, &t) in u.iter_mut().zip(t) {
-                        *u = (t - seg.start).min(length);
+                        *u = within(t - seg.start, length);
                     }
                     s.fill(p[top]);
                     for &ck in p[..top].iter().rev() {
@@ -540,7 +552,8 @@ impl<T: Real> Profile<T> {
         let inside = t.iter().fold(true, |all, &t| {
             all & (t > zero) & (t >= seg.start) & (t < end)
         });
-        (inside && seg.harmonic.amplitude == zero).then_some((seg, self.lengths[i]))
+        let &length = self.segment_durations().get(i)?;
+        (inside && seg.harmonic.amplitude == zero).then_some((seg, length))
     }
 
     /// Position, velocity and acceleration of [`Profile::state`] at each
@@ -562,7 +575,7 @@ impl<T: Real> Profile<T> {
         match self.polynomial_segment(t) {
             Some((seg, length)) => {
                 for (k, &t) in t.iter().enumerate() {
-                    put(k, seg.polynomial_state((t - seg.start).min(length)));
+                    put(k, seg.polynomial_state(within(t - seg.start, length)));
                 }
             }
             None => {
