@@ -41,8 +41,9 @@ cargo test --release
 
 step "random harness of the core's API (tests/harness.rs; overflow checks, debug assertions)"
 # At least 1e7 calls (1.8e7 at the default RRSS_CASES of 100000), f32 and
-# f64; prints the calls and the time. About 2 minutes here: 1.5-2 min to
-# build the `harness` profile, 10-15 s to run.
+# f64; prints the calls and the time. About 2 minutes on the CI machine:
+# up to 2 min to build the `harness` profile from scratch, 10 s of CPU to
+# run (22 s of wall time when the two cores are shared).
 cargo test --profile harness -p rrss-tests --test harness
 
 step "no_std build of rrss-core for thumbv7em-none-eabihf (libm, no alloc)"
