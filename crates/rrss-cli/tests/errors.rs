@@ -191,19 +191,19 @@ const CASES: &[(&[&str], &[&str])] = &[
         &["plan", "--dt", "1e-12", "--out", "keep.csv"],
         &["rrss: --dt 1e-12 s: too small for the move", "0.343397 s"],
     ),
-    // Too many setpoints is blamed on what makes the path long (issue
-    // 19, item 13), not on --dt.
+    // Limits outside the core's working range are refused, naming the
+    // flag (issue 19, items 6 and 13).
     (
         &["plan", "--amax", "1e-300", "--out", "keep.csv"],
-        &["rrss: --amax 1e-300 m/s^2: the move lasts", "2^30"],
+        &["rrss: --amax: lift.a_max", "working range"],
     ),
     (
         &["plan", "--amax-traverse", "1e-300", "--out", "keep.csv"],
-        &["rrss: --amax-traverse 1e-300 m/s^2:", "traverse leg"],
+        &["rrss: --amax-traverse: traverse.a_max", "working range"],
     ),
     (
         &["plan", "--vmax", "1e-9", "--out", "keep.csv"],
-        &["rrss: --vmax 1e-09 m/s: the move lasts 3.005e+08 s", "2^30"],
+        &["rrss: --vmax: lift.v_max is too small", "working range"],
     ),
     (
         &[
@@ -215,7 +215,7 @@ const CASES: &[(&[&str], &[&str])] = &[
             "--out",
             "keep.csv",
         ],
-        &["rrss: --rotation-amax 1e-300 rad/s^2:", "2^30"],
+        &["rrss: --rotation-amax: rotation_a_max", "working range"],
     ),
     (
         &[
@@ -227,8 +227,13 @@ const CASES: &[(&[&str], &[&str])] = &[
             "--out",
             "keep.csv",
         ],
-        &["rrss: --rotation-vmax 1e-12 rad/s:", "2^30"],
+        &[
+            "rrss: --rotation-vmax: rotation_v_max is too small",
+            "working range",
+        ],
     ),
+    // Too many setpoints is blamed on what makes the path long (issue
+    // 19, item 13), not on --dt: here the dwells.
     (
         &["plan", "--cycle", "--dwell", "1e9", "--out", "keep.csv"],
         &["rrss: --dwell 1e+09 s: the cycle lasts 2e+09 s", "2^30"],
@@ -237,10 +242,10 @@ const CASES: &[(&[&str], &[&str])] = &[
         &["plot", "--cycle", "--dwell", "1e9", "--out", "keep.svg"],
         &["rrss: --dwell 1e+09 s: the cycle lasts", "2^30"],
     ),
-    // The lift leg's length is the lift (the core's `lift.distance`).
+    // The lift beyond the working range names --lift.
     (
         &["plan", "--lift", "1e300", "--out", "keep.csv"],
-        &["rrss: --lift: lift.distance"],
+        &["rrss: --lift: lift is beyond the working range"],
     ),
     // Numbers in messages are short.
     (
@@ -666,16 +671,10 @@ fn success_replaces_and_failure_keeps() {
     assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
 }
 
-/// NEEDS THE CORE (issue 19, items 6 and 13): a peak acceleration so
-/// large that the motion law's states overflow must be refused by the
-/// core naming the leg's `a_max` (`Error::param()` = `lift.a_max`, or
-/// another leg's), which the CLI maps to `--amax` (or `--amax-LEG`).
-/// Today the core plans the legs (Ok, with infinite jerk coefficients)
-/// and the k_mix search fails on the path's own `velocity`, which no
-/// flag sets: the message cannot name the flag. Run with `--ignored`
-/// once the core's finite-result checks are in; do not weaken it.
+/// A peak acceleration so large that the motion law's states would
+/// overflow is refused by the core naming the leg's `a_max` (its working
+/// range), which the CLI maps to `--amax` (or `--amax-LEG`).
 #[test]
-#[ignore = "needs the core to refuse an overflowing a_max naming it (issue 19, item 6)"]
 fn huge_amax_is_blamed_on_amax() {
     let dir = tempfile::tempdir().unwrap();
     fs::write(dir.path().join("keep.csv"), "old\n").unwrap();

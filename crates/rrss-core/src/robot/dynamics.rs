@@ -251,9 +251,52 @@ impl<T: Real> Robot<T> {
         self.torques_with(k, xd, xdd, true)
     }
 
-    /// [`Robot::torques`], with or without the motors' friction.
+    /// [`Robot::torques`], with or without the motors' friction: finite,
+    /// or an error naming what overflows them (the bodies, when even the
+    /// torques at rest overflow; else the larger of the rates).
     #[inline(always)]
     fn torques_with(
+        &self,
+        k: &DynamicTerms<T>,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+        friction: bool,
+    ) -> Result<Torques<T>, Error> {
+        let out = self.torque_values(k, xd, xdd, friction)?;
+        let finite = |t: &Torques<T>| t.motor.iter().chain(t.arm.iter()).all(|v| v.is_finite());
+        if finite(&out) {
+            return Ok(out);
+        }
+        let zero = Vector4::zeros();
+        let mut rest = *k;
+        rest.state.qd = zero;
+        rest.state.qdd = zero;
+        if !self
+            .torque_values(&rest, &zero, &zero, friction)
+            .is_ok_and(|t| finite(&t))
+        {
+            return Err(Error::out_of_range(
+                "bodies",
+                "are too heavy for the scalar type: the torques that hold the robot at rest overflow",
+            ));
+        }
+        // The rows of J from the terms: J_x's rotation entries were
+        // divided by r2 for the solve.
+        let r2 = self.geometry().r2;
+        let rows = core::array::from_fn(|i| {
+            let mut row = k.jx.row(i).into_owned();
+            row[3] *= r2;
+            row / k.den[i]
+        });
+        Err(Error::out_of_range(
+            self.largest_rate_of_rows(&rows, &[(xd, "velocity"), (xdd, "acceleration")]),
+            "is too large for the robot's masses: the torques it needs overflow the scalar type",
+        ))
+    }
+
+    /// The torques of [`Robot::torques`], finite or not, with or without
+    /// friction; [`Error::ParallelSingularity`] where `J_x` is singular.
+    fn torque_values(
         &self,
         k: &DynamicTerms<T>,
         xd: &Vector4<T>,
@@ -320,16 +363,7 @@ impl<T: Real> Robot<T> {
                 + viscous * speed
                 + coulomb;
         }
-        if out
-            .motor
-            .iter()
-            .chain(out.arm.iter())
-            .all(|v| v.is_finite())
-        {
-            Ok(out)
-        } else {
-            Err(Error::ParallelSingularity)
-        }
+        Ok(out)
     }
 }
 

@@ -25,10 +25,11 @@ pub struct Cycle<T> {
 }
 
 impl<T: Real> Cycle<T> {
-    /// A cycle of two plans and a dwell (s, >= 0). The back plan must
-    /// start where the forward plan ends.
+    /// A cycle of two plans and a dwell (s, from 0 to
+    /// [`crate::motion::max_duration`], the longest plan). The back plan
+    /// must start where the forward plan ends.
     pub fn try_new(forward: GatePlan<T>, back: GatePlan<T>, dwell: T) -> Result<Self, Error> {
-        let dwell = non_negative(dwell, "dwell")?;
+        let dwell = super::sequence::dwell(dwell)?;
         let (f, b): (&GateMove<T>, &GateMove<T>) = (&forward.legs().gate, &back.legs().gate);
         if f.place != b.pick || f.pick != b.place {
             return Err(Error::out_of_range(
@@ -56,6 +57,7 @@ impl<T: Real> Cycle<T> {
                 tracking: Tracking::none(),
                 from: None,
                 until: Some(t_back),
+                end: None,
             }
         } else {
             Piece {
@@ -64,6 +66,7 @@ impl<T: Real> Cycle<T> {
                 tracking: Tracking::none(),
                 from: Some(t_back),
                 until: None,
+                end: Some(Trajectory::duration(self)),
             }
         }
     }
@@ -165,21 +168,26 @@ impl<T: Real> Cycle<T> {
                 binding,
             });
         }
-        // Halve until the RMS torque keeps the limit, then bisect.
+        // Halve until the RMS torque keeps the limit, then bisect. The path
+        // is the same at every scale, so a scale the planner refuses is
+        // below its working range: the limit cannot be kept.
+        let too_low = || {
+            Error::out_of_range(
+                "torque_rms_max",
+                "is below the RMS torque of holding the robot through the dwells",
+            )
+        };
         let (mut lo, mut hi) = (scale, scale);
         for _ in 0..60 {
             lo *= c(0.5);
-            (cycle, duty) = at(lo)?;
+            (cycle, duty) = at(lo).map_err(|_| too_low())?;
             if rms(&duty) <= rms_max {
                 break;
             }
             hi = lo;
         }
         if rms(&duty) > rms_max {
-            return Err(Error::out_of_range(
-                "torque_rms_max",
-                "is below the RMS torque of holding the robot through the dwells",
-            ));
+            return Err(too_low());
         }
         while hi > lo * c(1.001) {
             let mid = (lo * hi).sqrt();

@@ -6,11 +6,25 @@
 use super::trajectory::{poses_one_by_one, states_one_by_one};
 use super::Trajectory;
 use crate::lanes::{PoseBlock, BLOCK};
+use crate::motion::max_duration;
 use crate::plan::belt::add_xy;
 use crate::plan::{CartesianState, GatePlan, TrackedPlan, Tracking};
 use crate::real::{c, non_negative, Real};
 use crate::Error;
 use nalgebra::Vector4;
+
+/// A dwell (s): finite, >= 0 and at most [`max_duration`], the longest
+/// plan (so that a cycle's or a sequence's duration stays finite).
+pub(super) fn dwell<T: Real>(dwell: T) -> Result<T, Error> {
+    if non_negative(dwell, "dwell")? <= max_duration() {
+        Ok(dwell)
+    } else {
+        Err(Error::out_of_range(
+            "dwell",
+            "is longer than the longest plan (max_duration: 1e4 s in f32, 1e9 s in f64)",
+        ))
+    }
+}
 
 /// How far (m, rad; every coordinate) a move of a [`Sequence`] may start
 /// from where the previous move ends: 1e-9 in f64; in f32 16 epsilon
@@ -29,7 +43,8 @@ pub struct Move<T> {
     /// a move between poses at rest).
     pub tracking: Tracking<T>,
     /// Time at the move's end before the next move starts (s, finite,
-    /// >= 0): at rest, or following the end velocity of the tracking.
+    /// from 0 to [`crate::motion::max_duration`]): at rest, or following
+    /// the end velocity of the tracking.
     pub dwell: T,
     /// Start time in the sequence (s), written by [`Sequence::new`].
     start: T,
@@ -105,9 +120,11 @@ impl<'a, T: Real> Sequence<'a, T> {
     /// each move's start time ([`Move::start`]).
     ///
     /// On error returns the index of the first bad move and why: its
-    /// dwell ([`Error::NonFinite`], [`Error::Negative`]), its pick pose or
-    /// start velocity ([`Error::OutOfRange`] on `pick` or `v0`); an empty
-    /// slice is [`Error::OutOfRange`] on `moves` at index 0.
+    /// dwell ([`Error::NonFinite`], [`Error::Negative`], or
+    /// [`Error::OutOfRange`] beyond [`crate::motion::max_duration`]), its
+    /// pick pose or start velocity ([`Error::OutOfRange`] on `pick` or
+    /// `v0`); an empty slice is [`Error::OutOfRange`] on `moves` at index
+    /// 0.
     pub fn new(moves: &'a mut [Move<T>]) -> Result<Self, (usize, Error)> {
         if moves.is_empty() {
             return Err((0, Error::out_of_range("moves", "a sequence needs a move")));
@@ -116,7 +133,7 @@ impl<'a, T: Real> Sequence<'a, T> {
         let mut t = T::zero();
         let mut end: Option<(Vector4<T>, nalgebra::Vector2<T>)> = None;
         for (i, m) in moves.iter_mut().enumerate() {
-            let dwell = non_negative(m.dwell, "dwell").map_err(|e| (i, e))?;
+            let dwell = dwell(m.dwell).map_err(|e| (i, e))?;
             if let Some((pose, velocity)) = end {
                 // `!(d <= tol)`: NaN fails too.
                 if !((m.start_pose() - pose).amax() <= tolerance) {
@@ -155,12 +172,14 @@ impl<'a, T: Real> Sequence<'a, T> {
         let i = self.move_at(t);
         let moves = self.moves;
         let m = &moves[i.min(moves.len() - 1)];
+        let last = i + 1 >= moves.len();
         Piece {
             start: m.start,
             plan: &m.plan,
             tracking: m.tracking,
             from: (i > 0).then_some(m.start),
             until: moves.get(i + 1).map(|n| n.start),
+            end: last.then_some(self.duration),
         }
     }
 }
@@ -200,6 +219,10 @@ pub(super) struct Piece<'p, T> {
     pub(super) tracking: Tracking<T>,
     pub(super) from: Option<T>,
     pub(super) until: Option<T>,
+    /// The end of the whole trajectory (s), for its last piece: from it
+    /// on the plan is at its end, although `t - start` may round below
+    /// the plan's duration there.
+    pub(super) end: Option<T>,
 }
 
 impl<T: Real> Piece<'_, T> {
@@ -210,16 +233,27 @@ impl<T: Real> Piece<'_, T> {
         self.from.is_none_or(|a| t >= a) & self.until.is_none_or(|b| t < b)
     }
 
+    /// The plan's time at trajectory time `t` (s): `t - start`, and from
+    /// the trajectory's end on its end (at least the plan's duration:
+    /// `t - start` may round below it there).
+    #[inline(always)]
+    fn local(&self, t: T) -> T {
+        match self.end {
+            Some(end) if t >= end => (end - self.start).max(self.plan.duration()),
+            _ => t - self.start,
+        }
+    }
+
     /// The plan's state at trajectory time `t` (s), tracking included.
     #[inline(always)]
     pub(super) fn state(&self, t: T) -> CartesianState<T> {
-        tracked_state(self.plan, &self.tracking, t - self.start)
+        tracked_state(self.plan, &self.tracking, self.local(t))
     }
 
     /// The plan's pose at trajectory time `t` (s), tracking included.
     #[inline(always)]
     pub(super) fn pose(&self, t: T) -> Vector4<T> {
-        let u = t - self.start;
+        let u = self.local(t);
         let pose = self.plan.pose(u);
         if self.tracking.is_none() {
             pose
@@ -263,7 +297,7 @@ pub(super) fn pose_block_of<'p, T: Real + 'p>(
 ) {
     let p = piece(t[0]);
     if t.iter().fold(true, |all, &t| all & p.holds(t)) {
-        let u = t.map(|t| t - p.start);
+        let u = t.map(|t| p.local(t));
         p.plan.pose_block(&u, block);
         if !p.tracking.is_none() {
             p.track_block(&u, block);
@@ -282,7 +316,7 @@ pub(super) fn state_block_of<'p, T: Real + 'p>(
 ) -> [PoseBlock<T>; 3] {
     let p = piece(t[0]);
     if t.iter().fold(true, |all, &t| all & p.holds(t)) && p.tracking.is_none() {
-        p.plan.state_block(&t.map(|t| t - p.start))
+        p.plan.state_block(&t.map(|t| p.local(t)))
     } else {
         states_one_by_one(t, |t| piece(t).state(t))
     }
