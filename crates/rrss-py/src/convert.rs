@@ -225,27 +225,40 @@ pub fn rows4(obj: &Bound<'_, PyAny>, name: &str) -> Res<Rows> {
     Ok(Rows { rows, single })
 }
 
+/// An optional `(4,)` or `(N, 4)` argument matched to the rows of
+/// another: one row for all (a `(4,)` value, or the default) or one per
+/// row.
+pub enum Each {
+    /// The same row for every row.
+    One(Vector4<f64>),
+    /// One row per row.
+    Rows(Vec<Vector4<f64>>),
+}
+
+impl Each {
+    /// The value for row `i`.
+    #[inline]
+    pub fn at(&self, i: usize) -> &Vector4<f64> {
+        match self {
+            Each::One(v) => v,
+            Each::Rows(rows) => &rows[i],
+        }
+    }
+}
+
 /// Reads an optional `(4,)` or `(N, 4)` argument that must match `like`
-/// (a `(4,)` value is used for every row).
-pub fn rows4_like(
-    obj: Option<&Bound<'_, PyAny>>,
-    name: &str,
-    like: &Rows,
-) -> Res<Vec<Vector4<f64>>> {
+/// (a `(4,)` value is used for every row; None is zero), without
+/// repeating a single row.
+pub fn rows4_each(obj: Option<&Bound<'_, PyAny>>, name: &str, like: &Rows) -> Res<Each> {
     let n = like.rows.len();
-    let fill = |row: Vector4<f64>| -> Res<Vec<Vector4<f64>>> {
-        let mut v = with_capacity(n, name)?;
-        v.resize(n, row);
-        Ok(v)
-    };
     let Some(obj) = obj else {
-        return fill(Vector4::zeros());
+        return Ok(Each::One(Vector4::zeros()));
     };
     let r = rows4(obj, name)?;
     if r.single {
-        fill(r.rows[0])
+        Ok(Each::One(r.rows[0]))
     } else if r.rows.len() == n && !like.single {
-        Ok(r.rows)
+        Ok(Each::Rows(r.rows))
     } else {
         Err(Fail::arg(format!(
             "{name} must have shape (4,) or the shape of the first argument ({} rows), got {} rows",
@@ -253,6 +266,36 @@ pub fn rows4_like(
             r.rows.len()
         )))
     }
+}
+
+/// Reads an optional `(4,)` or `(N, 4)` argument that must match `like`
+/// (a `(4,)` value is used for every row).
+pub fn rows4_like(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &str,
+    like: &Rows,
+) -> Res<Vec<Vector4<f64>>> {
+    match rows4_each(obj, name, like)? {
+        Each::Rows(rows) => Ok(rows),
+        Each::One(row) => {
+            let mut v = with_capacity(like.rows.len(), name)?;
+            v.resize(like.rows.len(), row);
+            Ok(v)
+        }
+    }
+}
+
+/// Rows `r` of a column of `width` floats per row, zeroed as the column
+/// grows to them (chunks come in order): the output of a batch reserved
+/// (with [`with_capacity`]) and touched chunk by chunk, so that the page
+/// faults of a large output come between the checks for Ctrl-C too.
+pub fn part<'a>(
+    column: &'a mut Vec<f64>,
+    width: usize,
+    r: &std::ops::Range<usize>,
+) -> &'a mut [f64] {
+    column.resize(width * r.end, 0.0);
+    &mut column[width * r.start..]
 }
 
 /// `(3,)` style text of a shape.

@@ -230,20 +230,43 @@ pub(crate) fn check_gate_duration(legs: &GateLegs<f64>, spec: &GateSpec<f64>) ->
     check_duration(total, &arg, "the gate move (unblended)")
 }
 
+/// The arm-limit keywords of a call: None keeps the robot's value.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct LimitArgs {
+    pub(crate) qd_max: Option<f64>,
+    pub(crate) qdd_max: Option<f64>,
+    pub(crate) qddd_max: Option<f64>,
+    pub(crate) torque_max: Option<f64>,
+}
+
 /// Arm limits: the robot's with the given overrides.
-pub(crate) fn arm_limits(
-    robot: &PyRobot,
-    qd_max: Option<f64>,
-    qdd_max: Option<f64>,
-) -> ArmLimits<f64> {
+pub(crate) fn arm_limits(robot: &PyRobot, args: LimitArgs) -> ArmLimits<f64> {
     let mut arms = robot.arm_limits;
-    if let Some(v) = qd_max {
+    if let Some(v) = args.qd_max {
         arms.qd_max = v;
     }
-    if let Some(v) = qdd_max {
+    if let Some(v) = args.qdd_max {
         arms.qdd_max = v;
     }
+    if let Some(v) = args.qddd_max {
+        arms.qddd_max = Some(v);
+    }
+    if let Some(v) = args.torque_max {
+        arms.torque_max = Some(v);
+    }
     arms
+}
+
+/// The clearance of the `z_min` and `radius` arguments.
+pub(crate) fn clearance(z_min: Option<f64>, radius: Option<f64>) -> Res<Option<Clearance<f64>>> {
+    match (z_min, radius) {
+        (Some(z_min), r) => Ok(Some(Clearance {
+            z_min,
+            radius: r.unwrap_or(0.0),
+        })),
+        (None, Some(_)) => Err(Fail::arg("radius needs z_min (the clearance height)")),
+        (None, None) => Ok(None),
+    }
 }
 
 /// The k_mix rule and the limits of a gate plan.
@@ -262,8 +285,7 @@ pub(crate) struct Rule {
 pub(crate) fn rule(
     robot: &PyRobot,
     k_mix: Option<&Bound<'_, PyAny>>,
-    qd_max: Option<f64>,
-    qdd_max: Option<f64>,
+    limit_args: LimitArgs,
     z_min: Option<f64>,
     radius: Option<f64>,
 ) -> Res<Rule> {
@@ -275,17 +297,9 @@ pub(crate) fn rule(
             .collect();
         format!("a number in [k_mix_min, 1] or one of {}", names.join(", "))
     };
-    let clearance = match (z_min, radius) {
-        (Some(z_min), r) => Some(Clearance {
-            z_min,
-            radius: r.unwrap_or(0.0),
-        }),
-        (None, Some(_)) => return Err(Fail::arg("radius needs z_min (the clearance height)")),
-        (None, None) => None,
-    };
     let limits = Constraints {
-        arms: arm_limits(robot, qd_max, qdd_max),
-        clearance,
+        arms: arm_limits(robot, limit_args),
+        clearance: clearance(z_min, radius)?,
     };
     limits.validate()?;
     let kmix = match k_mix {

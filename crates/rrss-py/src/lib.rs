@@ -8,10 +8,12 @@
 //! README.
 
 mod convert;
+mod dynamics;
 mod error;
 mod gate;
 mod gate_args;
 mod law;
+mod optimal;
 mod plan;
 mod robot;
 mod sample;
@@ -41,10 +43,14 @@ fn _rrss(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plan::PyFastest>()?;
     m.add_class::<sequence::PyCycle>()?;
     m.add_class::<sequence::PySequence>()?;
+    m.add_class::<sequence::PyFastestCycle>()?;
+    m.add_class::<dynamics::PyMotorDuty>()?;
+    m.add_class::<optimal::PyTimeOptimal>()?;
     m.add_function(wrap_pyfunction!(gate::standard_move, m)?)?;
     m.add_function(wrap_pyfunction!(sample::simd_level, m)?)?;
     m.add_function(wrap_pyfunction!(gate::plan_gate, m)?)?;
     m.add_function(wrap_pyfunction!(gate::sweep_kmix, m)?)?;
     m.add_function(wrap_pyfunction!(gate::fastest_feasible, m)?)?;
+    m.add_function(wrap_pyfunction!(gate::fastest_move, m)?)?;
     Ok(())
 }

@@ -7,20 +7,22 @@
 //! sweep, the scale of `fastest_feasible`), and `copy`/`deepcopy` return
 //! the object itself.
 
-use crate::convert::{array, floats, zeros, Num};
+use crate::convert::{array, floats, zeros, Num, Whole};
+use crate::dynamics::PyMotorDuty;
 use crate::error::{Fail, Res};
 use crate::gate_args::sweep_dict;
 use crate::law::PyLaw;
+use crate::optimal::{bound_of, PyTimeOptimal};
 use crate::robot::PyRobot;
 use crate::sample::{self, Units};
 use crate::signals::Signals;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
 use rrss_core::kmix::clearance_z;
-use rrss_core::plan::Peak;
+use rrss_core::plan::{MotorDuty, Peak};
 use rrss_core::{
-    ArmLimits, ArmPeaks, Clearance, Constraints, GateLegs, GateMove, GatePlan, GateSpec, LegSpec,
-    Limit, SweepRow, Trajectory,
+    arm_peaks, ArmLimits, ArmPeaks, Clearance, Constraints, GateLegs, GateMove, GatePlan, GateSpec,
+    LegSpec, Limit, Robot, SweepRow, Trajectory,
 };
 
 /// A peak as plain values: (value, chain, time).
@@ -39,8 +41,9 @@ type PeaksState = (
     Option<PeakState>,
 );
 
-/// Peak active-arm angular velocity and acceleration over a plan, from the
-/// analytic kinematics (paper eq. 4-6).
+/// Peak active-arm angular velocity, acceleration and jerk and peak motor
+/// torque over a plan, from the analytic kinematics (paper eq. 4-6) and
+/// the inverse dynamics, refined between samples.
 #[pyclass(frozen, eq, from_py_object, name = "ArmPeaks", module = "rrss")]
 #[derive(Clone, PartialEq)]
 pub struct PyArmPeaks {
@@ -112,18 +115,39 @@ impl PyArmPeaks {
     fn qdd_time(&self) -> f64 {
         self.inner.qdd_time
     }
-    /// Peak |angular jerk| over all arms (rad/s^3), or None where it was
-    /// not measured (the constrained rule measures it only under a jerk
-    /// limit).
+    /// Peak |angular jerk| over all arms (rad/s^3; between the instants
+    /// where a law's acceleration jumps, where the jerk is an impulse).
+    /// Measured on every plan the module makes; None only in a plan
+    /// pickled by an older version that did not measure it.
     #[getter]
     fn qddd(&self) -> Option<f64> {
         self.inner.qddd.map(|p| p.value)
     }
-    /// Peak |motor torque| (N m at the motor shaft), or None where it was
-    /// not measured.
+    /// Chain (1 to 4) with the peak angular jerk (None as :attr:`qddd`).
+    #[getter]
+    fn qddd_chain(&self) -> Option<u8> {
+        self.inner.qddd.map(|p| p.chain)
+    }
+    /// Time of the peak angular jerk (s; None as :attr:`qddd`).
+    #[getter]
+    fn qddd_time(&self) -> Option<f64> {
+        self.inner.qddd.map(|p| p.time)
+    }
+    /// Peak |motor torque| over the four motors (N m at the motor shaft,
+    /// :meth:`Robot.inverse_dynamics`); None as :attr:`qddd`.
     #[getter]
     fn torque(&self) -> Option<f64> {
         self.inner.torque.map(|p| p.value)
+    }
+    /// Motor (chain 1 to 4) with the peak torque (None as :attr:`qddd`).
+    #[getter]
+    fn torque_chain(&self) -> Option<u8> {
+        self.inner.torque.map(|p| p.chain)
+    }
+    /// Time of the peak motor torque (s; None as :attr:`qddd`).
+    #[getter]
+    fn torque_time(&self) -> Option<f64> {
+        self.inner.torque.map(|p| p.time)
     }
     /// Pickling: the peaks' values.
     fn __reduce__<'py>(
@@ -178,17 +202,19 @@ fn names_tuple(names: &[&str]) -> String {
 }
 
 /// The limits that may be set, in the order of [`ArmLimits::exceeded`],
-/// then the clearance: to read a pickled limit name back.
-const LIMITS: [Limit; 5] = [
+/// then the clearance and the cycle's RMS torque: to read a pickled
+/// limit name back.
+const LIMITS: [Limit; 6] = [
     Limit::ArmVelocity,
     Limit::ArmAcceleration,
     Limit::ArmJerk,
     Limit::MotorTorque,
     Limit::Clearance,
+    Limit::MotorRms,
 ];
 
 /// A limit by its parameter's name (`qd_max`, ..).
-fn limit_named(name: &str) -> Res<Limit> {
+pub(crate) fn limit_named(name: &str) -> Res<Limit> {
     LIMITS
         .into_iter()
         .find(|l| l.param().name == name)
@@ -236,13 +262,33 @@ pub struct PyGatePlan {
     pub(crate) sweep: Option<Vec<SweepRow<f64>>>,
 }
 
+/// Share of a limit by which a peak may pass it and still count as
+/// keeping it: rounding. The fastest-feasible scaling puts a peak on its
+/// limit in closed form, which lands within a few units in the last place
+/// of it, on either side.
+const ROUNDING: f64 = 1e-12;
+
 impl PyGatePlan {
-    /// The parameter names of the limits the plan exceeds.
+    /// The parameter names of the limits the plan exceeds (by more than
+    /// [`ROUNDING`]).
     fn exceeded(&self) -> Vec<&'static str> {
-        let mut out: Vec<&'static str> = self
-            .limits
-            .arms
-            .exceeded(&self.peaks)
+        let (a, p) = (&self.limits.arms, &self.peaks);
+        let beyond = |limit: &Limit| {
+            let (value, max) = match limit {
+                Limit::ArmVelocity => (Some(p.qd), Some(a.qd_max)),
+                Limit::ArmAcceleration => (Some(p.qdd), Some(a.qdd_max)),
+                Limit::ArmJerk => (p.qddd.map(|x| x.value), a.qddd_max),
+                Limit::MotorTorque => (p.torque.map(|x| x.value), a.torque_max),
+                _ => (None, None),
+            };
+            match (value, max) {
+                (Some(v), Some(m)) => v > m * (1.0 + ROUNDING),
+                _ => true,
+            }
+        };
+        let mut out: Vec<&'static str> = a
+            .exceeded(p)
+            .filter(beyond)
             .map(|l| l.param().name)
             .collect();
         if let Some(cl) = &self.limits.clearance {
@@ -308,7 +354,8 @@ impl PyGatePlan {
         let (qd_max, qdd_max, qddd_max, torque_max, clearance) = limits;
         Ok(PyGatePlan {
             plan,
-            peaks: peaks.inner,
+            // A plan pickled before every plan measured them.
+            peaks: all_peaks(&robot.inner, &plan, peaks.inner)?,
             robot,
             spec,
             limits: Constraints {
@@ -420,7 +467,8 @@ impl PyGatePlan {
     fn robot(&self) -> PyRobot {
         self.robot.clone()
     }
-    /// Peak arm angular velocity and acceleration over the move.
+    /// Peak arm angular velocity, acceleration and jerk and peak motor
+    /// torque over the move.
     #[getter]
     fn peaks(&self) -> PyArmPeaks {
         PyArmPeaks { inner: self.peaks }
@@ -449,9 +497,12 @@ impl PyGatePlan {
     }
     /// The limits of :attr:`limits` the plan exceeds, by name
     /// (``"qd_max"``, ``"qdd_max"``, ``"qddd_max"``, ``"torque_max"``,
-    /// ``"z_min"``), in that order; empty when it keeps them all (always
-    /// for the constrained rule and :func:`fastest_feasible`). A fixed
-    /// k_mix is the caller's choice: it is reported, not refused.
+    /// ``"z_min"``), in that order, by more than rounding (a relative
+    /// 1e-12: a scaled plan's peak lands on its limit within a few units
+    /// in the last place); empty when it keeps them all (always for the
+    /// constrained rule, :func:`fastest_feasible` and
+    /// :func:`fastest_move`). A fixed k_mix is the caller's choice: it is
+    /// reported, not refused.
     #[getter]
     fn violations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         PyTuple::new(py, self.exceeded())
@@ -489,14 +540,24 @@ impl PyGatePlan {
     /// ``"deg"``, or ``"counts"`` (drive positions in whole encoder
     /// counts, rates in counts/s and counts/s^2, through the robot's
     /// drive table :attr:`Robot.drive`; what the ``rrss`` command writes
-    /// with ``--units counts``). Ctrl-C interrupts a long sample.
-    #[pyo3(signature = (dt, *, positions_only=false, units="rad"))]
+    /// with ``--units counts``). With ``torques=True`` also
+    /// ``motor_torque`` and ``arm_torque`` (n, 4): the torque
+    /// feedforward of :meth:`Robot.inverse_dynamics` at each setpoint,
+    /// in N m (positive drives alpha up); with ``units="counts"`` the
+    /// motor torque is in per mille of the motor's rated torque
+    /// (``Robot.motor["rated_torque"]``) in the drive's counting
+    /// direction, ``1000 sign tau / rated_torque``, not rounded (the
+    /// torque unit of CiA 402 drives, as the target torque 0x6071 and
+    /// the torque offset 0x60B2), while the arm torque stays in N m. Not
+    /// with ``positions_only=True``. Ctrl-C interrupts a long sample.
+    #[pyo3(signature = (dt, *, positions_only=false, units="rad", torques=false))]
     fn sample<'py>(
         &self,
         py: Python<'py>,
         dt: Num,
         positions_only: bool,
         units: &str,
+        torques: bool,
     ) -> Res<Bound<'py, PyDict>> {
         let units = Units::parse(units)?;
         sample::sample(
@@ -506,7 +567,40 @@ impl PyGatePlan {
             dt.0,
             positions_only,
             units,
+            torques,
         )
+    }
+
+    /// What the move asks of each motor (:class:`MotorDuty`): peak and
+    /// RMS torque (N m) and peak speed (rad/s) over the move, and their
+    /// use of the robot's motor ratings.
+    fn motor_duty(&self, py: Python<'_>) -> Res<PyMotorDuty> {
+        let (robot, plan) = (self.robot.inner, self.plan);
+        let duty = py.detach(|| MotorDuty::of_plan(&robot, &plan))?;
+        Ok(PyMotorDuty {
+            duty,
+            motor: robot.dynamics().motor,
+        })
+    }
+
+    /// The time-optimal traversal of the plan's path (:class:`TimeOptimal`):
+    /// the shortest time any timing of the same curve of poses can take,
+    /// from rest to rest, within the arm limits ``qd_max`` (rad/s),
+    /// ``qdd_max`` (rad/s^2) and, if set, ``torque_max`` (N m at the motor
+    /// shaft), each by default the plan's :attr:`limits` (a jerk limit is
+    /// not a constraint of the bound). ``nodes`` is the number of grid
+    /// points on the path (default 1000; at least two per piece of the
+    /// plan and one). Its timing is bang-bang, not jerk-limited.
+    #[pyo3(signature = (*, qd_max=None, qdd_max=None, torque_max=None, nodes=None))]
+    fn time_optimal(
+        &self,
+        py: Python<'_>,
+        qd_max: Option<Num>,
+        qdd_max: Option<Num>,
+        torque_max: Option<Num>,
+        nodes: Option<Whole>,
+    ) -> Res<PyTimeOptimal> {
+        bound_of(py, self, qd_max, qdd_max, torque_max, nodes)
     }
 
     /// Pickling: the robot, the move, the legs' laws and limits, k_mix,
@@ -553,6 +647,24 @@ impl PyGatePlan {
     }
 }
 
+/// `peaks` of `plan` with the jerk and torque peaks that are missing (a
+/// scan that did not follow them) measured by the core's [`arm_peaks`].
+pub(crate) fn all_peaks(
+    robot: &Robot<f64>,
+    plan: &GatePlan<f64>,
+    peaks: ArmPeaks<f64>,
+) -> Res<ArmPeaks<f64>> {
+    if peaks.qddd.is_some() && peaks.torque.is_some() {
+        return Ok(peaks);
+    }
+    let all = arm_peaks(robot, plan)?;
+    Ok(ArmPeaks {
+        qddd: peaks.qddd.or(all.qddd),
+        torque: peaks.torque.or(all.torque),
+        ..peaks
+    })
+}
+
 /// Pose, velocity and acceleration of `path` at times `t` (s, a number or
 /// an array): three arrays of shape ``t.shape + (4,)``, what the
 /// ``evaluate`` methods return.
@@ -595,7 +707,8 @@ pub(crate) fn evaluate<'py, P: Trajectory<f64> + Sync>(
     ))
 }
 
-/// The result of :func:`fastest_feasible` (a value like :class:`GatePlan`).
+/// The result of :func:`fastest_feasible` and :func:`fastest_move` (a
+/// value like :class:`GatePlan`).
 #[pyclass(frozen, name = "Fastest", module = "rrss")]
 pub struct PyFastest {
     /// Factor applied to every acceleration limit.
@@ -604,15 +717,24 @@ pub struct PyFastest {
     /// The limit that binds.
     pub(crate) binding: Limit,
     pub(crate) plan: PyGatePlan,
+    /// Plans the search of :func:`fastest_move` scaled (None for
+    /// :func:`fastest_feasible`).
+    pub(crate) evaluations: Option<usize>,
 }
 
 #[pymethods]
 impl PyFastest {
-    /// The limit that binds: "qd_max", "qdd_max" (or "qddd_max",
-    /// "torque_max" under the robot file's jerk and torque limits).
+    /// The limit that binds: "qd_max", "qdd_max", "qddd_max" or
+    /// "torque_max" (the last two only when they are set).
     #[getter]
     fn binding(&self) -> &'static str {
         self.binding.param().name
+    }
+    /// How many plans the search of :func:`fastest_move` scaled; None for
+    /// :func:`fastest_feasible` (one).
+    #[getter]
+    fn evaluations(&self) -> Option<usize> {
+        self.evaluations
     }
     /// The plan at the scaled limits (its ``a_max`` are the scaled values).
     #[getter]
@@ -625,7 +747,13 @@ impl PyFastest {
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let py = slf.py();
         let f = slf.get();
-        let state = (f.scale, f.binding.param().name, f.plan.duplicate()).into_pyobject(py)?;
+        let state = (
+            f.scale,
+            f.binding.param().name,
+            f.plan.duplicate(),
+            f.evaluations,
+        )
+            .into_pyobject(py)?;
         let args = PyTuple::new(py, [state])?;
         Ok((slf.get_type().getattr("_from_state")?, args))
     }
@@ -633,17 +761,21 @@ impl PyFastest {
     #[classmethod]
     fn _from_state(
         _cls: &Bound<'_, PyType>,
-        state: (f64, String, Bound<'_, PyGatePlan>),
+        state: (f64, String, Bound<'_, PyGatePlan>, Option<usize>),
     ) -> Res<Self> {
-        let (scale, binding, plan) = state;
+        let (scale, binding, plan, evaluations) = state;
         Ok(PyFastest {
             scale,
             binding: limit_named(&binding)?,
             plan: plan.get().duplicate(),
+            evaluations,
         })
     }
     fn __eq__(&self, other: &Self) -> bool {
-        self.scale == other.scale && self.binding == other.binding && self.plan == other.plan
+        self.scale == other.scale
+            && self.binding == other.binding
+            && self.plan == other.plan
+            && self.evaluations == other.evaluations
     }
     fn __copy__(slf: Bound<'_, Self>) -> Bound<'_, Self> {
         slf
@@ -653,11 +785,14 @@ impl PyFastest {
     }
     fn __repr__(&self) -> String {
         format!(
-            "Fastest(scale={:?}, binding='{}', a_max={:?}, duration={:?})",
+            "Fastest(scale={:?}, binding='{}', a_max={:?}, k_mix={:?}, duration={:?}, evaluations={})",
             self.scale,
             self.binding.param().name,
             self.plan.a_max(),
-            self.plan.duration()
+            self.plan.plan.k_mix(),
+            self.plan.duration(),
+            self.evaluations
+                .map_or("None".to_string(), |n| n.to_string())
         )
     }
 }

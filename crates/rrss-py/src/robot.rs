@@ -1,12 +1,16 @@
 //! `rrss.Robot`: geometry, limits and the kinematics of rrss-core.
 
-use crate::convert::{array, opt, rows4, rows4_like, scalar_or_array, zeros, Num, Whole};
+use crate::convert::{
+    array, opt, part, rows4, rows4_each, rows4_like, scalar_or_array, with_capacity, zeros, Num,
+    Whole,
+};
+use crate::dynamics::{bodies_fields, fields_dict, motor_fields, set_fields};
 use crate::error::{Fail, Res};
 use crate::signals::Signals;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
 use rrss_config::{Config, RobotFile};
-use rrss_core::{ArmLimits, Branch, ForwardOptions, Robot};
+use rrss_core::{ArmLimits, Branch, Dynamics, ForwardOptions, Robot};
 use std::path::PathBuf;
 
 fn parse_branch(name: &str) -> Res<Branch> {
@@ -33,10 +37,14 @@ fn set(dst: &mut f64, src: Option<f64>) {
 /// zeta2 = zeta3 = 10 deg, alpha in [-60, 85] deg, elbow out, work plane
 /// at z = -0.45 m). Every keyword overrides one value: lengths in m,
 /// angles in rad, ``min_transmission`` and ``min_parallel`` in [0, 1),
-/// ``branch`` ``"elbow-out"`` or ``"elbow-in"``; ``qd_max`` (rad/s) and
-/// ``qdd_max`` (rad/s^2) are the arm limits used by default by the
-/// constrained k_mix rule and :func:`fastest_feasible` (default 15 and
-/// 150).
+/// ``branch`` ``"elbow-out"`` or ``"elbow-in"``; ``qd_max`` (rad/s),
+/// ``qdd_max`` (rad/s^2), ``qddd_max`` (rad/s^3) and ``torque_max`` (N m
+/// at the motor shaft) are the arm limits used by default by the
+/// constrained k_mix rule, :func:`fastest_feasible` and
+/// :func:`fastest_move` (default 15 and 150, no jerk or torque limit).
+/// ``motor`` and ``bodies`` are dicts that override some keys of the
+/// dynamic model (:attr:`motor`, :attr:`bodies`; the robot file's
+/// ``[motor]`` and ``[bodies]``), e.g. ``bodies={"payload_mass": 0.5}``.
 ///
 /// Poses are ``(x, y, z, theta)`` in m and rad; arm angles
 /// ``(alpha_1, .., alpha_4)`` in rad (0 horizontal, positive down).
@@ -84,7 +92,7 @@ impl PyRobot {
     #[new]
     #[pyo3(signature = (*, r1=None, r2=None, l1=None, l2=None, zeta1=None, zeta2=None, zeta3=None,
         alpha_min=None, alpha_max=None, min_transmission=None, min_parallel=None, work_plane_z=None,
-        branch=None, qd_max=None, qdd_max=None))]
+        branch=None, qd_max=None, qdd_max=None, qddd_max=None, torque_max=None, motor=None, bodies=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         r1: Option<Num>,
@@ -102,6 +110,10 @@ impl PyRobot {
         branch: Option<&str>,
         qd_max: Option<Num>,
         qdd_max: Option<Num>,
+        qddd_max: Option<Num>,
+        torque_max: Option<Num>,
+        motor: Option<&Bound<'_, PyAny>>,
+        bodies: Option<&Bound<'_, PyAny>>,
     ) -> Res<Self> {
         let mut file = RobotFile::default();
         let g = &mut file.geometry;
@@ -131,8 +143,32 @@ impl PyRobot {
         }
         set(&mut file.arm_limits.qd_max, opt(qd_max));
         set(&mut file.arm_limits.qdd_max, opt(qdd_max));
-        // The core checks the values and names the parameter (= the keyword).
+        if let Some(Num(v)) = qddd_max {
+            file.arm_limits.qddd_max = Some(v);
+        }
+        if let Some(Num(v)) = torque_max {
+            file.arm_limits.torque_max = Some(v);
+        }
+        if let Some(m) = motor {
+            set_fields(m, "motor", motor_fields(&mut file.motor))?;
+        }
+        if let Some(b) = bodies {
+            set_fields(b, "bodies", bodies_fields(&mut file.bodies))?;
+        }
+        // The core checks the values and names the parameter (= the
+        // keyword, or the key of `motor` / `bodies`).
         let inner = Robot::try_new(file.geometry, file.limits)?;
+        file.motor
+            .validate()
+            .map_err(|e| Fail::within(e, "motor"))?;
+        file.bodies
+            .validate()
+            .map_err(|e| Fail::within(e, "bodies"))?;
+        let dynamics = Dynamics {
+            bodies: file.bodies,
+            motor: file.motor,
+        };
+        let inner = inner.with_dynamics(dynamics)?.with_drive(file.drive)?;
         let arm_limits = file.arm_limits;
         arm_limits.validate()?;
         Ok(PyRobot {
@@ -147,7 +183,9 @@ impl PyRobot {
     /// in rad), ``[limits]`` (alpha_min, alpha_max in rad;
     /// min_transmission, min_parallel in [0, 1); work_plane_z in m; branch
     /// "elbow-out" or "elbow-in"), ``[arm_limits]`` (qd_max in rad/s,
-    /// qdd_max in rad/s^2) and ``[drive]``. Every table and key is
+    /// qdd_max in rad/s^2, optional qddd_max in rad/s^3 and torque_max in
+    /// N m), ``[drive]``, ``[motor]`` and ``[bodies]`` (see
+    /// :attr:`drive`, :attr:`motor`, :attr:`bodies`). Every table and key is
     /// optional (defaults as ``Robot()``); an unknown key or a bad value is
     /// a PlanError naming the file and the ``table.key``.
     #[staticmethod]
@@ -264,14 +302,51 @@ impl PyRobot {
         array(py, out, &shape)
     }
 
-    /// Default arm limits of the constrained k_mix rule: dict of qd_max
-    /// (rad/s) and qdd_max (rad/s^2).
+    /// Default arm limits of the constrained k_mix rule,
+    /// :func:`fastest_feasible` and :func:`fastest_move`: dict of qd_max
+    /// (rad/s) and qdd_max (rad/s^2), and when set qddd_max (rad/s^3)
+    /// and torque_max (N m at the motor shaft).
     #[getter]
     fn arm_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let a = &self.arm_limits;
         let d = PyDict::new(py);
-        d.set_item("qd_max", self.arm_limits.qd_max)?;
-        d.set_item("qdd_max", self.arm_limits.qdd_max)?;
+        d.set_item("qd_max", a.qd_max)?;
+        d.set_item("qdd_max", a.qdd_max)?;
+        for (k, v) in [("qddd_max", a.qddd_max), ("torque_max", a.torque_max)] {
+            if let Some(v) = v {
+                d.set_item(k, v)?;
+            }
+        }
         Ok(d)
+    }
+
+    /// The four (identical) servo motors (the robot file's ``[motor]``):
+    /// dict of rotor_inertia (kg m^2), rated_torque (N m, the continuous
+    /// rating: the reference of RMS use and of the per-mille torque of
+    /// ``sample(dt, torques=True, units="counts")``), peak_torque (N m),
+    /// max_speed (rad/s), viscous (N m s/rad) and coulomb (N m)
+    /// friction, all at the motor shaft. The gear between motor and arm
+    /// is ``drive["gear_ratio"]``.
+    #[getter]
+    fn motor<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let mut m = self.inner.dynamics().motor;
+        fields_dict(py, motor_fields(&mut m))
+    }
+
+    /// Masses and inertias of the moving bodies (the robot file's
+    /// ``[bodies]``): dict of platform_mass (kg), platform_inertia
+    /// (kg m^2, about the vertical through its centre), payload_mass (kg,
+    /// a point mass at the platform's centre), arm_mass (kg, one arm),
+    /// arm_com (m, its centre of mass from its axis), arm_inertia (kg m^2,
+    /// about its axis), fork_inertia (kg m^2, one fork about its vertical
+    /// axis), rod_mass (kg, one chain's rod pair), rod_platform_share (the
+    /// share of the rod mass lumped at the platform, in [0, 1]; the rest
+    /// at the elbow) and gravity (m/s^2, along -z). The default values
+    /// are illustrative.
+    #[getter]
+    fn bodies<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let mut b = self.inner.dynamics().bodies;
+        fields_dict(py, bodies_fields(&mut b))
     }
 
     /// The dimensions: dict of r1, r2, l1, l2 (m) and zeta1, zeta2, zeta3 (rad).
@@ -315,9 +390,33 @@ impl PyRobot {
     fn __repr__(&self) -> String {
         let g = self.inner.geometry();
         let l = self.inner.limits();
+        // The optional limits and the dynamic model where they are not
+        // the defaults.
+        let mut more = String::new();
+        for (k, v) in [
+            ("qddd_max", self.arm_limits.qddd_max),
+            ("torque_max", self.arm_limits.torque_max),
+        ] {
+            if let Some(v) = v {
+                more.push_str(&format!(", {k}={v:?}"));
+            }
+        }
+        let dynamics = *self.inner.dynamics();
+        let (mut motor, mut bodies) = (dynamics.motor, dynamics.bodies);
+        let (mut m0, mut b0) = (Dynamics::default().motor, Dynamics::default().bodies);
+        more.push_str(&changed(
+            "motor",
+            motor_fields(&mut motor),
+            motor_fields(&mut m0),
+        ));
+        more.push_str(&changed(
+            "bodies",
+            bodies_fields(&mut bodies),
+            bodies_fields(&mut b0),
+        ));
         format!(
             "Robot(r1={:?}, r2={:?}, l1={:?}, l2={:?}, zeta1={:?}, zeta2={:?}, zeta3={:?}, alpha_min={:?}, alpha_max={:?}, \
-             min_transmission={:?}, min_parallel={:?}, work_plane_z={:?}, branch={:?}, qd_max={:?}, qdd_max={:?})",
+             min_transmission={:?}, min_parallel={:?}, work_plane_z={:?}, branch={:?}, qd_max={:?}, qdd_max={:?}{more})",
             g.r1,
             g.r2,
             g.l1,
@@ -481,6 +580,136 @@ impl PyRobot {
         ))
     }
 
+    /// Inverse dynamics: the torques that move the robot through a state,
+    /// ``(arm, motor, motor_speed)``: the torque each arm needs at its
+    /// joint (N m; positive drives alpha up, i.e. the arm down), the torque
+    /// at each motor shaft (N m: the arm's through the gear, plus the
+    /// rotor's inertia and the friction of :attr:`motor`) and each motor's
+    /// speed (rad/s, ``gear_ratio * qd``), for a pose (m, rad), its
+    /// velocity (m/s, rad/s) and acceleration (m/s^2, rad/s^2), with the
+    /// robot's :attr:`bodies` and :attr:`motor` (the lumped-mass model of
+    /// the core, gravity along -z). Shapes as :meth:`joint_state`: each is
+    /// (4,) or (N, 4), ``velocity`` and ``acceleration`` default to zero
+    /// (at rest: the torques that hold the robot against gravity). A pose
+    /// out of reach or near a singularity is a PlanError naming the chain
+    /// (and the row of a batch).
+    #[pyo3(signature = (pose, velocity=None, acceleration=None))]
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+        velocity: Option<&Bound<'py, PyAny>>,
+        acceleration: Option<&Bound<'py, PyAny>>,
+    ) -> Res<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let x = rows4(pose, "pose")?;
+        let xd = rows4_each(velocity, "velocity", &x)?;
+        let xdd = rows4_each(acceleration, "acceleration", &x)?;
+        let robot = self.inner;
+        let shape = x.shape(&[4]);
+        let n = x.rows.len() * 4;
+        let (arm, motor, speed) = py.detach(|| -> Res<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+            // Reserved, filled chunk by chunk (see `part`).
+            let (mut arm, mut motor, mut speed) = (
+                with_capacity(n, "the arm torques")?,
+                with_capacity(n, "the motor torques")?,
+                with_capacity(n, "the motor speeds")?,
+            );
+            Signals::new().chunks(x.rows.len(), |r| {
+                let (arm, motor, speed) = (
+                    part(&mut arm, 4, &r),
+                    part(&mut motor, 4, &r),
+                    part(&mut speed, 4, &r),
+                );
+                for (k, i) in r.enumerate() {
+                    let t = robot
+                        .inverse_dynamics(&x.rows[i], xd.at(i), xdd.at(i))
+                        .map_err(|e| row_fail(e, "pose", i, x.single))?;
+                    arm[4 * k..4 * k + 4].copy_from_slice(t.arm.as_slice());
+                    motor[4 * k..4 * k + 4].copy_from_slice(t.motor.as_slice());
+                    speed[4 * k..4 * k + 4].copy_from_slice(t.motor_speed.as_slice());
+                }
+                Ok(())
+            })?;
+            Ok((arm, motor, speed))
+        })?;
+        Ok((
+            array(py, arm, &shape)?,
+            array(py, motor, &shape)?,
+            array(py, speed, &shape)?,
+        ))
+    }
+
+    /// Everything of the arms at a state of the end effector, the
+    /// kinematics solved once: a dict of arrays of shape (4,) or (N, 4),
+    /// ``q``, ``qd``, ``qdd``, ``qddd`` (arm angles and their first three
+    /// derivatives: rad, rad/s, rad/s^2, rad/s^3), ``arm_torque`` and
+    /// ``motor_torque`` (N m) and ``motor_speed`` (rad/s), as
+    /// :meth:`joint_state` and :meth:`inverse_dynamics` give them, for a
+    /// pose, its velocity, acceleration and ``jerk`` (m/s^3, rad/s^3).
+    /// Shapes and defaults as :meth:`inverse_dynamics`.
+    #[pyo3(signature = (pose, velocity=None, acceleration=None, jerk=None))]
+    fn arm_motion<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+        velocity: Option<&Bound<'py, PyAny>>,
+        acceleration: Option<&Bound<'py, PyAny>>,
+        jerk: Option<&Bound<'py, PyAny>>,
+    ) -> Res<Bound<'py, PyDict>> {
+        let x = rows4(pose, "pose")?;
+        let xd = rows4_each(velocity, "velocity", &x)?;
+        let xdd = rows4_each(acceleration, "acceleration", &x)?;
+        let xddd = rows4_each(jerk, "jerk", &x)?;
+        let robot = self.inner;
+        let shape = x.shape(&[4]);
+        let n = x.rows.len() * 4;
+        const NAMES: [&str; 7] = [
+            "q",
+            "qd",
+            "qdd",
+            "qddd",
+            "arm_torque",
+            "motor_torque",
+            "motor_speed",
+        ];
+        let columns = py.detach(|| -> Res<Vec<Vec<f64>>> {
+            // Reserved, filled chunk by chunk (see `part`).
+            let mut cols = NAMES
+                .iter()
+                .map(|name| with_capacity(n, name))
+                .collect::<Res<Vec<_>>>()?;
+            Signals::new().chunks(x.rows.len(), |r| {
+                for col in cols.iter_mut() {
+                    part(col, 4, &r);
+                }
+                for i in r {
+                    let m = robot
+                        .arm_motion(&x.rows[i], xd.at(i), xdd.at(i), xddd.at(i))
+                        .map_err(|e| row_fail(e, "pose", i, x.single))?;
+                    let values = [
+                        m.joints.q,
+                        m.joints.qd,
+                        m.joints.qdd,
+                        m.qddd,
+                        m.torques.arm,
+                        m.torques.motor,
+                        m.torques.motor_speed,
+                    ];
+                    for (col, v) in cols.iter_mut().zip(values) {
+                        col[4 * i..4 * i + 4].copy_from_slice(v.as_slice());
+                    }
+                }
+                Ok(())
+            })?;
+            Ok(cols)
+        })?;
+        let d = PyDict::new(py);
+        for (name, col) in NAMES.into_iter().zip(columns) {
+            d.set_item(name, array(py, col, &shape)?)?;
+        }
+        Ok(d)
+    }
+
     /// Distance from singularities at poses (m, rad): ``(condition,
     /// transmission, parallel)`` with the 2-norm condition number of J
     /// (rotation column divided by r2), the transmission index of each
@@ -519,6 +748,26 @@ impl PyRobot {
             array(py, trans, &x.shape(&[4]))?,
             scalar_or_array(py, par, &scalar_shape)?,
         ))
+    }
+}
+
+/// `, name={key: value, ..}` of the fields that differ from the
+/// defaults, for `repr`; empty when none does.
+fn changed<const N: usize>(
+    name: &str,
+    fields: [(&'static str, &mut f64); N],
+    defaults: [(&'static str, &mut f64); N],
+) -> String {
+    let parts: Vec<String> = fields
+        .into_iter()
+        .zip(defaults)
+        .filter(|((_, v), (_, d))| v.to_bits() != d.to_bits())
+        .map(|((k, v), _)| format!("'{k}': {v:?}"))
+        .collect();
+    if parts.is_empty() {
+        String::new()
+    } else {
+        format!(", {name}={{{}}}", parts.join(", "))
     }
 }
 

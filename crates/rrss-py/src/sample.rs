@@ -14,7 +14,7 @@
 //! bits of the arm angles (the tests bound the difference) and gives the
 //! same bits on both. The full state is the core's at every level.
 
-use crate::convert::{array, sample_count, with_capacity};
+use crate::convert::{array, part, sample_count, with_capacity};
 use crate::error::{g, Fail, Res};
 use crate::gate_args::py_fail;
 use crate::signals::{Signals, CHUNK};
@@ -147,13 +147,6 @@ macro_rules! simd_level {
 simd_level!(avx512, "avx512f,fma");
 simd_level!(avx2, "avx2,fma");
 
-/// Rows `r` of a column of `width` floats per setpoint, zeroed as the
-/// column grows to them (chunks come in order).
-fn part<'a>(column: &'a mut Vec<f64>, width: usize, r: &std::ops::Range<usize>) -> &'a mut [f64] {
-    column.resize(width * r.end, 0.0);
-    &mut column[width * r.start..]
-}
-
 // The chunks of a sample are whole blocks of the core's fill.
 const _: () = assert!(CHUNK % rrss_core::lanes::BLOCK == 0);
 
@@ -208,6 +201,20 @@ impl Units {
         }
     }
 
+    /// Motor torques (N m) in these units, in place: per mille of the
+    /// motor's rated torque in the drive's counting direction for
+    /// `Counts` (the torque unit of CiA 402 drives, objects 0x6071 and
+    /// 0x60B2), N m otherwise.
+    fn motor_torques(self, drive: &Drive<f64>, rated: f64, tau: &mut [Vector4<f64>]) {
+        if self == Units::Counts {
+            for v in tau {
+                for axis in 0..4 {
+                    v[axis] = permille(drive, rated, axis, v[axis]);
+                }
+            }
+        }
+    }
+
     /// Arm rates (rad/s, rad/s^2) in these units, in place.
     fn rates(self, drive: &Drive<f64>, r: &mut [Vector4<f64>]) {
         match self {
@@ -231,11 +238,19 @@ pub fn counts(drive: &Drive<f64>, axis: usize, alpha: f64) -> f64 {
     drive.counts(axis, alpha).round()
 }
 
+/// A motor torque `tau` (N m) of `axis` in per mille of the rated torque
+/// `rated` (N m), signed as the drive counts (`sign` of the drive table):
+/// `1000 sign tau / rated`, not rounded.
+pub fn permille(drive: &Drive<f64>, rated: f64, axis: usize, tau: f64) -> f64 {
+    f64::from(drive.sign[axis]) * 1000.0 * tau / rated
+}
+
 /// What the ``sample`` methods return: `path` sampled for `robot` at the
 /// period `dt` (s), setpoints at t = 0, dt, 2 dt, ... up to the first one
 /// at or after the end, as a dict of float64 arrays: ``t`` (n,) and
 /// ``pose``, ``q`` (n, 4), and unless `positions_only` ``velocity``,
-/// ``acceleration``, ``qd`` and ``qdd`` (n, 4); the arm columns in
+/// ``acceleration``, ``qd`` and ``qdd`` (n, 4), and with `torques`
+/// ``motor_torque`` and ``arm_torque`` (n, 4); the arm columns in
 /// `units`. Filled chunk by chunk, checking for Ctrl-C in between.
 pub fn sample<'py, P: Trajectory<f64> + Sync>(
     py: Python<'py>,
@@ -244,9 +259,16 @@ pub fn sample<'py, P: Trajectory<f64> + Sync>(
     dt: f64,
     positions_only: bool,
     units: Units,
+    torques: bool,
 ) -> Res<Bound<'py, PyDict>> {
+    if positions_only && torques {
+        return Err(Fail::arg(
+            "torques=True needs the full state: it cannot be combined with positions_only=True",
+        ));
+    }
     // The binding's own cap on the count (memory), before the core's stream.
     sample_count(dt, path.duration(), "dt")?;
+    let rated = robot.dynamics().motor.rated_torque;
     let simd = Simd::current()?;
     let drive = robot.drive();
     let cols = py.detach(|| -> Res<Vec<(&'static str, Vec<f64>, usize)>> {
@@ -280,11 +302,18 @@ pub fn sample<'py, P: Trajectory<f64> + Sync>(
         let mut acceleration = with_capacity(4 * n, "acceleration")?;
         let mut qd = with_capacity(4 * n, "qd")?;
         let mut qdd = with_capacity(4 * n, "qdd")?;
+        let (torque_n, width) = if torques { (4 * n, 4) } else { (0, 0) };
+        let mut motor_torque = with_capacity(torque_n, "motor_torque")?;
+        let mut arm_torque = with_capacity(torque_n, "arm_torque")?;
         signals.chunks(n, |r| {
             let (q, qd, qdd) = (
                 rows(part(&mut q, 4, &r)),
                 rows(part(&mut qd, 4, &r)),
                 rows(part(&mut qdd, 4, &r)),
+            );
+            let (motor, arm) = (
+                rows(part(&mut motor_torque, width, &r)),
+                rows(part(&mut arm_torque, width, &r)),
             );
             let out = Columns::Full {
                 t: part(&mut t, 1, &r),
@@ -294,16 +323,22 @@ pub fn sample<'py, P: Trajectory<f64> + Sync>(
                 q: &mut *q,
                 qd: &mut *qd,
                 qdd: &mut *qdd,
-                motor_torque: None,
-                arm_torque: None,
+                motor_torque: torques.then_some(&mut *motor),
+                arm_torque: torques.then_some(arm),
             };
             fill(simd, &stream, r.start as u32, out).map_err(at_time)?;
             units.angles(drive, q);
             units.rates(drive, qd);
             units.rates(drive, qdd);
+            units.motor_torques(drive, rated, motor);
             Ok(())
         })?;
-        Ok(vec![
+        let mut torque_columns = Vec::new();
+        if torques {
+            torque_columns.push(("motor_torque", motor_torque, 4));
+            torque_columns.push(("arm_torque", arm_torque, 4));
+        }
+        Ok([
             ("t", t, 1),
             ("pose", pose, 4),
             ("velocity", velocity, 4),
@@ -311,7 +346,10 @@ pub fn sample<'py, P: Trajectory<f64> + Sync>(
             ("q", q, 4),
             ("qd", qd, 4),
             ("qdd", qdd, 4),
-        ])
+        ]
+        .into_iter()
+        .chain(torque_columns)
+        .collect())
     })?;
     let d = PyDict::new(py);
     for (name, data, width) in cols {

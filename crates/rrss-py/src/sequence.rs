@@ -2,14 +2,20 @@
 //! dwells, evaluated and sampled like one plan (the core's
 //! [`Cycle`] and [`Sequence`]).
 
-use crate::convert::{array, check_duration, type_name, Num, MAX_DURATION};
+use crate::convert::{array, check_duration, opt, type_name, Num, MAX_DURATION};
+use crate::dynamics::PyMotorDuty;
 use crate::error::{g, Fail, Res};
-use crate::plan::{evaluate, PyGatePlan};
+use crate::gate_args::{arm_limits, check_gate_duration, choice_failed, move_args, LimitArgs};
+use crate::plan::{evaluate, limit_named, PyGatePlan};
 use crate::robot::PyRobot;
 use crate::sample::{self, Units};
+use crate::signals::interruptible;
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict, PyString, PyTuple};
-use rrss_core::{Cycle, GatePlan, Move, Sequence, Trajectory};
+use pyo3::types::{PyBytes, PyDict, PyString, PyTuple, PyType};
+use rrss_core::stream::FastestCycle;
+use rrss_core::{
+    arm_peaks, Constraints, Cycle, GateLegs, GatePlan, Limit, Move, Sequence, Trajectory,
+};
 
 /// The robot of `plans`, which must all have been planned for the same
 /// one (`name[i]` names the first that was not).
@@ -42,6 +48,48 @@ pub struct PyCycle {
     forward: Py<PyGatePlan>,
     back: Py<PyGatePlan>,
     robot: PyRobot,
+}
+
+impl PartialEq for PyCycle {
+    fn eq(&self, other: &Self) -> bool {
+        self.cycle == other.cycle
+            && *self.forward.get() == *other.forward.get()
+            && *self.back.get() == *other.back.get()
+            && self.robot == other.robot
+    }
+}
+
+impl PyCycle {
+    /// The cycle of `fc` (planned by the core's [`Cycle::fastest`] for
+    /// `robot` within `limits`), its two plans with their peaks.
+    fn of_fastest(
+        py: Python<'_>,
+        robot: &PyRobot,
+        fc: &FastestCycle<f64>,
+        spec: rrss_core::GateSpec<f64>,
+        limits: Constraints<f64>,
+    ) -> Res<Self> {
+        let plan = |plan: GatePlan<f64>| -> Res<Py<PyGatePlan>> {
+            let peaks = py.detach(|| arm_peaks(&robot.inner, &plan))?;
+            Ok(Py::new(
+                py,
+                PyGatePlan {
+                    plan,
+                    peaks,
+                    robot: robot.clone(),
+                    spec: spec.scaled(fc.scale),
+                    limits,
+                    sweep: None,
+                },
+            )?)
+        };
+        Ok(PyCycle {
+            cycle: fc.cycle,
+            forward: plan(fc.cycle.forward)?,
+            back: plan(fc.cycle.back)?,
+            robot: robot.clone(),
+        })
+    }
 }
 
 #[pymethods]
@@ -111,14 +159,16 @@ impl PyCycle {
     /// Samples the cycle at the period ``dt`` (s), as
     /// :meth:`GatePlan.sample`: a dict of float64 arrays ``t``, ``pose``,
     /// ``velocity``, ``acceleration``, ``q``, ``qd``, ``qdd`` (only
-    /// ``t``, ``pose`` and ``q`` with ``positions_only=True``).
-    #[pyo3(signature = (dt, *, positions_only=false, units="rad"))]
+    /// ``t``, ``pose`` and ``q`` with ``positions_only=True``), and
+    /// with ``torques=True`` ``motor_torque`` and ``arm_torque``.
+    #[pyo3(signature = (dt, *, positions_only=false, units="rad", torques=false))]
     fn sample<'py>(
         &self,
         py: Python<'py>,
         dt: Num,
         positions_only: bool,
         units: &str,
+        torques: bool,
     ) -> Res<Bound<'py, PyDict>> {
         let units = Units::parse(units)?;
         sample::sample(
@@ -128,8 +178,104 @@ impl PyCycle {
             dt.0,
             positions_only,
             units,
+            torques,
         )
     }
+    /// What the cycle asks of each motor (:class:`MotorDuty`): the forward
+    /// move, the dwell at the place pose holding against gravity, the way
+    /// back and the dwell at the pick pose. Its RMS torque is the one to
+    /// compare with the motors' rated torque (``Robot.motor["rated_torque"]``).
+    fn motor_duty(&self, py: Python<'_>) -> Res<PyMotorDuty> {
+        let (robot, cycle) = (self.robot.inner, self.cycle);
+        let duty = py.detach(|| cycle.motor_duty(&robot))?;
+        Ok(PyMotorDuty {
+            duty,
+            motor: robot.dynamics().motor,
+        })
+    }
+
+    /// The fastest cycle between ``pick`` and ``place`` (there lifting by
+    /// ``lift``, back lifting by the way there's descent), both ways at
+    /// ``k_mix`` (default 1) with ``dwell`` (s) at each end: the largest
+    /// common scale of the acceleration limits (``a_max`` per leg and
+    /// ``rotation_a_max``, as :func:`fastest_feasible`) for which both
+    /// moves keep the arm limits ``qd_max``, ``qdd_max`` and, if set,
+    /// ``qddd_max`` and ``torque_max`` (each by default the robot's
+    /// ``arm_limits``) and the RMS motor torque over the whole cycle,
+    /// dwells included, keeps ``torque_rms_max`` (N m, if given; the
+    /// motors' rated torque ``Robot.motor["rated_torque"]`` is the usual
+    /// value). The peaks bind first on a short cycle, the RMS torque on a
+    /// long duty. Returns a :class:`FastestCycle`. The search runs on a
+    /// thread of its own: Ctrl-C returns at once.
+    #[staticmethod]
+    #[pyo3(signature = (pick, place, lift, *, a_max, dwell=Num(0.0), robot=None, law=None, rotation_a_max=None,
+        k_mix=Num(1.0), qd_max=None, qdd_max=None, qddd_max=None, torque_max=None, torque_rms_max=None),
+        text_signature = "(pick, place, lift, *, a_max, dwell=0.0, robot=None, law=None, rotation_a_max=None, k_mix=1.0, qd_max=None, qdd_max=None, qddd_max=None, torque_max=None, torque_rms_max=None)")]
+    #[allow(clippy::too_many_arguments)]
+    fn fastest(
+        py: Python<'_>,
+        pick: &Bound<'_, PyAny>,
+        place: &Bound<'_, PyAny>,
+        lift: Num,
+        a_max: &Bound<'_, PyAny>,
+        dwell: Num,
+        robot: Option<PyRef<'_, PyRobot>>,
+        law: Option<&Bound<'_, PyAny>>,
+        rotation_a_max: Option<Num>,
+        k_mix: Num,
+        qd_max: Option<Num>,
+        qdd_max: Option<Num>,
+        qddd_max: Option<Num>,
+        torque_max: Option<Num>,
+        torque_rms_max: Option<Num>,
+    ) -> Res<PyFastestCycle> {
+        let m = move_args(
+            pick,
+            place,
+            lift.0,
+            robot.as_deref(),
+            law,
+            a_max,
+            None,
+            opt(rotation_a_max),
+            None,
+        )?;
+        let limits = arm_limits(
+            &m.robot,
+            LimitArgs {
+                qd_max: opt(qd_max),
+                qdd_max: opt(qdd_max),
+                qddd_max: opt(qddd_max),
+                torque_max: opt(torque_max),
+            },
+        );
+        let legs = py.detach(|| -> Res<GateLegs<f64>> {
+            let legs = GateLegs::plan(&m.gate, &m.spec)?;
+            check_gate_duration(&legs, &m.spec)?;
+            Ok(legs)
+        })?;
+        let (inner, gate, spec) = (m.robot.inner, m.gate, m.spec);
+        let (k, dwell, rms) = (k_mix.0, dwell.0, opt(torque_rms_max));
+        let fc = interruptible(py, move || {
+            Cycle::fastest(&inner, &gate, &spec, k, dwell, &limits, rms)
+        })?
+        .map_err(|e| choice_failed(&inner, &legs, e))?;
+        let limits = Constraints {
+            arms: limits,
+            clearance: None,
+        };
+        let cycle = PyCycle::of_fastest(py, &m.robot, &fc, spec, limits)?;
+        Ok(PyFastestCycle {
+            scale: fc.scale,
+            binding: fc.binding,
+            cycle: Py::new(py, cycle)?,
+            duty: PyMotorDuty {
+                duty: fc.duty,
+                motor: inner.dynamics().motor,
+            },
+        })
+    }
+
     /// Pickling: ``Cycle(forward, back, dwell)``.
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
@@ -141,10 +287,7 @@ impl PyCycle {
         Ok((slf.get_type().into_any(), args))
     }
     fn __eq__(&self, other: &Self) -> bool {
-        self.cycle == other.cycle
-            && *self.forward.get() == *other.forward.get()
-            && *self.back.get() == *other.back.get()
-            && self.robot == other.robot
+        self == other
     }
     fn __copy__(slf: Bound<'_, Self>) -> Bound<'_, Self> {
         slf
@@ -286,17 +429,29 @@ impl PySequence {
     /// Samples the sequence at the period ``dt`` (s), as
     /// :meth:`GatePlan.sample`: a dict of float64 arrays ``t``, ``pose``,
     /// ``velocity``, ``acceleration``, ``q``, ``qd``, ``qdd`` (only
-    /// ``t``, ``pose`` and ``q`` with ``positions_only=True``).
-    #[pyo3(signature = (dt, *, positions_only=false, units="rad"))]
+    /// ``t``, ``pose`` and ``q`` with ``positions_only=True``), and
+    /// with ``torques=True`` ``motor_torque`` and ``arm_torque``.
+    #[pyo3(signature = (dt, *, positions_only=false, units="rad", torques=false))]
     fn sample<'py>(
         &self,
         py: Python<'py>,
         dt: Num,
         positions_only: bool,
         units: &str,
+        torques: bool,
     ) -> Res<Bound<'py, PyDict>> {
         let units = Units::parse(units)?;
-        self.with(|s| sample::sample(py, &self.robot.inner, s, dt.0, positions_only, units))
+        self.with(|s| {
+            sample::sample(
+                py,
+                &self.robot.inner,
+                s,
+                dt.0,
+                positions_only,
+                units,
+                torques,
+            )
+        })
     }
     /// Pickling: ``Sequence(plans, dwells)``.
     fn __reduce__<'py>(
@@ -344,4 +499,92 @@ fn dwell_type(d: &Bound<'_, PyAny>) -> Fail {
         "dwell must be a number or a sequence of numbers (s), one per plan, not {}",
         type_name(d)
     ))
+}
+
+/// The result of :meth:`Cycle.fastest`: the fastest cycle, what it asks
+/// of the motors and the limit that binds (a value like the other
+/// classes).
+#[pyclass(frozen, name = "FastestCycle", module = "rrss")]
+pub struct PyFastestCycle {
+    /// Factor applied to every acceleration limit, both ways.
+    #[pyo3(get)]
+    scale: f64,
+    binding: Limit,
+    cycle: Py<PyCycle>,
+    duty: PyMotorDuty,
+}
+
+#[pymethods]
+impl PyFastestCycle {
+    /// The limit that binds: "qd_max", "qdd_max", "qddd_max",
+    /// "torque_max" (a peak of either move) or "torque_rms_max" (the RMS
+    /// torque over the cycle).
+    #[getter]
+    fn binding(&self) -> &'static str {
+        self.binding.param().name
+    }
+    /// The cycle at the scaled limits (its plans' ``a_max`` are the
+    /// scaled values).
+    #[getter]
+    fn cycle(&self, py: Python<'_>) -> Py<PyCycle> {
+        self.cycle.clone_ref(py)
+    }
+    /// What the cycle asks of the motors (:meth:`Cycle.motor_duty`).
+    #[getter]
+    fn duty(&self) -> PyMotorDuty {
+        self.duty.clone()
+    }
+    /// Pickling: scale, binding, the cycle and the duty.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let f = slf.get();
+        let state = (
+            f.scale,
+            f.binding.param().name,
+            f.cycle.clone_ref(py),
+            f.duty.clone(),
+        )
+            .into_pyobject(py)?;
+        let args = PyTuple::new(py, [state])?;
+        Ok((slf.get_type().getattr("_from_state")?, args))
+    }
+    /// The result of a pickled state (see `__reduce__`).
+    #[classmethod]
+    fn _from_state(
+        _cls: &Bound<'_, PyType>,
+        state: (f64, String, Bound<'_, PyCycle>, PyMotorDuty),
+    ) -> Res<Self> {
+        let (scale, binding, cycle, duty) = state;
+        Ok(PyFastestCycle {
+            scale,
+            binding: limit_named(&binding)?,
+            cycle: cycle.unbind(),
+            duty,
+        })
+    }
+    fn __eq__(&self, other: &Self) -> bool {
+        self.scale == other.scale
+            && self.binding == other.binding
+            && *self.cycle.get() == *other.cycle.get()
+            && self.duty == other.duty
+    }
+    fn __copy__(slf: Bound<'_, Self>) -> Bound<'_, Self> {
+        slf
+    }
+    fn __deepcopy__<'py>(slf: Bound<'py, Self>, _memo: &Bound<'py, PyAny>) -> Bound<'py, Self> {
+        slf
+    }
+    fn __repr__(&self) -> String {
+        let c = self.cycle.get();
+        format!(
+            "FastestCycle(scale={:?}, binding='{}', duration={:?}, dwell={:?}, rms_torque_max={:?})",
+            self.scale,
+            self.binding.param().name,
+            c.cycle.duration(),
+            c.cycle.dwell,
+            self.duty.duty.rms_torque().amax()
+        )
+    }
 }

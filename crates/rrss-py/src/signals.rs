@@ -7,9 +7,17 @@
 //! runs the pending handlers at most every [`INTERVAL`]: a
 //! `KeyboardInterrupt` raised there ends the call (as [`Fail::Python`]),
 //! a few milliseconds after the signal.
+//!
+//! The searches that are one long call of the core (the fastest move over
+//! k_mix and the legs' accelerations, the fastest cycle) cannot be cut
+//! into chunks from outside: [`interruptible`] runs them on a thread of
+//! their own and waits for the answer, polling for signals meanwhile. On
+//! Ctrl-C the call returns at once; the thread finishes its search in the
+//! background (it touches nothing of Python) and its answer is dropped.
 
 use crate::error::{Fail, Res};
 use pyo3::Python;
+use std::sync::mpsc::{sync_channel, RecvTimeoutError};
 use std::time::{Duration, Instant};
 
 /// Longest stretch of work between two checks for signals.
@@ -69,4 +77,38 @@ impl Signals {
         }
         Ok(())
     }
+}
+
+/// `work` on a thread of its own, its answer awaited with the GIL
+/// released and Python's signal handlers run every [`INTERVAL`] (module
+/// docs): the exception a handler raises (`KeyboardInterrupt`) becomes
+/// the call's at once, and the thread's answer, when it comes, is
+/// dropped.
+pub fn interruptible<R: Send + 'static>(
+    py: Python<'_>,
+    work: impl FnOnce() -> R + Send + 'static,
+) -> Res<R> {
+    let (answer, wait) = sync_channel(1);
+    std::thread::Builder::new()
+        .name("rrss-search".into())
+        .spawn(move || {
+            // The receiver is gone after an interrupt: nobody to tell.
+            let _ = answer.send(work());
+        })
+        .map_err(|e| Fail::Memory(format!("cannot start the search's thread: {e}")))?;
+    py.detach(move || {
+        let mut signals = Signals::new();
+        loop {
+            match wait.recv_timeout(INTERVAL) {
+                Ok(r) => return Ok(r),
+                Err(RecvTimeoutError::Timeout) => signals.poll()?,
+                // Not reached: the core does not panic.
+                Err(RecvTimeoutError::Disconnected) => {
+                    return Err(Fail::arg(
+                        "internal error: the search ended without an answer",
+                    ))
+                }
+            }
+        }
+    })
 }

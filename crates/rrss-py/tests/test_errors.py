@@ -193,6 +193,50 @@ CASES = [
     ("law duration long", lambda: rrss.Law("345").plan(0.1, duration=1e7), r"^duration must not exceed rrss\.MAX_DURATION", r"got 1e7 s"),
     ("cycle dwell long", lambda: rrss.Cycle(PLAN, BACK, 1e7), r"^dwell = 1e7: the cycle would take", "MAX_DURATION"),
     ("sequence dwell long", lambda: rrss.Sequence([PLAN], 2e6), r"^dwell: the sequence would take", "MAX_DURATION"),
+    # Dynamics, jerk and torque limits, the bound, the fastest move and
+    # cycle: the new arguments are named like the others.
+    ("motor key", lambda: rrss.Robot(motor={"torque": 1.0}), r'motor\["torque"\]', '"rated_torque"'),
+    ("bodies key", lambda: rrss.Robot(bodies={"mass": 1.0}), r'bodies\["mass"\]', '"payload_mass"'),
+    ("motor rated", lambda: rrss.Robot(motor={"rated_torque": -1.0}), r"^motor: rated_torque", "greater than zero"),
+    ("motor peak<rated", lambda: rrss.Robot(motor={"peak_torque": 1.0}), r"^motor: peak_torque", "rated_torque"),
+    ("bodies share", lambda: rrss.Robot(bodies={"rod_platform_share": 2.0}), r"^bodies: rod_platform_share", r"\[0, 1\]"),
+    ("bodies mass nan", lambda: rrss.Robot(bodies={"payload_mass": NAN}), r"^bodies: payload_mass", "finite"),
+    ("Robot torque_max", lambda: rrss.Robot(torque_max=0.0), "torque_max", "greater than zero"),
+    ("Robot qddd_max", lambda: rrss.Robot(qddd_max=-1.0), "qddd_max", "greater than zero"),
+    ("toml torque_max", lambda: rrss.Robot.from_toml_str("[arm_limits]\ntorque_max = -1\n"), "arm_limits.torque_max", "greater than zero"),
+    ("toml motor", lambda: rrss.Robot.from_toml_str("[motor]\nmax_speed = 0\n"), "motor.max_speed", "greater than zero"),
+    ("inverse_dynamics unreachable", lambda: ROBOT.inverse_dynamics([[0, 0, -0.45, 0], [0, 0, -2.0, 0]]), r"pose\[1\]", "chain"),
+    ("inverse_dynamics velocity rows", lambda: ROBOT.inverse_dynamics(np.zeros((2, 4)) + PICK, np.zeros((3, 4))), "velocity", "2 rows"),
+    ("inverse_dynamics nan", lambda: ROBOT.inverse_dynamics(PICK, [0, 0, 0, 0], [0, NAN, 0, 0]), "acceleration", "finite"),
+    ("arm_motion jerk shape", lambda: ROBOT.arm_motion(PICK, jerk=[0, 0, 0]), "jerk", r"shape \(4,\)"),
+    ("gate qddd_max", gate(qddd_max=0.0), "qddd_max", "greater than zero"),
+    ("gate torque_max", gate(torque_max=NAN), "torque_max", "finite"),
+    ("gate torque infeasible", gate(torque_max=0.05), r"motor torque limit \(torque_max\)", "violated"),
+    ("fastest torque_max", lambda: rrss.fastest_feasible(*ST, a_max=25.0, torque_max=-1.0), "torque_max", "greater than zero"),
+    ("fastest qddd_max", lambda: rrss.fastest_feasible(*ST, a_max=25.0, qddd_max=INF), "qddd_max", "finite"),
+    ("fastest torque below weight", lambda: rrss.fastest_feasible(*ST, a_max=25.0, torque_max=0.05), "torque_max", "holds the robot"),
+    ("fastest_move accelerations", lambda: rrss.fastest_move(*ST, a_max=25.0, accelerations="each"), "accelerations", r'"per-leg" \(got "each"\)'),
+    ("fastest_move qd_max", lambda: rrss.fastest_move(*ST, a_max=25.0, qd_max=0.0), "qd_max", "greater than zero"),
+    ("fastest_move torque_max", lambda: rrss.fastest_move(*ST, a_max=25.0, torque_max=0.05), "torque_max", ""),
+    ("fastest_move radius", lambda: rrss.fastest_move(*ST, a_max=25.0, radius=0.01), "radius", "z_min"),
+    ("fastest_move clearance", lambda: rrss.fastest_move(*ST, a_max=25.0, z_min=-0.3), "clearance", r"\(z_min\)"),
+    ("fastest_move a_max", lambda: rrss.fastest_move(*ST, a_max=(25.0, 0.0, 25.0)), r"a_max\[1\]", "greater than zero"),
+    ("fastest_move place", lambda: rrss.fastest_move(PICK, [0.5, 0, -0.45, 0], LIFT, a_max=25.0), r"^place ", "chain 2"),
+    ("fastest_move a_max tiny", lambda: rrss.fastest_move(*ST, a_max=1e-300), r"^a_max\[1\]", "MAX_DURATION"),
+    ("sample torques positions_only", lambda: PLAN.sample(1e-3, positions_only=True, torques=True), "torques", "positions_only"),
+    ("cycle sample torques positions_only", lambda: rrss.Cycle(PLAN, BACK).sample(1e-3, positions_only=True, torques=True), "torques", ""),
+    ("bound nodes", lambda: PLAN.time_optimal(nodes=5), "nodes", r"at least \d+"),
+    ("bound nodes negative", lambda: PLAN.time_optimal(nodes=-1), "nodes", "negative"),
+    ("bound nodes huge", lambda: PLAN.time_optimal(nodes=10**7), "nodes", "exceed"),
+    ("bound torque", lambda: PLAN.time_optimal(torque_max=0.01), r"^torque_max = 0\.01", "weight alone"),
+    ("bound qd_max", lambda: PLAN.time_optimal(qd_max=-1.0), "qd_max", "greater than zero"),
+    ("bound sample dt", lambda: PLAN.time_optimal().sample(0.0), "dt", "greater than zero"),
+    ("bound evaluate", lambda: PLAN.time_optimal().evaluate([NAN]), "t", "finite"),
+    ("cycle fastest rms", lambda: rrss.Cycle.fastest(*ST, a_max=25.0, dwell=1.0, torque_rms_max=0.001), "torque_rms_max", "holding"),
+    ("cycle fastest rms<0", lambda: rrss.Cycle.fastest(*ST, a_max=25.0, torque_rms_max=-1.0), "torque_rms_max", "greater than zero"),
+    ("cycle fastest dwell", lambda: rrss.Cycle.fastest(*ST, a_max=25.0, dwell=-1.0), "dwell", "negative"),
+    ("cycle fastest k_mix", lambda: rrss.Cycle.fastest(*ST, a_max=25.0, k_mix=1.5), "k_mix", "exceed 1"),
+    ("cycle fastest pick", lambda: rrss.Cycle.fastest([0.5, 0, -0.45, 0], PLACE, LIFT, a_max=25.0), r"^pick ", "chain"),
     ("units", lambda: PLAN.sample(1e-3, units="steps"), "units", r'"counts" \(got "steps"\)'),
     ("to_counts nan", lambda: ROBOT.to_counts([[0, 0, 0, 0], [0, NAN, 0, 0]]), r"alpha", r"finite.*alpha\[1\]"),
     ("from_counts inf", lambda: ROBOT.from_counts([0, INF, 0, 0]), r"counts", "finite"),
@@ -267,6 +311,22 @@ TYPE_CASES = [
     ("sequence dwell text", lambda: rrss.Sequence([PLAN], "x"), "dwell"),
     ("sequence dwell True", lambda: rrss.Sequence([PLAN], [True]), "dwell"),
     ("standard_move True", lambda: rrss.standard_move(True), "work_plane_z"),
+    ("Robot motor type", lambda: rrss.Robot(motor=3.0), "motor"),
+    ("Robot motor value", lambda: rrss.Robot(motor={"rated_torque": "2"}), "rated_torque"),
+    ("Robot bodies value True", lambda: rrss.Robot(bodies={"payload_mass": True}), "payload_mass"),
+    ("Robot bodies key type", lambda: rrss.Robot(bodies={1: 2.0}), "bodies"),
+    ("Robot torque_max text", lambda: rrss.Robot(torque_max="3"), "torque_max"),
+    ("inverse_dynamics text", lambda: ROBOT.inverse_dynamics("abc"), "pose"),
+    ("arm_motion jerk None list", lambda: ROBOT.arm_motion(PICK, jerk=[None] * 4), "jerk"),
+    ("gate torque_max True", gate(torque_max=True), "torque_max"),
+    ("fastest qddd_max text", lambda: rrss.fastest_feasible(*ST, a_max=25.0, qddd_max="1"), "qddd_max"),
+    ("fastest_move accelerations type", lambda: rrss.fastest_move(*ST, a_max=25.0, accelerations=2), "accelerations"),
+    ("fastest_move z_min True", lambda: rrss.fastest_move(*ST, a_max=25.0, z_min=True), "z_min"),
+    ("sample torques text", lambda: PLAN.sample(1e-3, torques="yes"), "torques"),
+    ("bound nodes float", lambda: PLAN.time_optimal(nodes=100.5), "nodes"),
+    ("bound nodes True", lambda: PLAN.time_optimal(nodes=True), "nodes"),
+    ("bound torque_max text", lambda: PLAN.time_optimal(torque_max="1"), "torque_max"),
+    ("cycle fastest dwell True", lambda: rrss.Cycle.fastest(*ST, a_max=25.0, dwell=True), "dwell"),
 ]
 
 
@@ -321,6 +381,21 @@ def calls(value):
     yield lambda: PLAN.sample(v)
     yield lambda: PLAN.evaluate(v)
     yield lambda: rrss.standard_move(v)
+    yield lambda: rrss.Robot(torque_max=v, qddd_max=v)
+    yield lambda: rrss.Robot(motor={"rated_torque": v}, bodies={"gravity": v})
+    yield lambda: rrss.Robot(motor=v)
+    yield lambda: ROBOT.inverse_dynamics(v)
+    yield lambda: ROBOT.inverse_dynamics(PICK, v, v)
+    yield lambda: ROBOT.arm_motion(PICK, v, v, v)
+    yield lambda: rrss.plan_gate(*ST, a_max=25.0, qddd_max=v, torque_max=v)
+    yield lambda: rrss.fastest_feasible(*ST, a_max=25.0, torque_max=v)
+    yield lambda: rrss.fastest_move(*ST, a_max=v)
+    yield lambda: rrss.fastest_move(*ST, a_max=25.0, torque_max=v, qddd_max=v)
+    yield lambda: PLAN.sample(v, torques=True)
+    yield lambda: PLAN.time_optimal(qd_max=v, torque_max=v)
+    yield lambda: PLAN.time_optimal(nodes=v)
+    yield lambda: rrss.Cycle.fastest(*ST, a_max=v, dwell=v)
+    yield lambda: rrss.Cycle.fastest(*ST, a_max=25.0, torque_rms_max=v)
 
 
 def test_no_input_escapes_as_anything_but_value_or_type_error():

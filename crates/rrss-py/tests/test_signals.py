@@ -40,6 +40,21 @@ CASES = [
         0.1,
     ),
     ("fk batch", "a = np.tile(robot.ik(ST[0]), (3_000_000, 1))", "robot.fk(a)", 0.3),
+    ("inverse_dynamics batch", "a = np.tile(ST[0], (3_000_000, 1))", "robot.inverse_dynamics(a)", 0.3),
+    (
+        "time-optimal sample",
+        "b = rrss.plan_gate(*ST, a_max=25.0).time_optimal()\n",
+        "b.sample(b.duration / 2e6, torques=True)",
+        0.3,
+    ),
+    # One search is one call of the core (0.5 s here); it runs on a thread
+    # of its own while the caller waits and checks for signals.
+    (
+        "fastest_move",
+        "",
+        "for _ in range(20): rrss.fastest_move(*ST, a_max=25.0, accelerations='per-leg', torque_max=0.3, qddd_max=2e4)",
+        0.7,
+    ),
 ]
 
 CHILD = """

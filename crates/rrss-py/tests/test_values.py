@@ -64,11 +64,18 @@ def values() -> dict[str, list]:
         "Fastest": [
             rrss.fastest_feasible(*ST, a_max=25.0, k_mix=0.78),
             rrss.fastest_feasible(*ST, a_max=25.0, robot=other),
+            rrss.fastest_move(*ST, a_max=25.0, accelerations="per-leg", torque_max=3.8, z_min=-0.43, radius=0.01),
         ],
         "Cycle": [rrss.Cycle(forward, back), rrss.Cycle(forward, back, 0.05)],
         "Sequence": [
             rrss.Sequence([forward]),
             rrss.Sequence([forward, back, forward], [0.0, 0.1, 0.02]),
+        ],
+        "MotorDuty": [forward.motor_duty(), rrss.Cycle(forward, back, 0.1).motor_duty()],
+        "TimeOptimal": [forward.time_optimal(), forward.time_optimal(torque_max=0.6, nodes=300)],
+        "FastestCycle": [
+            rrss.Cycle.fastest(*ST, a_max=25.0, dwell=0.1),
+            rrss.Cycle.fastest(*ST, a_max=25.0, dwell=0.1, robot=other, torque_rms_max=0.2),
         ],
     }
 
@@ -147,9 +154,19 @@ def test_unpickled_plans_keep_what_was_searched(built):
     assert back.limits == plan.limits and back.violations == plan.violations
     assert back.robot == plan.robot and back.robot.drive == plan.robot.drive
     assert back.peaks == plan.peaks
-    f = built[0]["Fastest"][1]
+    for f in built[0]["Fastest"][1:]:
+        g = pickle.loads(pickle.dumps(f))
+        assert (g.scale, g.binding, g.plan, g.evaluations) == (f.scale, f.binding, f.plan, f.evaluations)
+        assert g.plan.a_max == f.plan.a_max and g.plan.limits == f.plan.limits
+    f = built[0]["FastestCycle"][1]
     g = pickle.loads(pickle.dumps(f))
-    assert (g.scale, g.binding, g.plan) == (f.scale, f.binding, f.plan)
+    assert (g.scale, g.binding, g.cycle, g.duty) == (f.scale, f.binding, f.cycle, f.duty)
+    assert f.binding == "torque_rms_max"
+    b = built[0]["TimeOptimal"][1]
+    c = pickle.loads(pickle.dumps(b))
+    assert c.duration == b.duration and c.limits == b.limits == {"qd_max": 15.0, "qdd_max": 150.0, "torque_max": 0.6}
+    for key, col in b.nodes.items():
+        np.testing.assert_array_equal(col, c.nodes[key])
     c = built[0]["Cycle"][1]
     d = pickle.loads(pickle.dumps(c))
     assert d.forward == c.forward and d.back == c.back and d.dwell == c.dwell
@@ -173,6 +190,11 @@ def test_reprs_show_the_values(built):
     assert f"qdd={plan.peaks.qdd!r}" in repr(plan.peaks)
     assert "cv=1.875" in repr(v["Coefficients"][0])
     assert "duration=0.2" in repr(v["Profile"][1])
+    assert f"rms_torque=[{float(v['MotorDuty'][0].rms_torque[0])!r}" in repr(v["MotorDuty"][0])
+    assert f"duration={v['TimeOptimal'][0].duration!r}" in repr(v["TimeOptimal"][0])
+    assert "nodes=300" in repr(v["TimeOptimal"][1])
+    assert "binding='torque_rms_max'" in repr(v["FastestCycle"][1])
+    assert "evaluations=None" in repr(v["Fastest"][0]) and "evaluations=None" not in repr(v["Fastest"][2])
 
 
 def study_module():
@@ -202,3 +224,15 @@ def test_process_pool_sweep_equals_the_serial_loop():
 
 def plan_of(robot: rrss.Robot) -> rrss.GatePlan:
     return rrss.plan_gate(*ST, a_max=25.0, robot=robot)
+
+
+def test_a_plan_pickled_without_jerk_and_torque_peaks_measures_them():
+    # Plans pickled before every plan measured the peak jerk and torque
+    # (the constrained rule left them None) get them when loaded.
+    plan = rrss.plan_gate(*ST, a_max=25.0)
+    load, (state,) = plan.__reduce__()
+    p = plan.peaks
+    old_peaks = rrss.ArmPeaks._from_state((p.qd, p.qd_chain, p.qd_time, p.qdd, p.qdd_chain, p.qdd_time, None, None))
+    assert old_peaks.qddd is None and old_peaks.torque is None
+    loaded = load((*state[:7], old_peaks, *state[8:]))
+    assert loaded == plan and loaded.peaks.qddd == p.qddd and loaded.peaks.torque == p.torque

@@ -1,10 +1,12 @@
 """rrss: trajectory planning for 4-RR(SS)2 parallel pick-and-place robots.
 
 A thin Python layer over the Rust crate ``rrss-core``: motion laws,
-kinematics, gate (up/over/down) moves with the choice of the overlap
-``k_mix``, pick-and-place cycles and sequences of moves, and
-fixed-period setpoints, with numpy arrays (float64) in and
-out. Units are SI: m, rad, s. Every rejected value raises
+kinematics and inverse dynamics, gate (up/over/down) moves with the
+choice of the overlap ``k_mix``, the fastest move and cycle within arm
+and motor limits, the time-optimal bound of a path, what a move asks of
+the motors, pick-and-place cycles and sequences of moves, and
+fixed-period setpoints, with numpy arrays (float64) in and out. Units
+are SI: m, rad, s, N m. Every rejected value raises
 :class:`PlanError` (a ``ValueError``) whose message names the bad
 argument; an argument of the wrong type raises ``TypeError``. Every
 class is an immutable value: comparable with ``==``, picklable (for
@@ -18,14 +20,18 @@ from ._rrss import (
     Coefficients,
     Cycle,
     Fastest,
+    FastestCycle,
     GatePlan,
     Law,
+    MotorDuty,
     PlanError,
     Profile,
     Robot,
     Sequence,
+    TimeOptimal,
     __version__,
     fastest_feasible,
+    fastest_move,
     plan_gate,
     simd_level,
     standard_move,
@@ -39,14 +45,18 @@ __all__ = [
     "Coefficients",
     "Cycle",
     "Fastest",
+    "FastestCycle",
     "GatePlan",
     "Law",
+    "MotorDuty",
     "PlanError",
     "Profile",
     "Robot",
     "Sequence",
+    "TimeOptimal",
     "__version__",
     "fastest_feasible",
+    "fastest_move",
     "plan_gate",
     "simd_level",
     "standard_move",

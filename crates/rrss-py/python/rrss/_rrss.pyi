@@ -13,6 +13,7 @@ _PerLeg = float | _Seq[float]
 _PerLegOpt = float | _Seq[float | None] | None
 _KMix = float | Literal["constrained", "entropy", "entropy-literal"]
 _Units = Literal["rad", "deg", "counts"]
+_Accelerations = Literal["common", "per-leg"]
 
 __all__ = [
     "LAW_NAMES",
@@ -21,14 +22,18 @@ __all__ = [
     "Coefficients",
     "Cycle",
     "Fastest",
+    "FastestCycle",
     "GatePlan",
     "Law",
+    "MotorDuty",
     "PlanError",
     "Profile",
     "Robot",
     "Sequence",
+    "TimeOptimal",
     "__version__",
     "fastest_feasible",
+    "fastest_move",
     "plan_gate",
     "simd_level",
     "standard_move",
@@ -62,6 +67,10 @@ class Robot:
         branch: Literal["elbow-out", "elbow-in"] | None = None,
         qd_max: float | None = None,
         qdd_max: float | None = None,
+        qddd_max: float | None = None,
+        torque_max: float | None = None,
+        motor: dict[str, float] | None = None,
+        bodies: dict[str, float] | None = None,
     ) -> Robot: ...
     @staticmethod
     def from_toml(path: str | PathLike[str]) -> Robot: ...
@@ -77,6 +86,10 @@ class Robot:
     def from_counts(self, counts: ArrayLike) -> _F64: ...
     @property
     def arm_limits(self) -> dict[str, float]: ...
+    @property
+    def motor(self) -> dict[str, float]: ...
+    @property
+    def bodies(self) -> dict[str, float]: ...
     @property
     def geometry(self) -> dict[str, float]: ...
     @property
@@ -97,6 +110,19 @@ class Robot:
         velocity: ArrayLike | None = None,
         acceleration: ArrayLike | None = None,
     ) -> tuple[_F64, _F64, _F64]: ...
+    def inverse_dynamics(
+        self,
+        pose: ArrayLike,
+        velocity: ArrayLike | None = None,
+        acceleration: ArrayLike | None = None,
+    ) -> tuple[_F64, _F64, _F64]: ...
+    def arm_motion(
+        self,
+        pose: ArrayLike,
+        velocity: ArrayLike | None = None,
+        acceleration: ArrayLike | None = None,
+        jerk: ArrayLike | None = None,
+    ) -> dict[str, _F64]: ...
     def conditioning(self, pose: ArrayLike) -> tuple[Any, _F64, Any]: ...
 
 @final
@@ -170,7 +196,15 @@ class ArmPeaks:
     @property
     def qddd(self) -> float | None: ...
     @property
+    def qddd_chain(self) -> int | None: ...
+    @property
+    def qddd_time(self) -> float | None: ...
+    @property
     def torque(self) -> float | None: ...
+    @property
+    def torque_chain(self) -> int | None: ...
+    @property
+    def torque_time(self) -> float | None: ...
 
 @final
 class GatePlan:
@@ -208,7 +242,18 @@ class GatePlan:
     @property
     def sweep(self) -> dict[str, _F64] | None: ...
     def evaluate(self, t: ArrayLike) -> tuple[_F64, _F64, _F64]: ...
-    def sample(self, dt: float, *, positions_only: bool = False, units: _Units = "rad") -> dict[str, _F64]: ...
+    def sample(
+        self, dt: float, *, positions_only: bool = False, units: _Units = "rad", torques: bool = False
+    ) -> dict[str, _F64]: ...
+    def motor_duty(self) -> MotorDuty: ...
+    def time_optimal(
+        self,
+        *,
+        qd_max: float | None = None,
+        qdd_max: float | None = None,
+        torque_max: float | None = None,
+        nodes: int | None = None,
+    ) -> TimeOptimal: ...
 
 @final
 class Cycle:
@@ -229,7 +274,28 @@ class Cycle:
     @property
     def robot(self) -> Robot: ...
     def evaluate(self, t: ArrayLike) -> tuple[_F64, _F64, _F64]: ...
-    def sample(self, dt: float, *, positions_only: bool = False, units: _Units = "rad") -> dict[str, _F64]: ...
+    def sample(
+        self, dt: float, *, positions_only: bool = False, units: _Units = "rad", torques: bool = False
+    ) -> dict[str, _F64]: ...
+    def motor_duty(self) -> MotorDuty: ...
+    @staticmethod
+    def fastest(
+        pick: ArrayLike,
+        place: ArrayLike,
+        lift: float,
+        *,
+        a_max: _PerLeg,
+        dwell: float = 0.0,
+        robot: Robot | None = None,
+        law: _LawLike | _Seq[_LawLike] | None = None,
+        rotation_a_max: float | None = None,
+        k_mix: float = 1.0,
+        qd_max: float | None = None,
+        qdd_max: float | None = None,
+        qddd_max: float | None = None,
+        torque_max: float | None = None,
+        torque_rms_max: float | None = None,
+    ) -> FastestCycle: ...
 
 @final
 class Sequence:
@@ -248,7 +314,9 @@ class Sequence:
     @property
     def robot(self) -> Robot: ...
     def evaluate(self, t: ArrayLike) -> tuple[_F64, _F64, _F64]: ...
-    def sample(self, dt: float, *, positions_only: bool = False, units: _Units = "rad") -> dict[str, _F64]: ...
+    def sample(
+        self, dt: float, *, positions_only: bool = False, units: _Units = "rad", torques: bool = False
+    ) -> dict[str, _F64]: ...
     def __len__(self) -> int: ...
 
 @final
@@ -262,6 +330,64 @@ class Fastest:
     def binding(self) -> str: ...
     @property
     def plan(self) -> GatePlan: ...
+    @property
+    def evaluations(self) -> int | None: ...
+
+@final
+class FastestCycle:
+    def __eq__(self, other: object, /) -> bool: ...
+    def __copy__(self) -> FastestCycle: ...
+    def __deepcopy__(self, memo: Any, /) -> FastestCycle: ...
+    @property
+    def scale(self) -> float: ...
+    @property
+    def binding(self) -> str: ...
+    @property
+    def cycle(self) -> Cycle: ...
+    @property
+    def duty(self) -> MotorDuty: ...
+
+@final
+class MotorDuty:
+    def __eq__(self, other: object, /) -> bool: ...
+    def __copy__(self) -> MotorDuty: ...
+    def __deepcopy__(self, memo: Any, /) -> MotorDuty: ...
+    @property
+    def duration(self) -> float: ...
+    @property
+    def peak_torque(self) -> _F64: ...
+    @property
+    def peak_torque_time(self) -> _F64: ...
+    @property
+    def rms_torque(self) -> _F64: ...
+    @property
+    def torque_squared(self) -> _F64: ...
+    @property
+    def peak_speed(self) -> _F64: ...
+    @property
+    def use(self) -> dict[str, _F64]: ...
+    @property
+    def motor(self) -> dict[str, float]: ...
+
+@final
+class TimeOptimal:
+    def __eq__(self, other: object, /) -> bool: ...
+    def __copy__(self) -> TimeOptimal: ...
+    def __deepcopy__(self, memo: Any, /) -> TimeOptimal: ...
+    @property
+    def duration(self) -> float: ...
+    @property
+    def ratio(self) -> float: ...
+    @property
+    def plan(self) -> GatePlan: ...
+    @property
+    def limits(self) -> dict[str, float]: ...
+    @property
+    def nodes(self) -> dict[str, _F64]: ...
+    def evaluate(self, t: ArrayLike) -> tuple[_F64, _F64, _F64]: ...
+    def sample(
+        self, dt: float, *, positions_only: bool = False, units: _Units = "rad", torques: bool = False
+    ) -> dict[str, _F64]: ...
 
 def standard_move(work_plane_z: float | None = None) -> tuple[_F64, _F64, float]: ...
 def simd_level() -> Literal["avx512", "avx2", "baseline"]: ...
@@ -279,6 +405,8 @@ def plan_gate(
     k_mix: _KMix | None = None,
     qd_max: float | None = None,
     qdd_max: float | None = None,
+    qddd_max: float | None = None,
+    torque_max: float | None = None,
     z_min: float | None = None,
     radius: float | None = None,
     dk: float | None = None,
@@ -308,4 +436,23 @@ def fastest_feasible(
     k_mix: float = 1.0,
     qd_max: float | None = None,
     qdd_max: float | None = None,
+    qddd_max: float | None = None,
+    torque_max: float | None = None,
+) -> Fastest: ...
+def fastest_move(
+    pick: ArrayLike,
+    place: ArrayLike,
+    lift: float,
+    *,
+    a_max: _PerLeg,
+    robot: Robot | None = None,
+    law: _LawLike | _Seq[_LawLike] | None = None,
+    rotation_a_max: float | None = None,
+    accelerations: _Accelerations = "common",
+    qd_max: float | None = None,
+    qdd_max: float | None = None,
+    qddd_max: float | None = None,
+    torque_max: float | None = None,
+    z_min: float | None = None,
+    radius: float | None = None,
 ) -> Fastest: ...
