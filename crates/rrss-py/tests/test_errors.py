@@ -179,16 +179,17 @@ CASES = [
     ("lift leaves the range, sweep", lambda: rrss.sweep_kmix(PICK, PLACE, 0.5, a_max=25.0), "joint limits", r"first fails at t = "),
     ("lift leaves the range, entropy", lambda: rrss.plan_gate(PICK, PLACE, 0.5, a_max=25.0, k_mix="entropy"), "joint limits", "first fails"),
     ("lift leaves the range, fastest", lambda: rrss.fastest_feasible(PICK, PLACE, 0.5, a_max=25.0), "joint limits", "first fails"),
-    # Item 20: plans longer than rrss.MAX_DURATION are refused, naming the
-    # limit that makes them so long.
-    ("a_max tiny", gate(a_max=1e-300, k_mix=1.0), r"^a_max\[1\] = 1e-300 \(the traverse leg\)", r"would take 1\.86735e150 s, .*MAX_DURATION = 1e6 s"),
-    ("a_max tiny, constrained", gate(a_max=1e-300), r"^a_max\[1\]", "MAX_DURATION"),
-    ("a_max tiny lift", gate(a_max=(1e-300, 25.0, 25.0), k_mix=1.0), r"^a_max\[0\] = 1e-300 \(the lift leg\)", "MAX_DURATION"),
-    ("v_max tiny", gate(v_max=1e-9, k_mix=1.0), r"^v_max\[1\] = 1e-9", "MAX_DURATION"),
-    ("rotation_a_max tiny", lambda: rrss.plan_gate(PICK, PLACE + [0, 0, 0, 0.2], LIFT, a_max=25.0, rotation_a_max=1e-300, k_mix=1.0), r"^rotation_a_max = 1e-300", "MAX_DURATION"),
-    ("sweep a_max tiny", lambda: rrss.sweep_kmix(*ST, a_max=1e-300), r"^a_max\[1\]", "MAX_DURATION"),
-    ("fastest a_max tiny", lambda: rrss.fastest_feasible(*ST, a_max=1e-300), r"^a_max\[1\]", "MAX_DURATION"),
-    ("law a_max tiny", lambda: rrss.Law("345").plan(0.1, a_max=1e-300), r"^a_max = 1e-300: the move would take", "MAX_DURATION"),
+    # Item 20: limits outside the core's working range are refused by the
+    # core, naming the argument; plans longer than rrss.MAX_DURATION are
+    # refused, naming the limit that makes them so long.
+    ("a_max tiny", gate(a_max=1e-300, k_mix=1.0), r"lift\.a_max is outside the working range", r"\(a_max\[0\], the lift leg\)$"),
+    ("a_max tiny, constrained", gate(a_max=1e-300), r"working range", r"\(a_max\[0\], the lift leg\)$"),
+    ("a_max tiny traverse", gate(a_max=(25.0, 1e-300, 25.0), k_mix=1.0), r"traverse\.a_max is outside the working range", r"\(a_max\[1\], the traverse leg\)$"),
+    ("v_max tiny", gate(v_max=1e-9, k_mix=1.0), r"lift\.v_max is too small", r"\(v_max\[0\], the lift leg\)$"),
+    ("rotation_a_max tiny", lambda: rrss.plan_gate(PICK, PLACE + [0, 0, 0, 0.2], LIFT, a_max=25.0, rotation_a_max=1e-300, k_mix=1.0), r"^rotation_a_max is outside the working range", "accelerations"),
+    ("sweep a_max tiny", lambda: rrss.sweep_kmix(*ST, a_max=1e-300), "working range", r"\(a_max\[0\], the lift leg\)$"),
+    ("fastest a_max tiny", lambda: rrss.fastest_feasible(*ST, a_max=1e-300), "working range", r"\(a_max\[0\], the lift leg\)$"),
+    ("law a_max tiny", lambda: rrss.Law("345").plan(0.1, a_max=1e-300), r"^a_max is outside the working range", "accelerations"),
     ("law v_max tiny", lambda: rrss.Law("345-corrected").plan(0.1, a_max=1.0, v_max=1e-9), r"^v_max = 1e-9", "MAX_DURATION"),
     ("law duration long", lambda: rrss.Law("345").plan(0.1, duration=1e7), r"^duration must not exceed rrss\.MAX_DURATION", r"got 1e7 s"),
     ("cycle dwell long", lambda: rrss.Cycle(PLAN, BACK, 1e7), r"^dwell = 1e7: the cycle would take", "MAX_DURATION"),
@@ -222,7 +223,7 @@ CASES = [
     ("fastest_move clearance", lambda: rrss.fastest_move(*ST, a_max=25.0, z_min=-0.3), "clearance", r"\(z_min\)"),
     ("fastest_move a_max", lambda: rrss.fastest_move(*ST, a_max=(25.0, 0.0, 25.0)), r"a_max\[1\]", "greater than zero"),
     ("fastest_move place", lambda: rrss.fastest_move(PICK, [0.5, 0, -0.45, 0], LIFT, a_max=25.0), r"^place ", "chain 2"),
-    ("fastest_move a_max tiny", lambda: rrss.fastest_move(*ST, a_max=1e-300), r"^a_max\[1\]", "MAX_DURATION"),
+    ("fastest_move a_max tiny", lambda: rrss.fastest_move(*ST, a_max=1e-300), "working range", r"\(a_max\[0\], the lift leg\)$"),
     ("sample torques positions_only", lambda: PLAN.sample(1e-3, positions_only=True, torques=True), "torques", "positions_only"),
     ("cycle sample torques positions_only", lambda: rrss.Cycle(PLAN, BACK).sample(1e-3, positions_only=True, torques=True), "torques", ""),
     ("bound nodes", lambda: PLAN.time_optimal(nodes=5), "nodes", r"at least \d+"),
