@@ -543,6 +543,8 @@ fn the_fastest_acceleration_under_jerk_and_torque_limits_is_exact_to_half_a_perc
             limits.qddd_max.unwrap(),
             limits.torque_max.unwrap(),
         ];
+        // Its own peaks keep the limits exactly (no rounding above them).
+        assert_eq!(limits.exceeded(&f.peaks).next(), None, "case {case}");
         let fine = fine_peaks(&robot, &f.plan);
         for q in 0..4 {
             assert!(
@@ -679,4 +681,52 @@ fn f32_arm_peaks_miss_nothing_a_finer_sampling_finds() {
         }
     }
     assert!(checked > 30);
+}
+
+/// `within_limits` returns the peaks `arm_peaks` finds for what is
+/// limited, and names the first limit a plan breaks.
+#[test]
+fn within_limits_agrees_with_the_full_scan() {
+    let (robot, legs) = standard_legs();
+    for k in [legs.k_mix_min(), 0.5, 0.78, 1.0] {
+        let plan = GatePlan::new(legs, k).unwrap();
+        let full = rrss_core::arm_peaks(&robot, &plan).unwrap();
+        let above = ArmLimits {
+            qd_max: full.qd * 1.01,
+            qdd_max: full.qdd * 1.01,
+            qddd_max: None,
+            torque_max: Some(full.torque.unwrap().value * 1.01),
+        };
+        let p = rrss_core::within_limits(&robot, &plan, &above).unwrap();
+        assert_eq!((p.qd, p.qdd, p.torque), (full.qd, full.qdd, full.torque));
+        assert_eq!(p.qddd, None);
+        for (limits, broken) in [
+            (
+                ArmLimits {
+                    qdd_max: full.qdd * 0.99,
+                    ..above
+                },
+                Limit::ArmAcceleration,
+            ),
+            (
+                ArmLimits {
+                    qd_max: full.qd * 0.99,
+                    ..above
+                },
+                Limit::ArmVelocity,
+            ),
+            (
+                ArmLimits {
+                    torque_max: Some(full.torque.unwrap().value * 0.99),
+                    ..above
+                },
+                Limit::MotorTorque,
+            ),
+        ] {
+            assert_eq!(
+                rrss_core::within_limits(&robot, &plan, &limits).unwrap_err(),
+                rrss_core::Error::Infeasible { limit: broken }
+            );
+        }
+    }
 }

@@ -165,3 +165,21 @@ fn a_torque_limit_below_the_weight_is_infeasible() {
     let e = time_optimal(&robot, &plan, &ArmLimits::default(), &mut nodes[..5]).unwrap_err();
     assert!(matches!(e, rrss_core::Error::BufferTooSmall { .. }), "{e}");
 }
+
+/// At its node times the bound is at its nodes' poses: the plan's pose at
+/// each node's plan time (an exact root of the arc length is kept).
+#[test]
+fn at_its_node_times_the_bound_is_at_its_nodes() {
+    let robot = Robot::default();
+    let gate = GateMove::standard(robot.limits().work_plane_z);
+    let legs = GateLegs::plan(&gate, &GateSpec::uniform(Law::corrected345(), 25.0)).unwrap();
+    let mut nodes = vec![Node::default(); DEFAULT_NODES];
+    for k in [0.5, 0.78, 1.0] {
+        let plan = GatePlan::new(legs, k).unwrap();
+        let bound = time_optimal(&robot, &plan, &ArmLimits::default(), &mut nodes).unwrap();
+        for n in bound.nodes() {
+            let err = (bound.state(n.t).pose - plan.pose(n.tau)).amax();
+            assert!(err < 1e-9, "k_mix {k}, node at t = {}: {err} m", n.t);
+        }
+    }
+}

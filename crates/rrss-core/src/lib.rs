@@ -50,6 +50,7 @@ pub mod stream;
 pub use error::{Error, LegId, Limit, Param};
 pub use motion::{max_duration, Coefficients, Law, MotionState, Profile, WorkingRange};
 pub use plan::kmix;
+pub use plan::within_limits;
 pub use plan::{
     arm_peaks, fastest, fastest_move, time_optimal, Accelerations, ArmLimits, ArmPeaks,
     CartesianState, Clearance, Constraints, Fastest, FastestMove, GateLegs, GateMove, GatePlan,

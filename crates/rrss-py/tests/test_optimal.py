@@ -194,12 +194,6 @@ def test_bound_follows_its_nodes_timing(plan):
     assert err < 1e-6, err
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="rrss-core: TimeOptimal::tau_at rejects the exact root at an interval's start (f = 0 there, "
-    "Newton lands on the bound) and bisects, 8 steps: at the node times of a decelerating stretch the pose "
-    "is off the node's by up to 1e-5 m (reported; fix in the core, then drop this mark)",
-)
 def test_bound_at_its_node_times_is_at_the_nodes(plan):
     bound = plan.time_optimal()
     n = bound.nodes

@@ -55,6 +55,47 @@ pub fn plan_constrained<T: Real>(robot: &Robot<T>) -> Result<GatePlan<T>, Error>
     Ok(kmix::constrained(robot, &legs, &constraints, c(DEFAULT_DK))?.plan)
 }
 
+/// Speed of the belt of [`plan_belt_pick`] (m/s).
+pub const BELT_SPEED: f64 = 0.5;
+
+/// One pick from a belt, as a cell controller plans it when an item is
+/// latched: the intercept of an item 0.3 m upstream on a belt along x at
+/// [`BELT_SPEED`], the grip (20 ms) and the retreat to the place pose,
+/// both checked against the default arm limits with the belt's tracking
+/// included. Returns the approach's gate plan.
+#[inline(never)]
+pub fn plan_belt_pick<T: Real>(robot: &Robot<T>) -> Result<GatePlan<T>, Error> {
+    use rrss_core::plan::belt::{plan_pick, Belt, Item, MoveSpec, PickSpec};
+    let z = robot.limits().work_plane_z;
+    let zero = T::zero();
+    let belt = Belt {
+        direction: [T::one(), zero],
+        speed: c(BELT_SPEED),
+        window_start: c(-0.1),
+        window_end: c(0.1),
+    };
+    let item = Item {
+        pose: Vector4::new(c(-0.3), c(0.02), z, zero),
+        latch: zero,
+    };
+    let place = Vector4::new(zero, c(0.12), z, zero);
+    let leg = MoveSpec {
+        spec: GateSpec::uniform(Law::corrected345(), c(20.0)),
+        k_mix: c(0.8),
+        lift: c(0.025),
+    };
+    let how = PickSpec {
+        approach: leg,
+        retreat: leg,
+        grip: c(0.02),
+    };
+    let pick = plan_pick(&belt, &item, &place, zero, &place, &how)?;
+    for plan in [&pick.approach, &pick.retreat] {
+        rrss_core::within_limits(robot, plan, &ArmLimits::default())?;
+    }
+    Ok(pick.approach.plan)
+}
+
 /// Rotation of the turning move (rad).
 /// (The default robot's parallel-singularity margin holds along the
 /// whole move up to about 0.2 rad.)

@@ -339,6 +339,23 @@ pub fn arm_peaks<T: Real, P: Scanned<T> + ?Sized>(
     }
 }
 
+/// The arm peaks of `plan` that `limits` bound (velocity, acceleration
+/// and, where limited, jerk and motor torque; the others `None`), or the
+/// first limit it breaks ([`Error::Infeasible`]): the scan stops at the
+/// first sample or refined peak above a limit, and follows only what is
+/// limited, so checking a plan costs less than [`arm_peaks`].
+pub fn within_limits<T: Real, P: Scanned<T> + ?Sized>(
+    robot: &Robot<T>,
+    plan: &P,
+    limits: &ArmLimits<T>,
+) -> Result<ArmPeaks<T>, Error> {
+    limits.validate()?;
+    match scan(robot, plan, Some(limits), limits.wants())? {
+        Scan::Peaks(p, _) => Ok(p),
+        Scan::Violated(limit, _) => Err(Error::Infeasible { limit }),
+    }
+}
+
 /// A bracket of a local maximum of one chain's quantity: the sample times
 /// around it, and how high it may reach (the larger linear extrapolation
 /// from its ends).

@@ -14,7 +14,7 @@
 //! Allocation-free: the items are a slice the caller owns, and each
 //! outcome is handed to a callback as it is decided.
 
-use super::arm_peaks::{arm_peaks, ArmLimits, ArmPeaks};
+use super::arm_peaks::{within_limits, ArmLimits, ArmPeaks};
 use super::belt::{plan_pick, Belt, BeltPick, Item, PickSpec};
 use crate::error::Limit;
 use crate::real::{c, finite_vector, non_negative, Real};
@@ -49,8 +49,8 @@ pub struct Cell<'a, T> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Outcome<T> {
     /// Picked: the plan, the place pose it went to, and its arm peaks
-    /// over the approach, the grip and the retreat (times in the run's
-    /// time, s).
+    /// over the approach, the grip and the retreat (jerk and torque only
+    /// where limited; times in the run's time, s).
     Picked {
         /// The pick.
         pick: BeltPick<T>,
@@ -172,10 +172,11 @@ fn checked<T: Real>(
     cell: &Cell<'_, T>,
     pick: &BeltPick<T>,
 ) -> Result<ArmPeaks<T>, Error> {
-    let a = shifted(arm_peaks(robot, &pick.approach)?, pick.start);
-    let b = shifted(
-        arm_peaks(robot, &pick.retreat)?,
-        pick.pick_time() + pick.grip,
+    let a = within_limits(robot, &pick.approach, &cell.limits)?;
+    let b = within_limits(robot, &pick.retreat, &cell.limits)?;
+    let (a, b) = (
+        shifted(a, pick.start),
+        shifted(b, pick.pick_time() + pick.grip),
     );
     let mut peaks = larger(a, b);
     // The grip: the item's straight line at the belt's speed.

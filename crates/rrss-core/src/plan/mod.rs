@@ -19,7 +19,7 @@ pub mod scaling;
 pub mod search;
 pub mod time_optimal;
 
-pub use arm_peaks::{arm_peaks, ArmLimits, ArmPeaks, Peak};
+pub use arm_peaks::{arm_peaks, within_limits, ArmLimits, ArmPeaks, Peak};
 pub use belt::{Belt, BeltPick, Item, MoveSpec, PickSpec, TrackedPlan, Tracking};
 pub use duty::{DutyUse, MotorDuty};
 pub use gate::{CartesianState, GateLegs, GateMove, GatePlan, GateSpec, Leg, LegLimit, LegSpec};

@@ -98,6 +98,9 @@ pub fn fastest<T: Real>(
         candidates
             .into_iter()
             .fold(candidates[0], |best, c| if c.0 < best.0 { c } else { best });
+    // The closed forms round: a hair less, so that the binding peak is at
+    // its limit from below (a peak 2e-15 above a limit is over it).
+    scale *= T::one() - T::default_epsilon() * c(64.0);
     if !scale.is_finite() || !(scale > T::zero()) || scale >= huge {
         return Err(Error::out_of_range(
             "a_max",

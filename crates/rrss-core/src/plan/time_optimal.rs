@@ -74,6 +74,8 @@ const REST_FLOOR: f64 = 1e-3;
 const CORNER_TURN: f64 = 0.05;
 /// Arc length (m) below which two nodes are at the same point of the path.
 const CORNER_LENGTH: f64 = 1e-9;
+/// Newton steps (with bisection) to the plan's time at an arc length.
+const TAU_STEPS: usize = 16;
 /// Newton steps to an end of a step's feasible interval (each activates
 /// a new pair of the at most 18 x 18 lines).
 const NEWTON_STEPS: usize = 64;
@@ -664,8 +666,12 @@ impl<T: Real> TimeOptimal<'_, T> {
         let (mut lo, mut hi) = (a.tau, b.tau);
         let frac = (s - a.s) / (b.s - a.s);
         let mut tau = a.tau + (b.tau - a.tau) * frac;
-        for _ in 0..8 {
+        for _ in 0..TAU_STEPS {
             let f = a.s + arc_length(self.plan, self.rho, a.tau, tau) - s;
+            if f == T::zero() {
+                // An exact root (the query on a node, most often).
+                return tau;
+            }
             if f > T::zero() {
                 hi = tau;
             } else {
@@ -673,11 +679,16 @@ impl<T: Real> TimeOptimal<'_, T> {
             }
             let w = metric_norm(&self.plan.state(tau).velocity, self.rho);
             let newton = if w > T::zero() { tau - f / w } else { lo };
-            tau = if newton > lo && newton < hi {
+            let next = if newton > lo && newton < hi {
                 newton
             } else {
                 (lo + hi) * c(0.5)
             };
+            if next == tau || !(hi > lo) {
+                // Converged to the resolution of the time.
+                return next;
+            }
+            tau = next;
         }
         tau
     }

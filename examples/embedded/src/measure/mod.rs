@@ -65,7 +65,7 @@ fn run<T: Real + LowerExp>(tag: &str, m: Meter<'_>, out: &mut Out) -> Result<(),
         core::mem::size_of::<Stream<'_, T>>(),
         core::mem::size_of::<Setpoint<T>>()
     )?;
-    let [fixed, constrained] = planning::time(m, out, tag, &robot)?;
+    let [fixed, constrained, _belt] = planning::time(m, out, tag, &robot)?;
     let turning = plan_turning(&robot, TURN)?;
     for (name, plan) in [
         ("fixed", &fixed),

@@ -1,5 +1,5 @@
-//! Planning: `plan_fixed` and `plan_constrained`, their mean instructions
-//! and their stack.
+//! Planning: `plan_fixed`, `plan_constrained` and `plan_belt_pick`, their
+//! mean instructions and their stack.
 
 use core::fmt::{self, Write};
 use core::hint::black_box;
@@ -7,7 +7,7 @@ use core::hint::black_box;
 use crate::harness::stack::{stack_use, PAINT_PLAN};
 use crate::harness::{Meter, Out};
 use crate::kernels::{Error, GatePlan, Real, Robot};
-use crate::plan::{plan_constrained, plan_fixed, ReportError};
+use crate::plan::{plan_belt_pick, plan_constrained, plan_fixed, ReportError};
 
 /// Repetitions timed: planning is long enough that a few give the mean.
 const FIXED_REPS: u64 = 10;
@@ -15,13 +15,14 @@ const CONSTRAINED_REPS: u64 = 2;
 
 type Planner<T> = fn(&Robot<T>) -> Result<GatePlan<T>, Error>;
 
-/// Times both planners and returns their plans: `[fixed, constrained]`.
+/// Times the planners and returns their plans: `[fixed, constrained,
+/// belt pick approach]`.
 pub fn time<T: Real>(
     m: Meter<'_>,
     out: &mut Out,
     tag: &str,
     robot: &Robot<T>,
-) -> Result<[GatePlan<T>; 2], ReportError> {
+) -> Result<[GatePlan<T>; 3], ReportError> {
     let fixed = mean(m, out, tag, robot, ("plan_fixed", plan_fixed), FIXED_REPS)?;
     let constrained = mean(
         m,
@@ -31,7 +32,15 @@ pub fn time<T: Real>(
         ("plan_constrained", plan_constrained),
         CONSTRAINED_REPS,
     )?;
-    Ok([fixed, constrained])
+    let belt = mean(
+        m,
+        out,
+        tag,
+        robot,
+        ("plan_belt_pick", plan_belt_pick),
+        CONSTRAINED_REPS,
+    )?;
+    Ok([fixed, constrained, belt])
 }
 
 /// Plans `reps` times in a row, prints the mean and returns the plan.
@@ -64,10 +73,13 @@ pub fn stack<T: Real>(out: &mut Out, tag: &str, robot: &Robot<T>) -> fmt::Result
         stack_use(PAINT_PLAN, || {
             black_box(plan_constrained::<T>(black_box(robot)).ok());
         }),
+        stack_use(PAINT_PLAN, || {
+            black_box(plan_belt_pick::<T>(black_box(robot)).ok());
+        }),
     ];
     writeln!(
         out,
-        "stack {} plan plan_fixed={} plan_constrained={} (bytes)",
-        tag, plan_stack[0], plan_stack[1]
+        "stack {} plan plan_fixed={} plan_constrained={} plan_belt_pick={} (bytes)",
+        tag, plan_stack[0], plan_stack[1], plan_stack[2]
     )
 }
