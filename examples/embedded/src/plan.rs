@@ -231,6 +231,16 @@ where
     report(w, tag, "fixed", &robot, &plan_fixed(&robot)?)?;
     report(w, tag, "constrained", &robot, &plan_constrained(&robot)?)?;
     report(w, tag, "turning", &robot, &plan_turning(&robot, TURN)?)?;
+    // The belt pick is timed, not streamed: its approach plan's duration
+    // at a belt speed of BELT_SPEED (informative; not compared).
+    let belt = plan_belt_pick(&robot)?;
+    writeln!(
+        w,
+        "belt {} speed={:e} approach_duration={:e}",
+        tag,
+        BELT_SPEED,
+        belt.duration()
+    )?;
     Ok(())
 }
 
