@@ -4,7 +4,7 @@
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use rrss_core::motion::law::LAW_NAMES;
-use rrss_core::{KMixRule, LegId};
+use rrss_core::{Accelerations, KMixRule, LegId};
 use std::path::PathBuf;
 
 /// Plans gate moves of 4-RR(SS)2 parallel pick-and-place robots and
@@ -49,6 +49,9 @@ pub enum Command {
     /// Draw a move as SVG: end-effector path (side and top view) and the arms' angle, velocity, acceleration.
     #[command(allow_negative_numbers = true)]
     Plot(PlotArgs),
+    /// Compare the paper's method, the constrained rule, the fastest searches and the time-optimal bound on one move.
+    #[command(allow_negative_numbers = true)]
+    Compare(CompareArgs),
 }
 
 #[derive(Debug, Args)]
@@ -140,20 +143,43 @@ pub struct LimitArgs {
 }
 
 /// How k_mix is chosen in `plan`, `moves` and `plot`: a rule of the
-/// core's table, with the value of the fixed rule.
+/// core's table (with the value of the fixed rule), or one of the CLI's
+/// searches for the fastest move ([`FASTEST_MODES`]), which are not k_mix
+/// rules of the core but calls of `rrss_core::fastest_move`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct KmixChoice {
-    pub rule: KMixRule,
-    /// The value of [`KMixRule::Fixed`] (`None` for the other rules).
-    pub value: Option<f64>,
+pub enum KmixChoice {
+    /// A rule of [`KMixRule`]; `value` is the value of [`KMixRule::Fixed`]
+    /// (`None` for the other rules).
+    Rule { rule: KMixRule, value: Option<f64> },
+    /// The fastest move within the limits: k_mix searched with one common
+    /// acceleration, or with the lift's and descent's accelerations too.
+    Fastest(Accelerations),
+}
+
+/// The search modes of `--kmix`, by name.
+pub const FASTEST_MODES: [(&str, Accelerations); 2] = [
+    ("fastest", Accelerations::Common),
+    ("fastest-per-leg", Accelerations::PerLeg),
+];
+
+/// The name of a search mode (`fastest`, `fastest-per-leg`).
+pub fn fastest_name(a: Accelerations) -> &'static str {
+    FASTEST_MODES
+        .iter()
+        .find(|(_, m)| *m == a)
+        .map_or("fastest", |(n, _)| n)
 }
 
 impl KmixChoice {
     /// The rule's name, and for the fixed rule its value: `fixed 0.73`.
     pub fn name(&self) -> String {
-        match self.value {
-            Some(k) => format!("{} {k}", self.rule.name()),
-            None => self.rule.name().into(),
+        match *self {
+            KmixChoice::Rule {
+                rule,
+                value: Some(k),
+            } => format!("{} {k}", rule.name()),
+            KmixChoice::Rule { rule, value: None } => rule.name().into(),
+            KmixChoice::Fastest(a) => fastest_name(a).into(),
         }
     }
 }
@@ -167,21 +193,24 @@ fn choosing_rules() -> impl Iterator<Item = &'static str> {
         .map(KMixRule::name)
 }
 
-/// `--kmix`: a choosing rule's name or a number.
+/// `--kmix`: a choosing rule's name, a search mode's name or a number.
 fn parse_kmix(s: &str) -> Result<KmixChoice, String> {
+    if let Some((_, a)) = FASTEST_MODES.iter().find(|(n, _)| *n == s) {
+        return Ok(KmixChoice::Fastest(*a));
+    }
     match KMixRule::from_name(s).filter(|r| r.chooses()) {
-        Some(rule) => Ok(KmixChoice { rule, value: None }),
+        Some(rule) => Ok(KmixChoice::Rule { rule, value: None }),
         None => s
             .parse::<f64>()
-            .map(|k| KmixChoice {
+            .map(|k| KmixChoice::Rule {
                 rule: KMixRule::Fixed,
                 value: Some(k),
             })
             .map_err(|_| {
-                format!(
-                    "expected {} or a number in [k_min, 1]",
-                    choosing_rules().collect::<Vec<_>>().join(", ")
-                )
+                let names: Vec<&str> = choosing_rules()
+                    .chain(FASTEST_MODES.iter().map(|(n, _)| *n))
+                    .collect();
+                format!("expected {} or a number in [k_min, 1]", names.join(", "))
             }),
     }
 }
@@ -198,13 +227,35 @@ fn parse_rule(s: &str) -> Result<KMixRule, String> {
         })
 }
 
+/// Limits on the arms' jerk and the motors' torque (besides `--qd-max`
+/// and `--qdd-max`): used by the constrained rule and the fastest modes,
+/// reported for every rule.
+#[derive(Debug, Args, Clone, Default)]
+pub struct DynamicLimitArgs {
+    /// Arm angular jerk limit (rad/s^3); default: [arm_limits] qddd_max of the robot file (none).
+    #[arg(long, value_name = "RAD_S3")]
+    pub jerk_max: Option<f64>,
+    /// Peak motor torque limit at the motor shaft (N m); default: [arm_limits] torque_max of the
+    /// robot file (none).
+    #[arg(long, value_name = "NM")]
+    pub torque_max: Option<f64>,
+}
+
 #[derive(Debug, Args, Clone)]
 pub struct KmixRuleArgs {
-    /// How to choose k_mix: constrained, entropy, entropy-literal, or a value in [k_min, 1].
+    /// How to choose k_mix: constrained, entropy, entropy-literal, a value in [k_min, 1], or a search
+    /// for the fastest move within the limits: fastest (k_mix, one acceleration) or fastest-per-leg
+    /// (k_mix and the lift's and descent's accelerations).
     #[arg(long, value_name = "RULE", default_value = "constrained", value_parser = parse_kmix)]
     pub kmix: KmixChoice,
     #[command(flatten)]
     pub limits: LimitArgs,
+    #[command(flatten)]
+    pub dynamic: DynamicLimitArgs,
+    /// RMS motor torque limit over the cycle, dwells included (N m; with --cycle, and in `moves`
+    /// over the whole file): the fastest modes keep it, the other rules report it.
+    #[arg(long, value_name = "NM")]
+    pub torque_rms_max: Option<f64>,
 }
 
 /// Units of the arm columns.
@@ -245,6 +296,11 @@ pub struct OutputArgs {
     /// Columns to write.
     #[arg(long, value_enum, default_value_t = StateCols::Positions)]
     pub state: StateCols,
+    /// Also write the torques: motor-shaft torques tau1_Nm..tau4_Nm and arm torques
+    /// arm_tau1_Nm..arm_tau4_Nm (with --units counts also tau1_permille..: the drives' torque
+    /// offset in per mille of the rated torque).
+    #[arg(long)]
+    pub torques: bool,
     /// Print the summary as JSON on stdout (the setpoints then need --out FILE).
     #[arg(long)]
     pub json: bool,
@@ -301,6 +357,10 @@ pub struct PlanArgs {
     /// Rest at each end of the cycle (s).
     #[arg(long, value_name = "S", requires = "cycle")]
     pub dwell: Option<f64>,
+    /// Also write the setpoints of the time-optimal bound of the move's path to FILE (same
+    /// columns; bang-bang path acceleration: NOT jerk-limited, not for the drives as is).
+    #[arg(long, value_name = "FILE", conflicts_with = "cycle")]
+    pub bound: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -385,6 +445,27 @@ pub struct PlotArgs {
     /// Rest at each end of the cycle (s).
     #[arg(long, value_name = "S", requires = "cycle")]
     pub dwell: Option<f64>,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub mv: MoveArgs,
+    #[command(flatten)]
+    pub law: LawArgs,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+    /// Arm angular jerk limit of rows b-e (rad/s^3); default: [arm_limits] qddd_max of the robot
+    /// file, else 20000.
+    #[arg(long, value_name = "RAD_S3")]
+    pub jerk_max: Option<f64>,
+    /// Peak motor torque limit of rows b-e (N m); default: [arm_limits] torque_max of the robot
+    /// file, else the motors' peak torque ([motor] peak_torque).
+    #[arg(long, value_name = "NM")]
+    pub torque_max: Option<f64>,
+    /// Print the table as JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Units of the arm plots.

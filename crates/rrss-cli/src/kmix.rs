@@ -1,7 +1,7 @@
 //! `rrss kmix`: the core's k_mix sweep for one move and the choice of a
 //! rule, as a table on stdout or as JSON.
 
-use crate::args::{KmixArgs, KmixChoice};
+use crate::args::{DynamicLimitArgs, KmixArgs, KmixChoice};
 use crate::output::print_report;
 use crate::setup::{build_move, build_rule, build_spec, plan_move, Ctx, Explain};
 use anyhow::Result;
@@ -43,11 +43,17 @@ struct Report {
 pub fn run(ctx: &Ctx, args: &KmixArgs) -> Result<()> {
     let (mv, names) = build_move(ctx, &args.mv)?;
     let spec = build_spec(&args.law)?;
-    let choice = KmixChoice {
+    let choice = KmixChoice::Rule {
         rule: args.rule,
         value: None,
     };
-    let rule = build_rule(ctx, choice, &args.limits);
+    let rule = build_rule(
+        ctx,
+        choice,
+        &args.limits,
+        &DynamicLimitArgs::default(),
+        None,
+    )?;
     let explain = Explain {
         mv: names,
         law: Some(args.law.clone()),

@@ -12,13 +12,14 @@
 use crate::args::MovesArgs;
 use crate::plan::{check_json, report, write_setpoints};
 use crate::setup::{
-    build_rule, build_spec, plan_move, resolve_lift, Cause, Ctx, Explain, MoveNames, Span,
+    build_rule, build_spec, plan_move, resolve_lift, Analysis, Cause, Ctx, Explain, MoveNames, Span,
 };
 use crate::show::num;
-use crate::summary::{MoveSummary, Summary};
+use crate::summary::{MoveSummary, Parts, Summary};
 use anyhow::{anyhow, Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use nalgebra::Vector4;
+use rrss_core::plan::MotorDuty;
 use rrss_core::stream::join_tolerance;
 use rrss_core::{GateMove, Move, Sequence, Trajectory};
 use serde::Deserialize;
@@ -218,7 +219,8 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
     check_json(&args.output)?;
     let specs = read(&args.file)?;
     let spec = build_spec(&args.law)?;
-    let rule = build_rule(ctx, args.kmix.kmix, &args.kmix.limits);
+    let k = &args.kmix;
+    let rule = build_rule(ctx, k.kmix, &k.limits, &k.dynamic, k.torque_rms_max)?;
     if !(args.dwell.is_finite() && args.dwell >= 0.0) {
         return Err(anyhow!(
             "--dwell: must be a finite time >= 0 s (got {})",
@@ -229,6 +231,9 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
     let mut prev: Option<Vector4<f64>> = None;
     let mut moves = Vec::with_capacity(specs.len());
     let mut summaries = Vec::with_capacity(specs.len());
+    // The motors' duty over the file: every move, and holding the robot
+    // at each move's place pose through its dwell.
+    let mut duty: Option<MotorDuty<f64>> = None;
     let mut t = 0.0;
     // What makes the sequence long: the longest move, or the longest
     // dwell when the dwells are most of it.
@@ -297,9 +302,18 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
                     anyhow!("{}: {e:#}", m.label)
                 }
             })?;
+        let label = |e: anyhow::Error| anyhow!("{}: {e:#}", m.label);
+        let analysis = Analysis::of(ctx, &planned, &rule, &explain).map_err(label)?;
+        let zero = Vector4::zeros();
+        let hold = ctx
+            .robot()
+            .inverse_dynamics(&place, &zero, &zero)
+            .map_err(|e| label(explain.err(e, "holding at the place pose")))?;
+        let this = analysis.duty.then(&MotorDuty::rest(hold.motor, dwell));
+        duty = Some(duty.map_or(this, |d| d.then(&this)));
         let d = planned.sel.plan.duration();
         if longest_move.as_ref().is_none_or(|(best, _)| d > *best) {
-            let mut cause = explain.leg_cause(&planned, &spec);
+            let mut cause = explain.leg_cause(&planned);
             cause.how = format!("{}: {}", m.label, cause.how);
             longest_move = Some((d, cause));
         }
@@ -311,7 +325,7 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
             longest_dwell = Some((dwell, flag));
         }
         (move_time, dwell_time) = (move_time + d, dwell_time + dwell);
-        summaries.push(MoveSummary::new(&planned, t, dwell));
+        summaries.push(MoveSummary::new(&planned, &analysis, &rule, t, dwell));
         t += planned.sel.plan.duration() + dwell;
         moves.push(Move::new(planned.sel.plan, dwell));
         prev = Some(place);
@@ -351,18 +365,34 @@ pub fn run(ctx: &Ctx, args: &MovesArgs) -> Result<()> {
         },
         cause,
     };
-    let output = write_setpoints(ctx, &sequence, &args.output, &explain, &span, &progress)?;
+    let output = write_setpoints(
+        ctx,
+        &sequence,
+        &args.output,
+        args.output.out.as_deref(),
+        "--out",
+        &explain,
+        &span,
+        &progress,
+    )?
+    .finish()?;
     progress.finish_and_clear();
     let summary = Summary::new(
-        "moves",
-        &ctx.origin,
-        &spec,
-        &rule,
-        args.kmix.kmix.name(),
+        Parts {
+            command: "moves",
+            robot: &ctx.origin,
+            spec: &spec,
+            rule: &rule,
+            rule_name: args.kmix.kmix.name(),
+            duration: sequence.duration(),
+            cycle: None,
+            // `read` refuses a file without moves.
+            duty: duty.unwrap_or(MotorDuty::rest(Vector4::zeros(), 0.0)),
+            motor: ctx.robot().dynamics().motor,
+            output,
+            bound_output: None,
+        },
         summaries,
-        sequence.duration(),
-        None,
-        output,
     );
     report(&summary, args.output.json)
 }

@@ -2,15 +2,16 @@
 
 use crate::args::{MaxSize, OutputArgs, PlanArgs, DEFAULT_DT};
 use crate::output::{Sink, BUFFER};
-use crate::setup::{cycle_cause, Ctx, Explain, Job, Span};
+use crate::setup::{bound_of, cycle_cause, Analysis, Ctx, Explain, Job, Span};
 use crate::show::{self, num};
-use crate::summary::{CycleSummary, MoveSummary, Output, Summary};
+use crate::summary::{CycleSummary, MoveSummary, Output, Parts, Summary};
 use crate::table::Table;
 use anyhow::{anyhow, Result};
 use indicatif::ProgressBar;
 use rrss_core::stream::setpoints::MAX_SETPOINTS;
-use rrss_core::{Cycle, Error, Setpoints, Trajectory};
+use rrss_core::{Error, Setpoints, Trajectory};
 use std::io::Write;
+use std::path::Path;
 
 /// Refuses `--json` unless the setpoints go to a file.
 pub fn check_json(out: &OutputArgs) -> Result<()> {
@@ -117,19 +118,46 @@ pub fn check_size(
     ))
 }
 
-/// Writes the setpoints of `path` as CSV to `--out` or stdout, after
-/// checking the period and the size ([`stream`], [`check_size`]).
+/// A setpoint file written but not yet in place: [`Pending::finish`]
+/// renames it onto its path (or flushes stdout); dropped, it leaves
+/// nothing.
+pub struct Pending {
+    sink: Sink,
+    output: Output,
+}
+
+impl Pending {
+    pub fn finish(self) -> Result<Output> {
+        self.sink.finish()?;
+        Ok(self.output)
+    }
+}
+
+/// Writes the setpoints of `path` as CSV to `dest` (stdout for `None`;
+/// `flag` names it in messages) in the columns of `out`, after checking
+/// the period and the size ([`stream`], [`check_size`]).
+#[allow(clippy::too_many_arguments)]
 pub fn write_setpoints<P: Trajectory<f64>>(
     ctx: &Ctx,
     path: &P,
     out: &OutputArgs,
+    dest: Option<&Path>,
+    flag: &'static str,
     explain: &Explain,
     span: &Span,
     progress: &ProgressBar,
-) -> Result<Output> {
+) -> Result<Pending> {
     let stream = stream(ctx, path, out.dt, explain, span)?;
     let rows = stream.count_total();
-    let mut table = Table::new(out.units, out.state, ctx.cfg.drive, out.dt);
+    let rated = ctx.robot().dynamics().motor.rated_torque;
+    let mut table = Table::new(
+        out.units,
+        out.state,
+        out.torques,
+        ctx.cfg.drive,
+        rated,
+        out.dt,
+    );
     let header = table.header();
     let columns = header.len() as f64;
     // Rows that fail are written nowhere: the run fails on them.
@@ -146,7 +174,7 @@ pub fn write_setpoints<P: Trajectory<f64>>(
         span,
     )?;
     progress.set_length(u64::from(rows));
-    let sink = Sink::open(out.out.as_deref(), "--out")?;
+    let sink = Sink::open(dest, flag)?;
     let mut w = csv::WriterBuilder::new()
         .buffer_capacity(BUFFER)
         .from_writer(sink);
@@ -154,15 +182,17 @@ pub fn write_setpoints<P: Trajectory<f64>>(
     let rows = table.write_path(&mut w, &stream, progress)?;
     w.flush()?;
     let sink = w.into_inner().map_err(|e| anyhow!("{}", e.error()))?;
-    sink.finish()?;
-    Ok(Output {
-        out: match &out.out {
-            Some(p) => p.display().to_string(),
-            None => "-".into(),
+    Ok(Pending {
+        sink,
+        output: Output {
+            out: match dest {
+                Some(p) => p.display().to_string(),
+                None => "-".into(),
+            },
+            dt_s: out.dt,
+            rows,
+            columns: header,
         },
-        dt_s: out.dt,
-        rows,
-        columns: header,
     })
 }
 
@@ -179,52 +209,144 @@ pub fn report(summary: &Summary, json: bool) -> Result<()> {
     Ok(())
 }
 
+/// Refuses a `--bound` path that is stdout or the `--out` path.
+fn check_bound(args: &PlanArgs) -> Result<()> {
+    let Some(b) = &args.bound else {
+        return Ok(());
+    };
+    if Sink::is_stdout(Some(b)) {
+        return Err(anyhow!(
+            "--bound {}: needs a file (stdout is for the setpoints or the --json summary)",
+            b.display()
+        ));
+    }
+    if args.output.out.as_deref() == Some(b.as_path()) {
+        return Err(anyhow!(
+            "--bound {}: is the --out file too; give the bound's setpoints a file of their own",
+            b.display()
+        ));
+    }
+    Ok(())
+}
+
 pub fn run(ctx: &Ctx, args: &PlanArgs) -> Result<()> {
     check_json(&args.output)?;
+    check_bound(args)?;
+    if let (Some(r), false) = (args.kmix.torque_rms_max, args.cycle) {
+        return Err(anyhow!(
+            "--torque-rms-max {} N m: the RMS torque limit is over a whole cycle, dwells included: it needs --cycle",
+            num(r)
+        ));
+    }
     let job = Job::plan(ctx, &args.mv, &args.law, &args.kmix)?;
-    let (fwd, explain) = (&job.fwd, &job.explain);
+    let explain = &job.explain;
+    let rule = &job.rule;
+    let robot = ctx.robot();
     let hidden = ProgressBar::hidden();
-    let (moves, duration, cycle, output) = if args.cycle {
-        let back = job.plan_back(ctx)?;
+    let dest = args.output.out.as_deref();
+    let (moves, duration, cycle, duty, output, bound_output) = if args.cycle {
         let dwell = args.dwell.unwrap_or(0.0);
-        let cyc = Cycle::try_new(fwd.sel.plan, back.sel.plan, dwell)
-            .map_err(|e| explain.err(e, "cycle"))?;
+        let cp = job.cycle(ctx, dwell)?;
+        let (fwd, back) = (&cp.fwd, &cp.back);
         let span = Span {
             what: "the cycle".into(),
-            cause: cycle_cause(explain, fwd, &back, dwell, &job.spec),
+            cause: cycle_cause(explain, fwd, back, dwell),
         };
-        let output = write_setpoints(ctx, &cyc, &args.output, explain, &span, &hidden)?;
+        // The period first: its messages name what makes the path long.
+        stream(ctx, &cp.cycle, args.output.dt, explain, &span)?;
+        let a_fwd = Analysis::of(ctx, fwd, rule, explain)?;
+        let a_back = Analysis::of(ctx, back, rule, explain)?;
+        let duty = cp
+            .cycle
+            .motor_duty(robot)
+            .map_err(|e| explain.err(e, "the motors' duty over the cycle"))?;
+        let output = write_setpoints(
+            ctx,
+            &cp.cycle,
+            &args.output,
+            dest,
+            "--out",
+            explain,
+            &span,
+            &hidden,
+        )?
+        .finish()?;
         let t_back = fwd.sel.plan.duration() + dwell;
         let moves = vec![
-            MoveSummary::new(fwd, 0.0, dwell),
-            MoveSummary::new(&back, t_back, dwell),
+            MoveSummary::new(fwd, &a_fwd, rule, 0.0, dwell),
+            MoveSummary::new(back, &a_back, rule, t_back, dwell),
         ];
-        let total = Trajectory::duration(&cyc);
+        let total = Trajectory::duration(&cp.cycle);
         let c = CycleSummary {
             dwell_s: dwell,
             cycle_time_s: total,
-            cycles_per_minute: cyc.cycles_per_minute(),
+            cycles_per_minute: cp.cycle.cycles_per_minute(),
         };
-        (moves, total, Some(c), output)
+        (moves, total, Some(c), duty, output, None)
     } else {
+        let fwd = &job.fwd;
         let span = Span {
             what: "the move".into(),
-            cause: explain.leg_cause(fwd, &job.spec),
+            cause: explain.leg_cause(fwd),
         };
-        let output = write_setpoints(ctx, &fwd.sel.plan, &args.output, explain, &span, &hidden)?;
-        let total = fwd.sel.plan.duration();
-        (vec![MoveSummary::new(fwd, 0.0, 0.0)], total, None, output)
+        let plan = &fwd.sel.plan;
+        stream(ctx, plan, args.output.dt, explain, &span)?;
+        let analysis = Analysis::of(ctx, fwd, rule, explain)?;
+        let main = write_setpoints(
+            ctx,
+            plan,
+            &args.output,
+            dest,
+            "--out",
+            explain,
+            &span,
+            &hidden,
+        )?;
+        // The bound's own setpoints, in the same columns; both files are
+        // put in place only when both are written.
+        let bound = match &args.bound {
+            Some(path) => {
+                let mut nodes = Vec::new();
+                let bound = bound_of(ctx, plan, rule, explain, &mut nodes)?;
+                let span = Span {
+                    what: "the time-optimal bound".into(),
+                    cause: span.cause.clone(),
+                };
+                let out = Some(path.as_path());
+                Some(write_setpoints(
+                    ctx,
+                    &bound,
+                    &args.output,
+                    out,
+                    "--bound",
+                    explain,
+                    &span,
+                    &hidden,
+                )?)
+            }
+            None => None,
+        };
+        let bound_output = bound.map(Pending::finish).transpose()?;
+        let output = main.finish()?;
+        let total = plan.duration();
+        let moves = vec![MoveSummary::new(fwd, &analysis, rule, 0.0, 0.0)];
+        (moves, total, None, analysis.duty, output, bound_output)
     };
     let summary = Summary::new(
-        "plan",
-        &ctx.origin,
-        &job.spec,
-        &job.rule,
-        args.kmix.kmix.name(),
+        Parts {
+            command: "plan",
+            robot: &ctx.origin,
+            spec: &job.spec,
+            rule,
+            rule_name: args.kmix.kmix.name(),
+            duration,
+            cycle,
+            duty,
+            motor: robot.dynamics().motor,
+            output,
+            bound_output,
+        },
         moves,
-        duration,
-        cycle,
-        output,
     );
     report(&summary, args.output.json)
 }

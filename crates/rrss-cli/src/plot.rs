@@ -11,7 +11,7 @@ use crate::plan::{check_size, stream};
 use crate::setup::{cycle_cause, Ctx, Explain, Job, Span};
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
-use rrss_core::{Cycle, Trajectory};
+use rrss_core::Trajectory;
 use std::path::Path;
 
 /// Colours of chains 1..4.
@@ -193,21 +193,21 @@ pub fn run(ctx: &Ctx, args: &PlotArgs) -> Result<()> {
     };
     let k = fwd.sel.plan.k_mix();
     let (samples, title) = if args.cycle {
-        let back = job.plan_back(ctx)?;
         let dwell = args.dwell.unwrap_or(0.0);
-        let cyc = Cycle::try_new(fwd.sel.plan, back.sel.plan, dwell)
-            .map_err(|e| explain.err(e, "cycle"))?;
+        let cp = job.cycle(ctx, dwell)?;
+        let (fwd, back, cyc) = (&cp.fwd, &cp.back, &cp.cycle);
         let title = format!(
-            "rrss: {} cycle, k_mix {k:.2}/{:.2}, {:.4} s",
+            "rrss: {} cycle, k_mix {:.2}/{:.2}, {:.4} s",
             spec.lift.law.name(),
+            fwd.sel.plan.k_mix(),
             back.sel.plan.k_mix(),
-            Trajectory::duration(&cyc)
+            Trajectory::duration(cyc)
         );
         let span = Span {
             what: "the cycle".into(),
-            cause: cycle_cause(explain, fwd, &back, dwell, spec),
+            cause: cycle_cause(explain, fwd, back, dwell),
         };
-        (sample(ctx, &cyc, args, scale, explain, &span)?, title)
+        (sample(ctx, cyc, args, scale, explain, &span)?, title)
     } else {
         let title = format!(
             "rrss: {} gate move, k_mix {k:.2}, {:.4} s",
@@ -216,7 +216,7 @@ pub fn run(ctx: &Ctx, args: &PlotArgs) -> Result<()> {
         );
         let span = Span {
             what: "the move".into(),
-            cause: explain.leg_cause(fwd, spec),
+            cause: explain.leg_cause(fwd),
         };
         (
             sample(ctx, &fwd.sel.plan, args, scale, explain, &span)?,

@@ -2,16 +2,18 @@
 //! to the flag, key or chain they are about. The core decides what is
 //! valid; this module only translates.
 
-use crate::args::{KmixChoice, KmixRuleArgs, LawArgs, LimitArgs, MoveArgs};
+use crate::args::{DynamicLimitArgs, KmixChoice, KmixRuleArgs, LawArgs, LimitArgs, MoveArgs};
 use crate::show::num;
 use anyhow::{anyhow, Result};
 use nalgebra::Vector4;
 use rrss_config::Config;
 use rrss_core::error::Limit;
 use rrss_core::kmix::{self, Clearance, Constraints, KMix, KMixRule, Selection, SweepRow};
-use rrss_core::plan::LegLimit;
+use rrss_core::plan::time_optimal::{Node, DEFAULT_NODES};
+use rrss_core::plan::{LegLimit, MotorDuty};
 use rrss_core::{
-    ArmLimits, Error, GateLegs, GateMove, GatePlan, GateSpec, Law, LegId, LegSpec, Setpoints,
+    arm_peaks, fastest_move, time_optimal, Accelerations, ArmLimits, Cycle, Error, GateLegs,
+    GateMove, GatePlan, GateSpec, Law, LegId, LegSpec, Setpoints, TimeOptimal,
 };
 use std::path::Path;
 
@@ -166,59 +168,153 @@ pub fn build_spec(args: &LawArgs) -> Result<GateSpec<f64>> {
     })
 }
 
-/// Where each arm limit came from, for messages.
+/// Where each limit came from, for messages: the flag or robot-file key
+/// with its value (`--qdd-max 150 rad/s^2`, `[arm_limits] qd_max = 15
+/// rad/s of robot.toml`), or the flag alone for a limit not set.
 #[derive(Clone, Debug)]
 pub struct LimitNames {
     pub qd: String,
     pub qdd: String,
+    pub qddd: String,
+    pub torque: String,
+    pub rms: String,
 }
 
-/// The k_mix rule with its constraints, and the arm limits in force
-/// (reported in the summary even for the entropy rules).
+impl LimitNames {
+    /// The name of `limit`'s source, if it is one of these.
+    pub fn of(&self, limit: Limit) -> Option<&str> {
+        Some(match limit {
+            Limit::ArmVelocity => &self.qd,
+            Limit::ArmAcceleration => &self.qdd,
+            Limit::ArmJerk => &self.qddd,
+            Limit::MotorTorque => &self.torque,
+            Limit::MotorRms => &self.rms,
+            Limit::Clearance => return None,
+        })
+    }
+}
+
+/// How a move is planned: by a k_mix rule of the core, or by a search of
+/// the fastest move within the limits ([`rrss_core::fastest_move`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Rule {
+    KMix(KMix<f64>),
+    Fastest(Accelerations),
+}
+
+/// The rule with its limits: the arm and motor limits in force (used by
+/// the constrained rule and the fastest modes, reported for every rule),
+/// the clearance, the RMS torque limit of a cycle, and the grid step.
 pub struct RuleSetup {
-    pub rule: KMix<f64>,
+    pub rule: Rule,
     pub arms: ArmLimits<f64>,
+    pub clearance: Option<Clearance<f64>>,
+    pub torque_rms_max: Option<f64>,
     pub names: LimitNames,
     pub dk: f64,
 }
 
-pub fn build_rule(ctx: &Ctx, choice: KmixChoice, args: &LimitArgs) -> RuleSetup {
+/// The rule of `choice` with the limits of the flags, else of the robot
+/// file. The limits are checked by the core (`Constraints::validate`)
+/// whatever the rule, so that a bad one names its flag.
+pub fn build_rule(
+    ctx: &Ctx,
+    choice: KmixChoice,
+    args: &LimitArgs,
+    dynamic: &DynamicLimitArgs,
+    torque_rms_max: Option<f64>,
+) -> Result<RuleSetup> {
     let file = ctx.cfg.arm_limits;
     let arms = ArmLimits {
         qd_max: args.qd_max.unwrap_or(file.qd_max),
         qdd_max: args.qdd_max.unwrap_or(file.qdd_max),
-        ..file
+        qddd_max: dynamic.jerk_max.or(file.qddd_max),
+        torque_max: dynamic.torque_max.or(file.torque_max),
     };
-    let from_file = |key: &str, v: f64, unit: &str| {
-        format!("[arm_limits] {key} = {} {unit} of {}", num(v), ctx.origin)
-    };
+    let name =
+        |flag: &str, given: Option<f64>, key: &str, v: Option<f64>, unit: &str| match (given, v) {
+            (Some(g), _) => format!("{flag} {} {unit}", num(g)),
+            (None, Some(v)) => format!("[arm_limits] {key} = {} {unit} of {}", num(v), ctx.origin),
+            (None, None) => flag.to_string(),
+        };
     let names = LimitNames {
-        qd: match args.qd_max {
-            Some(v) => format!("--qd-max {} rad/s", num(v)),
-            None => from_file("qd_max", arms.qd_max, "rad/s"),
-        },
-        qdd: match args.qdd_max {
-            Some(v) => format!("--qdd-max {} rad/s^2", num(v)),
-            None => from_file("qdd_max", arms.qdd_max, "rad/s^2"),
+        qd: name(
+            "--qd-max",
+            args.qd_max,
+            "qd_max",
+            Some(arms.qd_max),
+            "rad/s",
+        ),
+        qdd: name(
+            "--qdd-max",
+            args.qdd_max,
+            "qdd_max",
+            Some(arms.qdd_max),
+            "rad/s^2",
+        ),
+        qddd: name(
+            "--jerk-max",
+            dynamic.jerk_max,
+            "qddd_max",
+            arms.qddd_max,
+            "rad/s^3",
+        ),
+        torque: name(
+            "--torque-max",
+            dynamic.torque_max,
+            "torque_max",
+            arms.torque_max,
+            "N m",
+        ),
+        rms: match torque_rms_max {
+            Some(v) => format!("--torque-rms-max {} N m", num(v)),
+            None => "--torque-rms-max".into(),
         },
     };
     let clearance = match (args.clearance_z, args.clearance_radius) {
         (Some(z_min), Some(radius)) => Some(Clearance { z_min, radius }),
         _ => None,
     };
-    let rule = match choice.rule {
-        KMixRule::Constrained => KMix::Constrained(Constraints { arms, clearance }),
-        KMixRule::Entropy => KMix::Entropy,
-        KMixRule::EntropyLiteral => KMix::EntropyLiteral,
-        // `parse_kmix` gives the fixed rule its value; NaN is the core's to refuse.
-        KMixRule::Fixed => KMix::Fixed(choice.value.unwrap_or(f64::NAN)),
+    let explain = Explain {
+        mv: MoveNames::flags(false),
+        law: None,
+        limits: Some(names.clone()),
+        clearance_z: args.clearance_z,
     };
-    RuleSetup {
+    Constraints { arms, clearance }
+        .validate()
+        .map_err(|e| explain.err(e, "limits"))?;
+    if let Some(r) = torque_rms_max {
+        // The core checks it in `Cycle::fastest`; the rules that only
+        // report it are checked here, in the core's words.
+        if !(r.is_finite() && r > 0.0) {
+            let param = rrss_core::Param::new("torque_rms_max");
+            let e = if r.is_finite() {
+                Error::NotPositive { param }
+            } else {
+                Error::NonFinite { param }
+            };
+            return Err(explain.err(e, "limits"));
+        }
+    }
+    let rule = match choice {
+        KmixChoice::Fastest(a) => Rule::Fastest(a),
+        KmixChoice::Rule { rule, value } => Rule::KMix(match rule {
+            KMixRule::Constrained => KMix::Constrained(Constraints { arms, clearance }),
+            KMixRule::Entropy => KMix::Entropy,
+            KMixRule::EntropyLiteral => KMix::EntropyLiteral,
+            // `parse_kmix` gives the fixed rule its value; NaN is the core's to refuse.
+            KMixRule::Fixed => KMix::Fixed(value.unwrap_or(f64::NAN)),
+        }),
+    };
+    Ok(RuleSetup {
         rule,
         arms,
+        clearance,
+        torque_rms_max,
         names,
         dk: args.dk,
-    }
+    })
 }
 
 /// Translates core errors into messages that name the flag, key or chain.
@@ -236,16 +332,29 @@ impl Explain {
     fn name_of(&self, e: &Error) -> Option<String> {
         if let Some(limit) = e.limit() {
             return match limit {
-                Limit::ArmVelocity => self.limits.as_ref().map(|l| l.qd.clone()),
-                Limit::ArmAcceleration => self.limits.as_ref().map(|l| l.qdd.clone()),
                 Limit::Clearance => self
                     .clearance_z
                     .map(|z| format!("--clearance-z {} m", num(z))),
-                Limit::ArmJerk | Limit::MotorTorque | Limit::MotorRms => None,
+                _ => self
+                    .limits
+                    .as_ref()
+                    .and_then(|l| l.of(limit))
+                    .map(str::to_string),
             };
         }
         let param = e.param()?;
+        // The motor limits by their source (a flag or the robot file).
+        let of_limit = |limit: Limit, flag: &str| {
+            self.limits
+                .as_ref()
+                .and_then(|l| l.of(limit))
+                .unwrap_or(flag)
+                .to_string()
+        };
         Some(match param.name {
+            "qddd_max" => of_limit(Limit::ArmJerk, "--jerk-max"),
+            "torque_max" => of_limit(Limit::MotorTorque, "--torque-max"),
+            "torque_rms_max" => of_limit(Limit::MotorRms, "--torque-rms-max"),
             "pick" => self.mv.pick.clone(),
             "place" => self.mv.place.clone(),
             "lift" => self.mv.lift.clone(),
@@ -285,14 +394,33 @@ impl Explain {
         })
     }
 
-    /// `name: message`, or `context: message` when no name is known.
+    /// `name: message`, or `context: message` when no name is known; the
+    /// core's error stays readable behind it ([`Explained`]).
     pub fn err(&self, e: Error, context: &str) -> anyhow::Error {
-        match self.name_of(&e) {
-            Some(name) => anyhow!("{name}: {e}"),
-            None => anyhow!("{context}: {e}"),
-        }
+        let text = match self.name_of(&e) {
+            Some(name) => format!("{name}: {e}"),
+            None => format!("{context}: {e}"),
+        };
+        anyhow::Error::new(Explained { text, core: e })
     }
 }
+
+/// A core error in the CLI's words: it prints as `text` alone; `core` is
+/// for callers that act on what failed (`rrss compare` reports a limit
+/// that no plan keeps as a result, not as an error).
+#[derive(Debug)]
+pub struct Explained {
+    pub text: String,
+    pub core: Error,
+}
+
+impl std::fmt::Display for Explained {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.text)
+    }
+}
+
+impl std::error::Error for Explained {}
 
 /// What sets most of a path's duration, for the messages that refuse a
 /// period or an output size: a flag with its value (`--amax 1e-300
@@ -316,7 +444,8 @@ impl Explain {
     /// The limit that sets the time of the longest leg of `planned`
     /// (the core's [`LegLimit`] of that leg), as the
     /// flag that gave it.
-    pub fn leg_cause(&self, planned: &Planned, spec: &GateSpec<f64>) -> Cause {
+    pub fn leg_cause(&self, planned: &Planned) -> Cause {
+        let spec = &planned.spec;
         let legs = &planned.legs.legs;
         let (k, leg) = legs.iter().enumerate().fold((0, &legs[0]), |best, (k, l)| {
             if l.duration() > best.1.duration() {
@@ -345,10 +474,16 @@ impl Explain {
                 num(spec.rotation_v_max.unwrap_or(f64::NAN))
             ),
         };
+        // A search sets the accelerations itself, from the flag's shape.
+        let found = if planned.search.is_some() {
+            " as found by the search"
+        } else {
+            ""
+        };
         Cause {
             flag,
             how: format!(
-                "its {} leg takes {} s at this limit",
+                "its {} leg takes {} s at this limit{found}",
                 id.name(),
                 num(leg.duration())
             ),
@@ -358,13 +493,7 @@ impl Explain {
 
 /// The cause of a cycle's duration: the dwells when they are most of
 /// it, else the longer move's.
-pub fn cycle_cause(
-    explain: &Explain,
-    fwd: &Planned,
-    back: &Planned,
-    dwell: f64,
-    spec: &GateSpec<f64>,
-) -> Cause {
+pub fn cycle_cause(explain: &Explain, fwd: &Planned, back: &Planned, dwell: f64) -> Cause {
     let (tf, tb) = (fwd.sel.plan.duration(), back.sel.plan.duration());
     if 2.0 * dwell >= tf + tb {
         Cause {
@@ -372,18 +501,56 @@ pub fn cycle_cause(
             how: "the rest at each end".into(),
         }
     } else {
-        explain.leg_cause(if tb > tf { back } else { fwd }, spec)
+        explain.leg_cause(if tb > tf { back } else { fwd })
     }
 }
 
-/// One planned move: legs and the chosen k_mix with its plan and peaks.
+/// What a search for the fastest move found besides the plan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Search {
+    pub accelerations: Accelerations,
+    /// Factor on the traverse (and rotation) acceleration of the flags.
+    pub scale: f64,
+    /// The limit that binds.
+    pub binding: Limit,
+    /// Evaluations of `rrss_core::fastest` the search made.
+    pub evaluations: usize,
+}
+
+/// One planned move: legs and the chosen k_mix with its plan and peaks
+/// (all of them: velocity, acceleration, jerk and motor torque), the spec
+/// it was planned with (the flags', or the one a search found) and what
+/// the search found.
+#[derive(Clone, Copy, Debug)]
 pub struct Planned {
     pub legs: GateLegs<f64>,
     pub sel: Selection<f64>,
+    pub spec: GateSpec<f64>,
+    pub search: Option<Search>,
 }
 
-/// Plans the legs of `mv` and chooses k_mix, checking first that the
-/// pick and place poses are reachable so that such errors name them.
+impl Planned {
+    /// `plan` with all its peaks ([`arm_peaks`]).
+    fn of_plan(
+        ctx: &Ctx,
+        plan: GatePlan<f64>,
+        spec: GateSpec<f64>,
+        search: Option<Search>,
+        explain: &Explain,
+    ) -> Result<Planned> {
+        let peaks = arm_peaks(ctx.robot(), &plan).map_err(|e| explain.err(e, "arm peaks"))?;
+        Ok(Planned {
+            legs: *plan.legs(),
+            sel: Selection { plan, peaks },
+            spec,
+            search,
+        })
+    }
+}
+
+/// Plans the legs of `mv` and chooses k_mix (or searches the fastest
+/// move), checking first that the pick and place poses are reachable so
+/// that such errors name them.
 pub fn plan_move(
     ctx: &Ctx,
     mv: &GateMove<f64>,
@@ -401,19 +568,110 @@ pub fn plan_move(
         }
     }
     let legs = GateLegs::plan(mv, spec).map_err(|e| explain.err(e, "planning the move"))?;
+    let failed = |e: Error, context: &str| match first_failure(robot, &legs) {
+        Some(place) => anyhow!("{context}: {e}; {place}"),
+        None => explain.err(e, context),
+    };
+    let kmix = match rule.rule {
+        Rule::KMix(k) => k,
+        Rule::Fastest(a) => {
+            let found = fastest_move(robot, mv, spec, &rule.arms, rule.clearance.as_ref(), a)
+                .map_err(|e| failed(e, "searching the fastest move"))?;
+            let f = found.fastest;
+            let search = Search {
+                accelerations: a,
+                scale: f.scale,
+                binding: f.binding,
+                evaluations: found.evaluations,
+            };
+            return Ok(Planned {
+                legs: *f.plan.legs(),
+                sel: Selection {
+                    plan: f.plan,
+                    peaks: f.peaks,
+                },
+                spec: f.spec,
+                search: Some(search),
+            });
+        }
+    };
     let mut rows = Vec::new();
-    if matches!(rule.rule, KMix::Entropy | KMix::EntropyLiteral) {
+    if matches!(kmix, KMix::Entropy | KMix::EntropyLiteral) {
         let n = kmix::grid_len(&legs, rule.dk).map_err(|e| explain.err(e, "k_mix grid"))?;
         rows = vec![SweepRow::default(); n];
     }
-    let sel = kmix::select(robot, &legs, &rule.rule, rule.dk, &mut rows).map_err(|e| {
-        let context = "choosing k_mix (the path between pick and place)";
-        match first_failure(robot, &legs) {
-            Some(place) => anyhow!("{context}: {e}; {place}"),
-            None => explain.err(e, context),
-        }
-    })?;
-    Ok(Planned { legs, sel })
+    let sel = kmix::select(robot, &legs, &kmix, rule.dk, &mut rows)
+        .map_err(|e| failed(e, "choosing k_mix (the path between pick and place)"))?;
+    if sel.peaks.qddd.is_none() || sel.peaks.torque.is_none() {
+        // The constrained rule follows only the peaks it has limits for.
+        return Planned::of_plan(ctx, sel.plan, *spec, None, explain);
+    }
+    Ok(Planned {
+        legs,
+        sel,
+        spec: *spec,
+        search: None,
+    })
+}
+
+/// What the summary reports of a planned move besides its peaks: the
+/// motors' duty, the time-optimal bound of its path and its height in
+/// the clearance's guarded region.
+pub struct Analysis {
+    pub duty: MotorDuty<f64>,
+    /// Time-optimal duration of the plan's path under the same limits (s).
+    pub bound: f64,
+    /// Lowest z in the guarded region of `--clearance-z` (m), when there
+    /// is one ([`kmix::clearance_z`]).
+    pub lowest_z: Option<f64>,
+}
+
+/// The time-optimal traversal of `plan`'s path under `rule`'s limits,
+/// on `nodes` ([`DEFAULT_NODES`] of them), with errors that name the
+/// limit's flag.
+pub fn bound_of<'a>(
+    ctx: &Ctx,
+    plan: &'a GatePlan<f64>,
+    rule: &RuleSetup,
+    explain: &Explain,
+    nodes: &'a mut Vec<Node<f64>>,
+) -> Result<TimeOptimal<'a, f64>> {
+    nodes.clear();
+    nodes.resize(DEFAULT_NODES, Node::default());
+    time_optimal(ctx.robot(), plan, &rule.arms, nodes).map_err(|e| match e.limit() {
+        Some(Limit::MotorTorque) => anyhow!(
+            "{}: the time-optimal bound: no timing of the path keeps the motor torque limit \
+             (holding the robot against gravity alone exceeds it somewhere on the path)",
+            rule.names.torque
+        ),
+        // The bound's own Infeasible is not the grid's: say what it is.
+        Some(limit) => anyhow!(
+            "{}: the time-optimal bound: no timing of the path was found within the {limit} \
+             (the path's scales may be beyond the bound's numerics)",
+            rule.names.of(limit).unwrap_or("the limits")
+        ),
+        None => explain.err(e, "the time-optimal bound"),
+    })
+}
+
+impl Analysis {
+    /// The duty, bound and clearance height of `p`.
+    pub fn of(ctx: &Ctx, p: &Planned, rule: &RuleSetup, explain: &Explain) -> Result<Analysis> {
+        let plan = &p.sel.plan;
+        let duty = MotorDuty::of_plan(ctx.robot(), plan)
+            .map_err(|e| explain.err(e, "the motors' duty"))?;
+        let mut nodes = Vec::new();
+        let bound = bound_of(ctx, plan, rule, explain, &mut nodes)?.duration();
+        let lowest_z = rule
+            .clearance
+            .as_ref()
+            .and_then(|cl| kmix::clearance_z(plan, cl));
+        Ok(Analysis {
+            duty,
+            bound,
+            lowest_z,
+        })
+    }
 }
 
 /// Where the unblended gate (k_mix = 1, the grid's last point) first
@@ -441,11 +699,24 @@ pub struct Job {
     pub fwd: Planned,
 }
 
+/// A cycle: the move, the way back, and the cycle of the two.
+pub struct CyclePlan {
+    pub fwd: Planned,
+    pub back: Planned,
+    pub cycle: Cycle<f64>,
+}
+
 impl Job {
     pub fn plan(ctx: &Ctx, mv: &MoveArgs, law: &LawArgs, kmix: &KmixRuleArgs) -> Result<Self> {
         let (mv, names) = build_move(ctx, mv)?;
         let spec = build_spec(law)?;
-        let rule = build_rule(ctx, kmix.kmix, &kmix.limits);
+        let rule = build_rule(
+            ctx,
+            kmix.kmix,
+            &kmix.limits,
+            &kmix.dynamic,
+            kmix.torque_rms_max,
+        )?;
         let explain = Explain {
             mv: names,
             law: Some(law.clone()),
@@ -464,6 +735,16 @@ impl Job {
 
     /// The way back, place to pick, with errors that say so.
     pub fn plan_back(&self, ctx: &Ctx) -> Result<Planned> {
+        plan_move(
+            ctx,
+            &self.mv.reversed(),
+            &self.spec,
+            &self.rule,
+            &self.back_explain(),
+        )
+    }
+
+    fn back_explain(&self) -> Explain {
         let mut back = self.explain.clone();
         back.mv.pick = format!(
             "{} (the way back starts at the place pose)",
@@ -473,7 +754,48 @@ impl Job {
             "{} (the way back ends at the pick pose)",
             self.explain.mv.pick
         );
-        plan_move(ctx, &self.mv.reversed(), &self.spec, &self.rule, &back)
+        back
+    }
+
+    /// The whole cycle with `dwell` (s) at each end. A k_mix rule plans
+    /// the way back as the move; a search runs both ways with the k_mix
+    /// and the accelerations' shape it found for the move, scaled by the
+    /// largest factor that both ways and, with `--torque-rms-max`, the
+    /// RMS torque over the cycle allow ([`Cycle::fastest`]).
+    pub fn cycle(&self, ctx: &Ctx, dwell: f64) -> Result<CyclePlan> {
+        let explain = &self.explain;
+        let Some(search) = self.fwd.search else {
+            let back = self.plan_back(ctx)?;
+            let cycle = Cycle::try_new(self.fwd.sel.plan, back.sel.plan, dwell)
+                .map_err(|e| explain.err(e, "cycle"))?;
+            return Ok(CyclePlan {
+                fwd: self.fwd,
+                back,
+                cycle,
+            });
+        };
+        let shape = self.fwd.spec;
+        let k = self.fwd.sel.plan.k_mix();
+        let found = Cycle::fastest(
+            ctx.robot(),
+            &self.mv,
+            &shape,
+            k,
+            dwell,
+            &self.rule.arms,
+            self.rule.torque_rms_max,
+        )
+        .map_err(|e| explain.err(e, "the fastest cycle"))?;
+        let spec = shape.scaled(found.scale);
+        let search = Search {
+            scale: search.scale * found.scale,
+            binding: found.binding,
+            ..search
+        };
+        let cycle = found.cycle;
+        let fwd = Planned::of_plan(ctx, cycle.forward, spec, Some(search), explain)?;
+        let back = Planned::of_plan(ctx, cycle.back, spec, Some(search), &self.back_explain())?;
+        Ok(CyclePlan { fwd, back, cycle })
     }
 }
 

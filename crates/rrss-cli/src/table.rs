@@ -11,19 +11,61 @@ use anyhow::{anyhow, Result};
 use indicatif::ProgressBar;
 use nalgebra::Vector4;
 use rrss_config::Drive;
-use rrss_core::{Positions, Setpoint, Setpoints, Trajectory};
+use rrss_core::lanes::Separate;
+use rrss_core::{Columns, Setpoints, Trajectory};
 use std::io::Write;
+
+/// Setpoints computed per block fill ([`Setpoints::fill`]) before they
+/// are written.
+const CHUNK: usize = 1024;
 
 /// Column layout of a setpoint file.
 pub struct Table {
     pub units: Units,
     pub state: StateCols,
+    /// Also the motor and arm torques (and, in counts, the drives'
+    /// per-mille torque offset).
+    pub torques: bool,
     pub drive: Drive,
+    /// The motors' rated torque (N m): the reference of the per-mille
+    /// column.
+    pub rated_torque: f64,
     period: Option<Period>,
     float: ryu::Buffer,
     int: itoa::Buffer,
     /// The digits of a time.
     time: [u8; 64],
+    buf: Buffers,
+}
+
+/// One column per quantity, [`CHUNK`] setpoints long, filled by the core.
+struct Buffers {
+    t: Vec<f64>,
+    pose: Vec<Vector4<f64>>,
+    velocity: Vec<Vector4<f64>>,
+    acceleration: Vec<Vector4<f64>>,
+    q: Vec<Vector4<f64>>,
+    qd: Vec<Vector4<f64>>,
+    qdd: Vec<Vector4<f64>>,
+    motor: Vec<Vector4<f64>>,
+    arm: Vec<Vector4<f64>>,
+}
+
+impl Buffers {
+    fn new() -> Self {
+        let v = || vec![Vector4::zeros(); CHUNK];
+        Buffers {
+            t: vec![0.0; CHUNK],
+            pose: v(),
+            velocity: v(),
+            acceleration: v(),
+            q: v(),
+            qd: v(),
+            qdd: v(),
+            motor: v(),
+            arm: v(),
+        }
+    }
 }
 
 /// The setpoint period in decimal, `dt = mantissa * 10^exp`, from the
@@ -145,16 +187,27 @@ const CART_FULL: [&str; 8] = [
 ];
 
 impl Table {
-    /// A table of setpoints at period `dt` (s).
-    pub fn new(units: Units, state: StateCols, drive: Drive, dt: f64) -> Self {
+    /// A table of setpoints at period `dt` (s); `rated_torque` (N m) is
+    /// the reference of the per-mille torque column.
+    pub fn new(
+        units: Units,
+        state: StateCols,
+        torques: bool,
+        drive: Drive,
+        rated_torque: f64,
+        dt: f64,
+    ) -> Self {
         Table {
             units,
             state,
+            torques,
             drive,
+            rated_torque,
             period: Period::of(dt),
             float: ryu::Buffer::new(),
             int: itoa::Buffer::new(),
             time: [0; 64],
+            buf: Buffers::new(),
         }
     }
 
@@ -172,7 +225,19 @@ impl Table {
             h.extend((1..=4).map(|i| format!("qd{i}_{u}_s")));
             h.extend((1..=4).map(|i| format!("qdd{i}_{u}_s2")));
         }
+        if self.torques {
+            h.extend((1..=4).map(|i| format!("tau{i}_Nm")));
+            h.extend((1..=4).map(|i| format!("arm_tau{i}_Nm")));
+            if self.units == Units::Counts {
+                h.extend((1..=4).map(|i| format!("tau{i}_permille")));
+            }
+        }
         h
+    }
+
+    /// True when the rows need the full state (rates or torques).
+    fn full(&self) -> bool {
+        self.state == StateCols::Full || self.torques
     }
 
     #[inline]
@@ -185,18 +250,21 @@ impl Table {
         Ok(())
     }
 
-    /// The time of setpoint `i` of `stream`: `i * dt` in decimal, or the
-    /// f64 time when the period has no short decimal form.
     #[inline]
-    fn time<P: Trajectory<f64>, W: Write>(
-        &mut self,
-        w: &mut csv::Writer<W>,
-        stream: &Setpoints<'_, f64, P>,
-        i: u32,
-    ) -> Result<()> {
+    fn floats<W: Write>(&mut self, w: &mut csv::Writer<W>, v: &Vector4<f64>) -> Result<()> {
+        for k in 0..4 {
+            self.float(w, v[k])?;
+        }
+        Ok(())
+    }
+
+    /// The time of setpoint `i`, `t` (s): `i * dt` in decimal, or the f64
+    /// time when the period has no short decimal form.
+    #[inline]
+    fn time<W: Write>(&mut self, w: &mut csv::Writer<W>, i: u32, t: f64) -> Result<()> {
         match self.period.and_then(|p| p.write(i, &mut self.time)) {
             Some(len) => w.write_field(&self.time[..len])?,
-            None => self.float(w, stream.time(i))?,
+            None => self.float(w, t)?,
         }
         Ok(())
     }
@@ -234,50 +302,102 @@ impl Table {
         Ok(())
     }
 
+    /// The drives' torque offset (CiA 402 object 0x60B2, INT16): each
+    /// motor's torque in per mille of the rated torque, in the drive's
+    /// counting direction (the sign of the drive table), rounded to the
+    /// nearest integer (halves away from zero).
+    #[inline]
+    fn permille<W: Write>(
+        &mut self,
+        w: &mut csv::Writer<W>,
+        tau: &Vector4<f64>,
+        t: f64,
+    ) -> Result<()> {
+        for i in 0..4 {
+            let v = (f64::from(self.drive.sign[i]) * 1000.0 * tau[i] / self.rated_torque).round();
+            if !(v >= f64::from(i16::MIN) && v <= f64::from(i16::MAX)) {
+                return Err(anyhow!(
+                    "the torque of motor {} at t = {} s, {} N m, is {} per mille of the rated torque {} N m: \
+                     outside the INT16 range of the drives' torque offset (--units counts)",
+                    i + 1,
+                    crate::show::num(t),
+                    crate::show::num(tau[i]),
+                    crate::show::num(v),
+                    crate::show::num(self.rated_torque)
+                ));
+            }
+            w.write_field(self.int.format(v as i16))?;
+        }
+        Ok(())
+    }
+
     /// Writes the header row.
     pub fn write_header<W: Write>(&self, w: &mut csv::Writer<W>) -> Result<()> {
         w.write_record(self.header())?;
         Ok(())
     }
 
-    /// Writes setpoint `i` of `stream` as one row.
-    #[inline]
-    pub fn write_row<P: Trajectory<f64>, W: Write>(
+    /// Computes setpoints `first .. first + n` (n <= [`CHUNK`]) of
+    /// `stream` into the buffers: one block fill of the core, positions
+    /// only or the full state (with the torques when wanted), the values
+    /// of [`Setpoints::at`] bit for bit.
+    fn fill<P: Trajectory<f64>>(
         &mut self,
-        w: &mut csv::Writer<W>,
         stream: &Setpoints<'_, f64, P>,
-        i: u32,
+        first: u32,
+        n: usize,
     ) -> Result<()> {
-        let at = |e: rrss_core::Error| {
+        let (full, torques) = (self.full(), self.torques);
+        let b = &mut self.buf;
+        let out = if full {
+            Columns::Full {
+                t: &mut b.t[..n],
+                pose: &mut b.pose,
+                velocity: &mut b.velocity,
+                acceleration: &mut b.acceleration,
+                q: &mut b.q,
+                qd: &mut b.qd,
+                qdd: &mut b.qdd,
+                motor_torque: torques.then_some(&mut b.motor[..]),
+                arm_torque: torques.then_some(&mut b.arm[..]),
+            }
+        } else {
+            Columns::Positions {
+                t: &mut b.t[..n],
+                pose: &mut b.pose,
+                q: &mut b.q,
+            }
+        };
+        stream.fill(first, out, Separate).map_err(|(i, e)| {
             anyhow!(
                 "setpoint {i} at t = {} s: {e} (the path leaves the workspace between the checked samples)",
                 crate::show::num(stream.time(i))
             )
-        };
-        match self.state {
-            StateCols::Positions => {
-                let Positions { pose, q, .. } = stream.at(i).map_err(at)?;
-                self.time(w, stream, i)?;
-                for k in 0..4 {
-                    self.float(w, pose[k])?;
-                }
-                self.angles(w, &q)?;
-            }
-            StateCols::Full => {
-                let sp: Setpoint<f64> = stream.at(i).map_err(at)?;
-                self.time(w, stream, i)?;
-                for k in 0..4 {
-                    self.float(w, sp.cartesian.pose[k])?;
-                }
-                self.angles(w, &sp.joints.q)?;
-                for k in 0..4 {
-                    self.float(w, sp.cartesian.velocity[k])?;
-                }
-                for k in 0..4 {
-                    self.float(w, sp.cartesian.acceleration[k])?;
-                }
-                self.rates(w, &sp.joints.qd)?;
-                self.rates(w, &sp.joints.qdd)?;
+        })
+    }
+
+    /// Writes buffered setpoint `k`, setpoint `i` of the stream, as one row.
+    #[inline]
+    fn write_buffered<W: Write>(&mut self, w: &mut csv::Writer<W>, k: usize, i: u32) -> Result<()> {
+        let t = self.buf.t[k];
+        let (pose, q) = (self.buf.pose[k], self.buf.q[k]);
+        self.time(w, i, t)?;
+        self.floats(w, &pose)?;
+        self.angles(w, &q)?;
+        if self.state == StateCols::Full {
+            let (v, a) = (self.buf.velocity[k], self.buf.acceleration[k]);
+            let (qd, qdd) = (self.buf.qd[k], self.buf.qdd[k]);
+            self.floats(w, &v)?;
+            self.floats(w, &a)?;
+            self.rates(w, &qd)?;
+            self.rates(w, &qdd)?;
+        }
+        if self.torques {
+            let (motor, arm) = (self.buf.motor[k], self.buf.arm[k]);
+            self.floats(w, &motor)?;
+            self.floats(w, &arm)?;
+            if self.units == Units::Counts {
+                self.permille(w, &motor, t)?;
             }
         }
         w.write_record(None::<&[u8]>)?;
@@ -296,8 +416,9 @@ impl Table {
         let (mut total, mut rows) = (0usize, 0usize);
         for j in 0..k {
             let i = (u64::from(j) * u64::from(n - 1) / u64::from(k.max(2) - 1)) as u32;
+            let i = i.min(n - 1);
             let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
-            if self.write_row(&mut w, stream, i.min(n - 1)).is_ok() {
+            if self.fill(stream, i, 1).is_ok() && self.write_buffered(&mut w, 0, i).is_ok() {
                 if let Ok(bytes) = w.into_inner() {
                     total += bytes.len();
                     rows += 1;
@@ -307,7 +428,8 @@ impl Table {
         (rows > 0).then(|| total as f64 / rows as f64)
     }
 
-    /// Writes every setpoint of `stream`; returns the number of rows.
+    /// Writes every setpoint of `stream`, [`CHUNK`] at a time; returns
+    /// the number of rows.
     pub fn write_path<P: Trajectory<f64>, W: Write>(
         &mut self,
         w: &mut csv::Writer<W>,
@@ -315,13 +437,16 @@ impl Table {
         progress: &ProgressBar,
     ) -> Result<u64> {
         let n = stream.count_total();
-        for i in 0..n {
-            self.write_row(w, stream, i)?;
-            if i % 4096 == 4095 {
-                progress.inc(4096);
+        let mut first = 0u32;
+        while first < n {
+            let m = (n - first).min(CHUNK as u32);
+            self.fill(stream, first, m as usize)?;
+            for k in 0..m {
+                self.write_buffered(w, k as usize, first + k)?;
             }
+            first += m;
+            progress.inc(u64::from(m));
         }
-        progress.inc(u64::from(n % 4096));
         Ok(u64::from(n))
     }
 }

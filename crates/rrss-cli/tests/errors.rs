@@ -532,6 +532,169 @@ const CASES: &[(&[&str], &[&str])] = &[
         &["plot", "--out", "keep.svg", "--units", "counts"],
         &["--units"],
     ),
+    // Jerk and torque limits (issues 13 and 14): named by their flag,
+    // whatever the rule; a torque below the weight is refused.
+    (
+        &["plan", "--torque-max", "-1", "--out", "keep.csv"],
+        &["rrss: --torque-max -1 N m:", "greater than zero"],
+    ),
+    (
+        &[
+            "plan",
+            "--torque-max",
+            "-1",
+            "--kmix",
+            "entropy",
+            "--out",
+            "keep.csv",
+        ],
+        &["rrss: --torque-max -1 N m:", "greater than zero"],
+    ),
+    (
+        &["plan", "--jerk-max", "0", "--out", "keep.csv"],
+        &["rrss: --jerk-max 0 rad/s^3:", "greater than zero"],
+    ),
+    (
+        &[
+            "plan",
+            "--jerk-max",
+            "0",
+            "--kmix",
+            "0.8",
+            "--out",
+            "keep.csv",
+        ],
+        &["rrss: --jerk-max 0 rad/s^3:", "greater than zero"],
+    ),
+    (
+        &["plan", "--jerk-max", "nan", "--out", "keep.csv"],
+        &["rrss: --jerk-max NaN rad/s^3:", "finite"],
+    ),
+    (
+        // 0.05 N m is below the ~0.15 N m that holds the default robot.
+        &["plan", "--torque-max", "0.05", "--out", "keep.csv"],
+        &["rrss: --torque-max 0.05 N m:", "motor torque limit"],
+    ),
+    (
+        &[
+            "plan",
+            "--torque-max",
+            "0.05",
+            "--kmix",
+            "entropy",
+            "--out",
+            "keep.csv",
+        ],
+        &["rrss: --torque-max 0.05 N m:", "against gravity"],
+    ),
+    (
+        &[
+            "plan",
+            "--torque-max",
+            "0.05",
+            "--kmix",
+            "fastest",
+            "--out",
+            "keep.csv",
+        ],
+        &["rrss: --torque-max 0.05 N m:", "against gravity"],
+    ),
+    (
+        &[
+            "plan",
+            "--torque-max",
+            "0.05",
+            "--kmix",
+            "fastest-per-leg",
+            "--out",
+            "keep.csv",
+            "--bound",
+            "b.csv",
+        ],
+        &["rrss: --torque-max 0.05 N m:", "against gravity"],
+    ),
+    (
+        &["plan", "--torque-rms-max", "0.5", "--out", "keep.csv"],
+        &["rrss: --torque-rms-max 0.5 N m:", "needs --cycle"],
+    ),
+    (
+        &[
+            "plan",
+            "--cycle",
+            "--torque-rms-max",
+            "-2",
+            "--out",
+            "keep.csv",
+        ],
+        &["rrss: --torque-rms-max -2 N m:", "greater than zero"],
+    ),
+    (
+        &[
+            "plan",
+            "--cycle",
+            "--dwell",
+            "0.5",
+            "--kmix",
+            "fastest",
+            "--torque-rms-max",
+            "0.01",
+            "--out",
+            "keep.csv",
+        ],
+        &["rrss: --torque-rms-max 0.01 N m:", "holding"],
+    ),
+    (
+        &[
+            "plan", "--kmix", "fastest", "--vmax", "1", "--out", "keep.csv",
+        ],
+        &["rrss: --vmax:", "not allowed"],
+    ),
+    (
+        &["plan", "--kmix", "fastest-leg", "--out", "keep.csv"],
+        &["--kmix", "fastest-per-leg"],
+    ),
+    (
+        &["plan", "--bound", "-", "--out", "keep.csv"],
+        &["rrss: --bound -:", "needs a file"],
+    ),
+    (
+        &["plan", "--bound", "keep.csv", "--out", "keep.csv"],
+        &["rrss: --bound keep.csv:", "--out"],
+    ),
+    (
+        &["plan", "--bound", "b.csv", "--cycle", "--out", "keep.csv"],
+        &["--bound", "--cycle"],
+    ),
+    (
+        &["plan", "--bound", "sub", "--out", "c.csv"],
+        &["rrss: --bound sub: is a directory"],
+    ),
+    (
+        &["moves", "m.csv", "--jerk-max", "-5", "--out", "keep.csv"],
+        &["rrss: --jerk-max -5 rad/s^3:", "greater than zero"],
+    ),
+    (
+        &[
+            "moves",
+            "m.csv",
+            "--torque-rms-max",
+            "0",
+            "--out",
+            "keep.csv",
+        ],
+        &["rrss: --torque-rms-max 0 N m:", "greater than zero"],
+    ),
+    // compare
+    (
+        &["compare", "--jerk-max", "0"],
+        &["rrss: --jerk-max 0 rad/s^3:"],
+    ),
+    (
+        &["compare", "--torque-max", "0.05"],
+        &["rrss: --torque-max 0.05 N m:", "against gravity"],
+    ),
+    (&["compare", "--to", "5,0,-0.45"], &["--to", "unreachable"]),
+    (&["compare", "--qd-max", "-1"], &["rrss: --qd-max"]),
     // no subcommand
     (&[], &["a subcommand is required"]),
     (&["--robot", "m.csv"], &["a subcommand is required"]),

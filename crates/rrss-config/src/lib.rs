@@ -100,7 +100,8 @@ pub struct RobotFile {
     /// (m) and branch.
     pub limits: RobotLimits<f64>,
     /// `[arm_limits]`: arm velocity (rad/s) and acceleration (rad/s^2)
-    /// limits of the constrained k_mix rule.
+    /// limits, and optionally jerk (rad/s^3) and motor torque (N m)
+    /// limits, of the constrained k_mix rule and the fastest searches.
     pub arm_limits: ArmLimits<f64>,
     /// `[drive]`: gear, encoder counts per motor turn, counting direction
     /// and zero of each axis.
@@ -379,7 +380,8 @@ impl RobotFile {
                 "[geometry]" => Some("# Dimensions in the paper's symbols: R1, R2, L1, L2 (m), zeta1..3 (rad)."),
                 "[limits]" => Some(limits_comment.as_str()),
                 "[arm_limits]" => {
-                    Some("# Arm angular velocity (rad/s) and acceleration (rad/s^2) limits of the constrained k_mix rule.")
+                    Some("# Arm angular velocity (rad/s) and acceleration (rad/s^2) limits of the constrained k_mix rule\n\
+                          # and the fastest searches; optional: qddd_max (arm jerk, rad/s^3), torque_max (N m, motor shaft).")
                 }
                 "[drive]" => Some(
                     "# counts = sign * (alpha - zero_offset) * gear_ratio * counts_per_rev / (2 pi), per axis 1..4;\n\
