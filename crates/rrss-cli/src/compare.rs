@@ -26,7 +26,7 @@ use crate::setup::{
 };
 use crate::show::num;
 use anyhow::{anyhow, Result};
-use rrss_core::{Accelerations, KMixRule, Setpoint, Setpoints, Trajectory};
+use rrss_core::{Accelerations, KMixRule, Limit, Setpoint, Setpoints, Trajectory};
 use serde::Serialize;
 
 /// The comparison's arm jerk limit when neither a flag nor the robot
@@ -58,6 +58,9 @@ struct Row {
     binding: Option<&'static str>,
     /// The limits the plan exceeds, by their parameters.
     exceeded: Vec<&'static str>,
+    /// How much each exceeded limit is exceeded by (text only).
+    #[serde(skip)]
+    excess: Vec<String>,
     /// Time-optimal bound of the row's own path (s).
     bound_s: Option<f64>,
     jerk_limited: bool,
@@ -80,6 +83,7 @@ impl Row {
             rms_torque_nm: None,
             binding: None,
             exceeded: Vec::new(),
+            excess: Vec::new(),
             bound_s: None,
             jerk_limited: true,
             infeasible: None,
@@ -94,11 +98,26 @@ impl Row {
         rule: &RuleSetup,
     ) -> Row {
         let peaks = &p.sel.peaks;
-        let mut exceeded: Vec<&'static str> =
-            rule.arms.exceeded(peaks).map(|l| l.param().name).collect();
+        let arms = &rule.arms;
+        let mut exceeded = Vec::new();
+        let mut excess = Vec::new();
+        for limit in arms.exceeded(peaks) {
+            let (peak, max) = match limit {
+                Limit::ArmVelocity => (Some(peaks.qd), Some(arms.qd_max)),
+                Limit::ArmAcceleration => (Some(peaks.qdd), Some(arms.qdd_max)),
+                Limit::ArmJerk => (peaks.qddd.map(|j| j.value), arms.qddd_max),
+                _ => (peaks.torque.map(|t| t.value), arms.torque_max),
+            };
+            exceeded.push(limit.param().name);
+            excess.push(match peak.zip(max) {
+                Some((p, m)) => format!("{} by {} %", limit.param(), num(100.0 * (p / m - 1.0))),
+                None => limit.param().to_string(),
+            });
+        }
         if let (Some(cl), Some(z)) = (&rule.clearance, a.lowest_z) {
             if z < cl.z_min {
                 exceeded.push("z_min");
+                excess.push(format!("z_min (lowest z {} m)", num(z)));
             }
         }
         Row {
@@ -116,6 +135,7 @@ impl Row {
             rms_torque_nm: Some(a.duty.rms_torque().max()),
             binding: p.search.map(|s| s.binding.param().name),
             exceeded,
+            excess,
             bound_s: Some(a.bound),
             ..Row::empty(row, method)
         }
@@ -227,10 +247,10 @@ pub fn run(ctx: &Ctx, args: &CompareArgs) -> Result<()> {
     };
     let law = spec.lift.law.name();
     let methods = [
-        format!("paper: {law} at {accelerations}, k_mix by entropy"),
-        format!("constrained k_mix, {law} at {accelerations}"),
-        "fastest: k_mix and one acceleration".to_string(),
-        "fastest: k_mix and per-leg accelerations".to_string(),
+        format!("paper: {law} {accelerations}, entropy"),
+        format!("constrained, {law} {accelerations}"),
+        "fastest, one acceleration".to_string(),
+        "fastest, per-leg accelerations".to_string(),
     ];
     let mut rows = Vec::new();
     let mut per_leg = None;
@@ -251,7 +271,7 @@ pub fn run(ctx: &Ctx, args: &CompareArgs) -> Result<()> {
         };
         rows.push(row);
     }
-    let method = "time-optimal bound of d's path (bang-bang, not jerk-limited)".to_string();
+    let method = "time-optimal bound of d's path".to_string();
     let bound_row = match &per_leg {
         Some(p) => {
             let mut nodes = Vec::new();
@@ -359,22 +379,23 @@ fn text(r: &Report) -> String {
             _ => String::new(),
         }
     );
+    let w = r.rows.iter().map(|row| row.method.len()).max().unwrap_or(6);
     s += &format!(
-        "{:<3}  {:<48}  {:>8}  {:>6}  {:>24}  {:>8}  {:>10}  {:>11}  {:>11}  {:>10}  {}\n",
+        "{:<3}  {:<w$}  {:>8}  {:>6}  {:>20}  {:>8}  {:>10}  {:>11}  {:>11}  {:>10}  {}\n",
         "row",
         "method",
         "time_s",
         "k_mix",
-        "a_max_m_s2 (l/t/d)",
+        "a_m_s2 (l/t/d)",
         "qd_rad_s",
         "qdd_rad_s2",
         "qddd_rad_s3",
         "tau_peak_Nm",
         "tau_rms_Nm",
-        "binding"
+        "binding; exceeded"
     );
     for row in &r.rows {
-        s += &format!("{:<3}  {:<48}  ", row.row, row.method);
+        s += &format!("{:<3}  {:<w$}  ", row.row, row.method);
         let Some(t) = row.duration_s else {
             s += &format!(
                 "no plan: {}\n",
@@ -391,14 +412,19 @@ fn text(r: &Report) -> String {
         } else {
             "unbounded".into()
         };
-        let binding = match (row.binding, row.exceeded.is_empty(), row.jerk_limited) {
-            (_, _, false) => format!("(peaks sampled every {} s)", num(r.bound_sampling_s)),
-            (Some(b), true, _) => b.to_string(),
-            (None, true, _) => "-".to_string(),
-            (_, false, _) => format!("exceeds {}", row.exceeded.join(", ")),
+        let mut binding = match (row.binding, row.jerk_limited) {
+            (_, false) => format!(
+                "- (bang-bang, not jerk-limited; peaks sampled every {} s)",
+                num(r.bound_sampling_s)
+            ),
+            (Some(b), true) => b.to_string(),
+            (None, true) => "-".to_string(),
         };
+        if !row.excess.is_empty() {
+            binding += &format!("; exceeds {}", row.excess.join(", "));
+        }
         s += &format!(
-            "{t:>8.5}  {:>6}  {a:>24}  {:>8}  {:>10}  {jerk:>11}  {:>11}  {:>10}  {binding}\n",
+            "{t:>8.5}  {:>6}  {a:>20}  {:>8}  {:>10}  {jerk:>11}  {:>11}  {:>10}  {binding}\n",
             f(row.k_mix, 4),
             f(row.peak_qd_rad_s, 4),
             f(row.peak_qdd_rad_s2, 2),

@@ -572,7 +572,7 @@ impl Summary {
         }
         let m = &self.motors;
         s += &format!(
-            "  motors           {:<24} {:<24} {:<13} over {:.6} s\n",
+            "  motors           {:<26} {:<26} {:<13} over {:.6} s\n",
             "peak torque", "RMS torque", "peak speed", m.duration_s
         );
         let ratings = [
@@ -586,7 +586,7 @@ impl Summary {
             format!("{} rad/s", num(m.max_speed_rad_s)),
         ];
         s += &format!(
-            "    ratings        {:<24} {:<24} {}\n",
+            "    ratings        {:<26} {:<26} {}\n",
             ratings[0], ratings[1], ratings[2]
         );
         for r in &m.per_motor {
@@ -608,7 +608,7 @@ impl Summary {
                 ),
             ];
             s += &format!(
-                "    motor {}        {:<24} {:<24} {}\n",
+                "    motor {}        {:<26} {:<26} {}\n",
                 r.motor, cells[0], cells[1], cells[2]
             );
         }
