@@ -185,6 +185,12 @@ fn check_extension(out: &Path) -> Result<()> {
 
 pub fn run(ctx: &Ctx, args: &PlotArgs) -> Result<()> {
     check_extension(&args.out)?;
+    if let (Some(r), false) = (args.kmix.torque_rms_max, args.cycle) {
+        return Err(anyhow!(
+            "--torque-rms-max {} N m: the RMS torque limit is over a whole cycle, dwells included: it needs --cycle",
+            crate::show::num(r)
+        ));
+    }
     let job = Job::plan(ctx, &args.mv, &args.law, &args.kmix)?;
     let (fwd, explain, spec) = (&job.fwd, &job.explain, &job.spec);
     let scale = match args.units {

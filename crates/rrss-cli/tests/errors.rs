@@ -684,6 +684,22 @@ const CASES: &[(&[&str], &[&str])] = &[
         ],
         &["rrss: --torque-rms-max 0 N m:", "greater than zero"],
     ),
+    (
+        &["plot", "--out", "keep.svg", "--torque-rms-max", "1"],
+        &["rrss: --torque-rms-max 1 N m:", "needs --cycle"],
+    ),
+    (
+        &[
+            "plot",
+            "--out",
+            "keep.svg",
+            "--kmix",
+            "fastest",
+            "--jerk-max",
+            "-1",
+        ],
+        &["rrss: --jerk-max -1 rad/s^3:"],
+    ),
     // compare
     (
         &["compare", "--jerk-max", "0"],
