@@ -533,13 +533,18 @@ impl Summary {
         }
         s += &format!("  total time       {:.6} s\n", self.duration_s);
         let b = &self.bound;
+        let l = &self.limits;
         s += &format!(
-            "  time-optimal     {:.6} s on the same path within the arm velocity, acceleration and motor torque \
-             limits (bang-bang: not jerk-limited); total/bound = {:.4}\n",
-            b.duration_s, b.ratio
+            "  time-optimal     {:.6} s on the same path within {} rad/s, {} rad/s^2{} (bang-bang: not \
+             jerk-limited); total/bound = {:.4}\n",
+            b.duration_s,
+            num(l.qd_max_rad_s),
+            num(l.qdd_max_rad_s2),
+            l.torque_max_nm
+                .map_or(String::new(), |t| format!(", {} N m", num(t))),
+            b.ratio
         );
         let p = &self.peaks;
-        let l = &self.limits;
         s += &format!(
             "  peak arm vel     {:.4} rad/s (chain {}, t = {:.6} s), limit {} rad/s\n",
             p.qd_rad_s, p.qd_chain, p.qd_time_s, l.qd_max_rad_s
