@@ -397,9 +397,14 @@ impl Explain {
     /// `name: message`, or `context: message` when no name is known; the
     /// core's error stays readable behind it ([`Explained`]).
     pub fn err(&self, e: Error, context: &str) -> anyhow::Error {
+        self.err_then(e, context, "")
+    }
+
+    /// [`Explain::err`] with `after` appended to the core's message.
+    pub fn err_then(&self, e: Error, context: &str, after: &str) -> anyhow::Error {
         let text = match self.name_of(&e) {
-            Some(name) => format!("{name}: {e}"),
-            None => format!("{context}: {e}"),
+            Some(name) => format!("{name}: {e}{after}"),
+            None => format!("{context}: {e}{after}"),
         };
         anyhow::Error::new(Explained { text, core: e })
     }
@@ -568,15 +573,21 @@ pub fn plan_move(
         }
     }
     let legs = GateLegs::plan(mv, spec).map_err(|e| explain.err(e, "planning the move"))?;
-    let failed = |e: Error, context: &str| match first_failure(robot, &legs) {
-        Some(place) => anyhow!("{context}: {e}; {place}"),
-        None => explain.err(e, context),
+    // A limit the constrained rule cannot keep is broken at every grid
+    // point: say so.
+    let grid = |e: &Error, kmix: &KMix<f64>| match (e, kmix) {
+        (Error::Infeasible { .. }, KMix::Constrained(_)) => " for every k_mix of the grid, up to 1",
+        _ => "",
+    };
+    let failed = |e: Error, context: &str, after: &str| match first_failure(robot, &legs) {
+        Some(place) => anyhow!("{context}: {e}{after}; {place}"),
+        None => explain.err_then(e, context, after),
     };
     let kmix = match rule.rule {
         Rule::KMix(k) => k,
         Rule::Fastest(a) => {
             let found = fastest_move(robot, mv, spec, &rule.arms, rule.clearance.as_ref(), a)
-                .map_err(|e| failed(e, "searching the fastest move"))?;
+                .map_err(|e| failed(e, "searching the fastest move", ""))?;
             let f = found.fastest;
             let search = Search {
                 accelerations: a,
@@ -600,8 +611,10 @@ pub fn plan_move(
         let n = kmix::grid_len(&legs, rule.dk).map_err(|e| explain.err(e, "k_mix grid"))?;
         rows = vec![SweepRow::default(); n];
     }
-    let sel = kmix::select(robot, &legs, &kmix, rule.dk, &mut rows)
-        .map_err(|e| failed(e, "choosing k_mix (the path between pick and place)"))?;
+    let sel = kmix::select(robot, &legs, &kmix, rule.dk, &mut rows).map_err(|e| {
+        let after = grid(&e, &kmix);
+        failed(e, "choosing k_mix (the path between pick and place)", after)
+    })?;
     if sel.peaks.qddd.is_none() || sel.peaks.torque.is_none() {
         // The constrained rule follows only the peaks it has limits for.
         return Planned::of_plan(ctx, sel.plan, *spec, None, explain);
@@ -644,7 +657,6 @@ pub fn bound_of<'a>(
              (holding the robot against gravity alone exceeds it somewhere on the path)",
             rule.names.torque
         ),
-        // The bound's own Infeasible is not the grid's: say what it is.
         Some(limit) => anyhow!(
             "{}: the time-optimal bound: no timing of the path was found within the {limit} \
              (the path's scales may be beyond the bound's numerics)",

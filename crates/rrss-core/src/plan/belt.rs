@@ -324,8 +324,8 @@ pub struct MoveSpec<T> {
 /// is at `to` then and moves at `moving` (m/s), ending on it with the
 /// velocity `v1` (the target's own to grip it, or 0 to place): module
 /// docs. Errors of the gate (a descent below 0, a bad spec) name their
-/// parameter; [`Error::NoConvergence`] when no intercept is found within
-/// the iteration bounds.
+/// parameter; a target the robot cannot catch within the bracket's
+/// doublings is [`Error::OutOfRange`] on `moving`.
 pub fn intercept<T: Real>(
     from: &Vector4<T>,
     v0: Vector2<T>,
@@ -362,7 +362,10 @@ pub fn intercept<T: Real>(
         let mut doublings = 0;
         while g_hi > T::zero() {
             if doublings == MAX_BRACKET {
-                return Err(Error::NoConvergence);
+                return Err(Error::out_of_range(
+                    "moving",
+                    "runs away faster than the robot can follow: no intercept",
+                ));
             }
             (lo, g_lo) = (hi, g_hi);
             hi = hi + hi;
