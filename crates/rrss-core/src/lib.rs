@@ -58,6 +58,6 @@ pub use plan::{
 pub use real::Real;
 pub use robot::{
     Bodies, Branch, Conditioning, Drive, Dynamics, ForwardOptions, Geometry, JointState, Motor,
-    Robot, RobotLimits, Torques,
+    Reach, Robot, RobotLimits, Torques,
 };
 pub use stream::{Columns, Cycle, Move, Positions, Sequence, Setpoint, Setpoints, Trajectory};

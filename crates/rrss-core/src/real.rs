@@ -71,3 +71,10 @@ pub(crate) fn finite_vector<T: Real>(
         Err(crate::Error::non_finite(param))
     }
 }
+
+/// NaN of the scalar type (the value of a quantity that cannot be
+/// computed).
+#[inline(always)]
+pub(crate) fn nan<T: Real>() -> T {
+    c(f64::NAN)
+}

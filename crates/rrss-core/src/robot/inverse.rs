@@ -250,7 +250,10 @@ impl<T: Real> Robot<T> {
     /// the joint limits. Parallel singularities are not checked here (this
     /// is the hot path of the setpoint stream) but by
     /// [`Robot::inverse_checked`], [`Robot::joint_state`] and therefore by
-    /// every k_mix selection, which samples the whole path.
+    /// every k_mix selection, which samples the whole path: so this
+    /// returns angles for some poses the planner refuses. Whether a pose
+    /// is reachable, by the planner's checks, is [`Robot::reach`]
+    /// (many at once: [`Robot::inverse_many_checked`]).
     ///
     /// ```
     /// use rrss_core::Robot;

@@ -191,7 +191,8 @@ impl<T: Real> Robot<T> {
     }
 
     /// Arm angles for pose `x` with every check, the parallel-singularity
-    /// margin included: the robot's reachability test.
+    /// margin included: the robot's reachability test, failing where
+    /// [`Robot::reach`] names a failed check (with that check's error).
     pub fn inverse_checked(&self, x: &Vector4<T>) -> Result<Vector4<T>, Error> {
         let z = Vector4::zeros();
         Ok(self.joint_state(x, &z, &z)?.q)
