@@ -49,6 +49,12 @@ pub enum Command {
     /// Draw a move as SVG: end-effector path (side and top view) and the arms' angle, velocity, acceleration.
     #[command(allow_negative_numbers = true)]
     Plot(PlotArgs),
+    /// Map the workspace (reachable cells, rotation range, conditioning) as CSV and SVG, with the inscribed cylinder.
+    #[command(allow_negative_numbers = true)]
+    Workspace(crate::workspace::WorkspaceArgs),
+    /// Search the robot's dimensions for the largest cylinder or rotation range (seeded, reproducible).
+    #[command(allow_negative_numbers = true)]
+    Synth(crate::synth::SynthArgs),
 }
 
 #[derive(Debug, Args)]

@@ -8,6 +8,7 @@
 #![forbid(unsafe_code)]
 
 mod args;
+mod heatmap;
 mod interrupt;
 mod kmix;
 mod laws;
@@ -18,7 +19,9 @@ mod plot;
 mod setup;
 mod show;
 mod summary;
+mod synth;
 mod table;
+mod workspace;
 
 use args::{Cli, Command};
 use clap::Parser;
@@ -49,6 +52,8 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Kmix(a) => kmix::run(&ctx, a),
         Command::Laws(a) => laws::run(&ctx, a),
         Command::Plot(a) => plot::run(&ctx, a),
+        Command::Workspace(a) => workspace::run(&ctx, a),
+        Command::Synth(a) => synth::run(&ctx, a),
     }
 }
 
@@ -64,7 +69,7 @@ fn clap_exit(e: clap::Error) -> ExitCode {
         ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand => {
             let _ = writeln!(
                 io::stderr(),
-                "rrss: a subcommand is required: robot, plan, moves, kmix, laws or plot (see rrss --help)"
+                "rrss: a subcommand is required: robot, plan, moves, kmix, laws, plot, workspace or synth (see rrss --help)"
             );
             ExitCode::from(2)
         }
@@ -89,7 +94,19 @@ fn one_line(rendered: &str) -> String {
         .collect();
     let sub = std::env::args()
         .skip(1)
-        .find(|a| ["robot", "plan", "moves", "kmix", "laws", "plot"].contains(&a.as_str()))
+        .find(|a| {
+            [
+                "robot",
+                "plan",
+                "moves",
+                "kmix",
+                "laws",
+                "plot",
+                "workspace",
+                "synth",
+            ]
+            .contains(&a.as_str())
+        })
         .map_or(String::new(), |s| format!("{s} "));
     format!("{} (see rrss {sub}--help)", words.join(" "))
 }

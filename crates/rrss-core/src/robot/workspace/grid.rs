@@ -29,7 +29,10 @@ impl<T: Real> Axis<T> {
         if !(max >= min) {
             return Err(Error::out_of_range(name, "range must have min <= max"));
         }
-        let intervals = ((max - min) / step).ceil();
+        // A range that is a whole number of steps to rounding (0.2 / 0.01
+        // = 20.000000000000004) takes that number.
+        let ratio = (max - min) / step;
+        let intervals = (ratio - ratio * T::default_epsilon() * c(8.0)).ceil();
         if !(intervals < c(crate::robot::workspace::MAX_CELLS as f64)) {
             return Err(Error::out_of_range(
                 "step",
