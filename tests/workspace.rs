@@ -864,3 +864,108 @@ fn the_workspace_functions_run_in_f32() {
     .unwrap();
     assert!((r.max as f64 - r64.max).abs() < 1e-3 && (r.min as f64 - r64.min).abs() < 1e-3);
 }
+
+/// The candidate default robot of issue 18, item 4 (docs/workspace.md,
+/// docs/robot-candidate.toml), found by `rrss synth` and rounded.
+fn candidate() -> Robot<f64> {
+    let g = Geometry {
+        r1: 0.17,
+        r2: 0.10,
+        l1: 0.20,
+        l2: 0.45,
+        zeta1: 140f64.to_radians(),
+        zeta2: (-25f64).to_radians(),
+        zeta3: 0.0,
+    };
+    Robot::try_new(g, RobotLimits::default()).unwrap()
+}
+
+#[test]
+fn the_candidate_robot_meets_the_goals_of_item_4_and_the_default_does_not() {
+    let quarter = std::f64::consts::FRAC_PI_4;
+    let z = RobotLimits::<f64>::default().work_plane_z;
+    let gate = |phi: f64, from: f64, to: f64| {
+        let (x, y) = (0.15 * phi.cos(), 0.15 * phi.sin());
+        GateMove {
+            pick: Vector4::new(-x, -y, z, from),
+            place: Vector4::new(x, y, z, to),
+            lift: 0.025,
+        }
+    };
+    let turns = [
+        (0.0, 0.0),
+        (-quarter, quarter),
+        (quarter, -quarter),
+        (quarter, quarter),
+        (-quarter, -quarter),
+    ];
+    let (robot, default) = (candidate(), Robot::default());
+    for d in 0..8 {
+        let phi = (45.0 * d as f64).to_radians();
+        for (from, to) in turns {
+            let g = gate(phi, from, to);
+            assert_eq!(
+                plans(&robot, &g),
+                Ok(()),
+                "300 mm at {} deg, theta {from} to {to}",
+                45 * d
+            );
+            // And no pose of the unblended gate's three straight legs,
+            // walked in 300 steps each (1 mm and 0.005 rad or finer),
+            // fails the independent check.
+            for (a, b) in [
+                (g.pick, g.pick + Vector4::new(0.0, 0.0, 0.025, 0.0)),
+                (
+                    g.pick + Vector4::new(0.0, 0.0, 0.025, 0.0),
+                    g.place + Vector4::new(0.0, 0.0, 0.025, 0.0),
+                ),
+                (g.place + Vector4::new(0.0, 0.0, 0.025, 0.0), g.place),
+            ] {
+                for k in 0..=300 {
+                    let x = a + (b - a) * (k as f64 / 300.0);
+                    assert!(truly_ok(&robot, &x), "{x:?}");
+                }
+            }
+        }
+    }
+    // The default robot fails the diagonal at 135 degrees (issue 18).
+    assert!(plans(&default, &gate(135f64.to_radians(), 0.0, 0.0)).is_err());
+    // Over the standard move's span, in every direction: +-45 degrees and
+    // more, checked on the span's sampled points and at random ones.
+    let span = Cylinder {
+        radius: 0.15,
+        z_bottom: z,
+        z_top: z + 0.025,
+    };
+    let rot = cylinder_rotation(
+        &robot,
+        &span,
+        &CylinderSampling::default(),
+        0.0,
+        &RotationSearch::default(),
+        None,
+    )
+    .unwrap()
+    .unwrap();
+    assert!(rot.min < -quarter && rot.max > quarter, "{rot:?}");
+    let mut rng = Rng::new(4);
+    let sym = RotationRange {
+        min: -quarter,
+        max: quarter,
+    };
+    assert_eq!(
+        failures(&robot, &span, &sym, Some(20.0), 5_000, &mut rng),
+        0
+    );
+    assert_eq!(
+        cylinder_rotation(
+            &default,
+            &span,
+            &CylinderSampling::default(),
+            0.0,
+            &RotationSearch::default(),
+            None
+        ),
+        Ok(None)
+    );
+}

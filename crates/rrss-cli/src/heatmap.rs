@@ -50,8 +50,9 @@ fn viridis(t: f64) -> RGBColor {
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
-/// The value a continuous map shows at cell `k` (NaN: none).
-fn value(q: Quantity, c: &Cell<f64>, range: Option<&RotationRange<f64>>) -> f64 {
+/// The value a continuous map shows at cell `k` (NaN: none); the
+/// rotation is the half-range about the grid's angle `theta0`.
+fn value(q: Quantity, c: &Cell<f64>, range: Option<&RotationRange<f64>>, theta0: f64) -> f64 {
     if !c.reach.is_ok() {
         return f64::NAN;
     }
@@ -60,7 +61,7 @@ fn value(q: Quantity, c: &Cell<f64>, range: Option<&RotationRange<f64>>) -> f64 
         Quantity::Transmission => c.transmission,
         Quantity::Parallel => c.parallel,
         Quantity::Condition => c.condition,
-        Quantity::Rotation => range.map_or(f64::NAN, |r| r.width().to_degrees()),
+        Quantity::Rotation => range.map_or(f64::NAN, |r| r.half_width_about(theta0).to_degrees()),
     }
 }
 
@@ -81,7 +82,7 @@ fn label(q: Quantity) -> &'static str {
         Quantity::Transmission => "smallest transmission index",
         Quantity::Parallel => "parallel index (normalized |det Jx|)",
         Quantity::Condition => "condition number of J",
-        Quantity::Rotation => "rotation range width (deg)",
+        Quantity::Rotation => "rotation +-h about theta (h, deg)",
     }
 }
 
@@ -115,7 +116,7 @@ pub fn render(
         if nv > 1 { grid.v.step() } else { 0.01 },
     );
     let values: Vec<f64> = (0..cells.len())
-        .map(|k| value(q, &cells[k], ranges.and_then(|r| r[k].as_ref())))
+        .map(|k| value(q, &cells[k], ranges.and_then(|r| r[k].as_ref()), grid.theta))
         .collect();
     let (lo, hi) = values
         .iter()

@@ -11,7 +11,8 @@ use anyhow::{anyhow, Result};
 use clap::Args;
 use nalgebra::Vector3;
 use rrss_core::robot::workspace::{
-    self as ws, Axis, Cell, Cylinder, CylinderSearch, Grid, Plane, RotationRange, RotationSearch,
+    self as ws, Axis, Cell, Cylinder, CylinderSampling, CylinderSearch, Grid, Plane, RotationRange,
+    RotationSearch,
 };
 use rrss_core::{Error, Reach};
 use serde::Serialize;
@@ -232,6 +233,11 @@ struct Report {
     condition: Extremes,
     /// Rotation range about theta at (0, 0, work plane).
     centre_rotation: Option<RangeOut>,
+    /// Rotation range about theta that every sampled point of the
+    /// standard move's span reaches: the cylinder of radius 0.15 m (the
+    /// 300 mm gate in any direction through the centre) from the work
+    /// plane to 0.025 m above it.
+    span_rotation: Option<RangeOut>,
     rotation_step_rad: f64,
     cylinder: Option<CylinderOut>,
 }
@@ -294,6 +300,16 @@ impl Report {
                 num(self.rotation_step_rad)
             ),
             None => "  rotation at (0, 0, work plane)  none: not reachable at theta\n".into(),
+        };
+        s += &match &self.span_rotation {
+            Some(r) => format!(
+                "  rotation over the standard span (radius 0.15 m, work plane to +0.025 m)  {}..{} rad ({:.1}..{:.1} deg)\n",
+                num(r.theta_min_rad),
+                num(r.theta_max_rad),
+                r.theta_min_rad.to_degrees(),
+                r.theta_max_rad.to_degrees()
+            ),
+            None => "  rotation over the standard span (radius 0.15 m, work plane to +0.025 m)  none: not every point is reachable at theta\n".into(),
         };
         s += &match &self.cylinder {
             Some(c) => format!(
@@ -407,8 +423,26 @@ pub fn run(ctx: &Ctx, a: &WorkspaceArgs) -> Result<()> {
     let work = robot.limits().work_plane_z;
     let centre = ws::rotation_range(robot, &Vector3::new(0.0, 0.0, work), a.theta, &search)
         .map_err(|e| anyhow!("--theta: {e}"))?;
+    let span = Cylinder {
+        radius: 0.15,
+        z_bottom: work,
+        z_top: work + 0.025,
+    };
+    let span = ws::cylinder_rotation(
+        robot,
+        &span,
+        &CylinderSampling::default(),
+        a.theta,
+        &search,
+        None,
+    )
+    .map_err(|e| anyhow!("--theta: {e}"))?;
     let cylinder = cylinder(ctx, a)?;
-    let report = summarize(ctx, &grid, &cells, centre, &search, cylinder, a);
+    let mut report = summarize(ctx, &grid, &cells, centre, &search, cylinder, a);
+    report.span_rotation = span.map(|r| RangeOut {
+        theta_min_rad: r.min,
+        theta_max_rad: r.max,
+    });
     if csv_to_stdout || a.out.is_some() {
         write_csv(a.out.as_deref(), &grid, &cells, ranges.as_deref())?;
     }
@@ -508,6 +542,7 @@ fn summarize(
             theta_min_rad: r.min,
             theta_max_rad: r.max,
         }),
+        span_rotation: None,
         rotation_step_rad: search.step,
         cylinder: cylinder.map(|(c, t)| CylinderOut {
             radius_m: c.radius,

@@ -123,6 +123,28 @@ fn every_row_of_the_map_is_the_cores_verdict() {
         centre.max
     );
     assert!(summary["cylinder"]["radius_m"].as_f64().unwrap() > 0.0);
+    // The standard move's span: the core's rotation range over it.
+    let span = rrss_core::robot::workspace::Cylinder {
+        radius: 0.15,
+        z_bottom: -0.45,
+        z_top: -0.425,
+    };
+    let want = rrss_core::robot::workspace::cylinder_rotation(
+        &robot,
+        &span,
+        &Default::default(),
+        0.2,
+        &search,
+        None,
+    )
+    .unwrap();
+    match want {
+        None => assert!(summary["span_rotation"].is_null()),
+        Some(r) => assert_eq!(
+            summary["span_rotation"]["theta_max_rad"].as_f64().unwrap(),
+            r.max
+        ),
+    }
     // The heat map is SVG with one rectangle per run of a colour.
     let svg = fs::read_to_string(dir.path().join("map.svg")).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
