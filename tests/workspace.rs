@@ -99,7 +99,7 @@ fn reach_agrees_with_an_independent_check_of_every_limit() {
     let robot = Robot::default();
     let mut rng = Rng::new(181);
     let mut seen = [0usize; 5];
-    for _ in 0..cases(100_000) / 4 {
+    for _ in 0..(cases(100_000) / 4).max(5_000) {
         let x = random_pose(&mut rng);
         let ours = robot.reach(&x).unwrap();
         seen[ours.code() as usize] += 1;
@@ -149,16 +149,25 @@ fn plans(robot: &Robot<f64>, gate: &GateMove<f64>) -> Result<(), Error> {
     kmix::select(robot, &legs, &rule, kmix::DEFAULT_DK, &mut []).map(|_| ())
 }
 
+/// Plans `gate` unblended (k_mix = 1): the planner's kinematic checks of
+/// the whole path (its samples and arm peaks) without arm limits, which
+/// a tiny move next to a singularity may exceed.
+fn plans_kinematically(robot: &Robot<f64>, gate: &GateMove<f64>) -> Result<(), Error> {
+    let spec = GateSpec::uniform(Law::corrected345(), 25.0);
+    let legs = GateLegs::plan(gate, &spec)?;
+    kmix::select(robot, &legs, &KMix::Fixed(1.0), kmix::DEFAULT_DK, &mut []).map(|_| ())
+}
+
 /// The acceptance property of issue 18, at a pose `x` with its map
 /// status `status`: reachable by the map exactly when the checked IK
 /// succeeds and the planner plans a move standing there and a short move
-/// through it. A short move through a reachable pose may cross the
+/// through it (unblended, without arm limits: [`plans_kinematically`]). A short move through a reachable pose may cross the
 /// boundary; then its failure must be explained by an unreachable pose
 /// of the map on its segment. Returns whether that happened.
 fn acceptance(robot: &Robot<f64>, x: &Vector4<f64>, status: Reach, rng: &mut Rng) -> bool {
     let ik = robot.inverse_checked(x);
     assert_eq!(ik.is_ok(), status.is_ok(), "IK vs map at {x:?}");
-    let stand = plans(robot, &standing_move(x));
+    let stand = plans_kinematically(robot, &standing_move(x));
     assert_eq!(stand.err(), status.error(), "standing move vs map at {x:?}");
     // 20 um across in a random horizontal direction, turning 1 mrad.
     let phi = rng.range(0.0, 2.0 * PI);
@@ -174,7 +183,7 @@ fn acceptance(robot: &Robot<f64>, x: &Vector4<f64>, status: Reach, rng: &mut Rng
         robot.reach(&y).unwrap().is_ok()
     };
     let all_ok = (0..=200).all(on_segment);
-    match plans(robot, &through) {
+    match plans_kinematically(robot, &through) {
         Ok(()) => {
             // The planner checks the ends; a pose between its samples
             // that fails can only be one within the 20 um of a boundary.
@@ -245,7 +254,7 @@ fn a_pose_is_reachable_on_the_map_exactly_when_ik_and_the_planner_agree() {
         }
     }
     // And random poses.
-    for _ in 0..cases(100_000) / 50 {
+    for _ in 0..(cases(100_000) / 50).max(100) {
         let x = random_pose(&mut rng);
         let status = cell(&robot, &x).unwrap().reach;
         crossed += acceptance(&robot, &x, status, &mut rng) as usize;
@@ -495,7 +504,7 @@ fn rotation_ranges_match_a_brute_force_scan() {
     let fine = search.step / 20.0;
     let mut rng = Rng::new(45);
     let mut tested = 0;
-    while tested < cases(100_000) / 2_000 {
+    while tested < (cases(100_000) / 2_000).max(10) {
         let p = Vector3::new(
             rng.range(-0.3, 0.3),
             rng.range(-0.3, 0.3),

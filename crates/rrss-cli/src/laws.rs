@@ -73,7 +73,7 @@ fn row(ctx: &Ctx, law: Law<f64>, args: &LawsArgs, at: &Vector4<f64>) -> Result<R
     };
     let robot = ctx.robot();
     for (p, what) in [(&up.pick, "start"), (&up.place, "end")] {
-        robot.inverse(p).map_err(|e| {
+        robot.inverse_checked(p).map_err(|e| {
             anyhow!(
                 "--at/--distance: the {what} of the vertical move {} is not reachable: {e} (robot: {})",
                 pose_str(p),

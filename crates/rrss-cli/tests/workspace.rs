@@ -315,3 +315,26 @@ fn synth_errors_name_their_flag() {
         );
     }
 }
+
+#[test]
+fn laws_refuses_a_start_the_planner_refuses_naming_the_check() {
+    // Issue 18: the parallel-singular pose the IK alone accepted.
+    let dir = tempfile::tempdir().unwrap();
+    let a = rrss(dir.path())
+        .args([
+            "laws",
+            "--distance",
+            "0.025",
+            "--amax",
+            "25",
+            "--at",
+            "0.0849,-0.0849,-0.45",
+        ])
+        .assert()
+        .code(2);
+    let err = String::from_utf8(a.get_output().stderr.clone()).unwrap();
+    assert!(
+        err.contains("the start of the vertical move") && err.contains("parallel singularity"),
+        "{err}"
+    );
+}
