@@ -162,8 +162,10 @@ fn build_grid(ctx: &Ctx, a: &WorkspaceArgs) -> Result<Grid<f64>> {
         Some(p) if p == "step" => anyhow!("--step {}: {e}", num(a.step)),
         _ => anyhow!("{axis}: {e}"),
     };
+    let (_, vname, _) = plane.names();
     let u = Axis::with_step(urange.0, urange.1, a.step, "x").map_err(|e| step_flag(e, names.0))?;
-    let v = Axis::with_step(vrange.0, vrange.1, a.step, "y").map_err(|e| step_flag(e, names.1))?;
+    let v =
+        Axis::with_step(vrange.0, vrange.1, a.step, vname).map_err(|e| step_flag(e, names.1))?;
     let grid = Grid {
         plane,
         u,

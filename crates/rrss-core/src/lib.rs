@@ -13,7 +13,8 @@
 //!   acceleration, the paper's 345-corrected trapezoid). Knows nothing of
 //!   the robot.
 //! * [`robot`]: the robot model (inverse and forward position kinematics,
-//!   Jacobian, arm velocity and acceleration, many poses at once). Knows
+//!   Jacobian, arm velocity and acceleration, many poses at once), the one
+//!   reachability check, workspace maps and dimensional synthesis. Knows
 //!   nothing of motion laws.
 //! * [`plan`]: the gate (up/over/down) move with interpolation
 //!   superposition, the arms' peaks along it, the choice of the overlap
