@@ -52,6 +52,12 @@ pub enum Command {
     /// Compare the paper's method, the constrained rule, the fastest searches and the time-optimal bound on one move.
     #[command(allow_negative_numbers = true)]
     Compare(CompareArgs),
+    /// Map the workspace (reachable cells, rotation range, conditioning) as CSV and SVG, with the inscribed cylinder.
+    #[command(allow_negative_numbers = true)]
+    Workspace(crate::workspace::WorkspaceArgs),
+    /// Search the robot's dimensions for the largest cylinder or rotation range (seeded, reproducible).
+    #[command(allow_negative_numbers = true)]
+    Synth(crate::synth::SynthArgs),
 }
 
 #[derive(Debug, Args)]

@@ -9,6 +9,7 @@
 
 mod args;
 mod compare;
+mod heatmap;
 mod interrupt;
 mod kmix;
 mod laws;
@@ -19,7 +20,9 @@ mod plot;
 mod setup;
 mod show;
 mod summary;
+mod synth;
 mod table;
+mod workspace;
 
 use args::{Cli, Command};
 use clap::Parser;
@@ -51,6 +54,8 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Laws(a) => laws::run(&ctx, a),
         Command::Plot(a) => plot::run(&ctx, a),
         Command::Compare(a) => compare::run(&ctx, a),
+        Command::Workspace(a) => workspace::run(&ctx, a),
+        Command::Synth(a) => synth::run(&ctx, a),
     }
 }
 
@@ -66,7 +71,7 @@ fn clap_exit(e: clap::Error) -> ExitCode {
         ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand => {
             let _ = writeln!(
                 io::stderr(),
-                "rrss: a subcommand is required: robot, plan, moves, kmix, laws, plot or compare (see rrss --help)"
+                "rrss: a subcommand is required: robot, plan, moves, kmix, laws, plot, compare, workspace or synth (see rrss --help)"
             );
             ExitCode::from(2)
         }
@@ -92,7 +97,18 @@ fn one_line(rendered: &str) -> String {
     let sub = std::env::args()
         .skip(1)
         .find(|a| {
-            ["robot", "plan", "moves", "kmix", "laws", "plot", "compare"].contains(&a.as_str())
+            [
+                "robot",
+                "plan",
+                "moves",
+                "kmix",
+                "laws",
+                "plot",
+                "compare",
+                "workspace",
+                "synth",
+            ]
+            .contains(&a.as_str())
         })
         .map_or(String::new(), |s| format!("{s} "));
     format!("{} (see rrss {sub}--help)", words.join(" "))
