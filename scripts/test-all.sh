@@ -32,6 +32,8 @@ cargo fmt --all --check
 
 step "cargo clippy --workspace --all-targets -- -D warnings"
 cargo clippy --workspace --all-targets --release -- -D warnings
+# The harness is `test = false` (its own main), which --all-targets skips.
+cargo clippy --profile harness -p rrss-tests --test harness -- -D warnings
 
 step "cargo doc of the libraries, warnings as errors"
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p rrss-core -p rrss-config -p rrss-py

@@ -903,7 +903,7 @@ fn check_stream<T: Scalar, P: Trajectory<T>>(
     let len = (b - a) as usize;
     let z4 = Vector4::zeros();
     let (mut t, mut pose, mut q) = (vec![T::zero(); len], vec![z4; len], vec![z4; len]);
-    let (mut t2, mut c) = (vec![T::zero(); len], vec![vec![z4; len]; 6]);
+    let (mut t2, mut c) = (vec![T::zero(); len], vec![vec![z4; len]; 8]);
     let fused = h.rng.chance(0.3);
     let filled = h.call("Setpoints::fill", input, || {
         let out = Columns::Positions {
@@ -918,7 +918,7 @@ fn check_stream<T: Scalar, P: Trajectory<T>>(
         }
     });
     let full = h.call("Setpoints::fill", input, || {
-        let [p, v, ac, qq, qd, qdd] = &mut c[..] else {
+        let [p, v, ac, qq, qd, qdd, motor, arm] = &mut c[..] else {
             unreachable!()
         };
         let out = Columns::Full {
@@ -929,6 +929,8 @@ fn check_stream<T: Scalar, P: Trajectory<T>>(
             q: qq,
             qd,
             qdd,
+            motor_torque: Some(motor),
+            arm_torque: Some(arm),
         };
         stream.fill(a, out, Separate)
     });
@@ -985,7 +987,7 @@ fn check_stream<T: Scalar, P: Trajectory<T>>(
                 Ok(()) => true,
             };
             if full_ok && before_error {
-                let got = [&c[0][k], &c[1][k], &c[2][k], &c[3][k], &c[4][k], &c[5][k]];
+                let got: [&Vector4<T>; 8] = core::array::from_fn(|j| &c[j][k]);
                 let want = [
                     &sp.cartesian.pose,
                     &sp.cartesian.velocity,
@@ -993,6 +995,8 @@ fn check_stream<T: Scalar, P: Trajectory<T>>(
                     &sp.joints.q,
                     &sp.joints.qd,
                     &sp.joints.qdd,
+                    &sp.torques.motor,
+                    &sp.torques.arm,
                 ];
                 let ok = same(t2[k], sp.t) && got.iter().zip(want).all(|(g, w)| same4(g, w));
                 h.check(ok, "Setpoints::fill (full) != at bit for bit", || {
