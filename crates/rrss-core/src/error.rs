@@ -354,7 +354,7 @@ impl fmt::Display for Error {
                 "chain {chain} too close to a serial singularity (transmission below margin)"
             ),
             Error::ParallelSingularity => f.write_str("pose too close to a parallel singularity"),
-            Error::NoConvergence => f.write_str("an iterative solve did not converge"),
+            Error::NoConvergence => f.write_str("forward kinematics did not converge"),
             Error::Infeasible { limit } => write!(f, "{limit} ({}) violated", limit.param()),
             Error::BufferTooSmall { needed } => write!(f, "buffer too small: {needed} entries needed"),
         }
