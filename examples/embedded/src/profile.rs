@@ -20,6 +20,11 @@ pub fn all(out: &mut Out, timed: Option<Meter<'_>>) -> bool {
 
 fn run<T: Real>(out: &mut Out, timed: Option<Meter<'_>>, tag: &str) -> Result<(), Error> {
     let robot = Robot::<T>::default();
+    if tag == "f32hw" {
+        traced(out, timed, format_args!("{tag} constrained plan"), || {
+            black_box(crate::plan::plan_constrained(black_box(&robot)))
+        })?;
+    }
     let fixed = plan_fixed(&robot)?;
     let turning = plan_turning(&robot, TURN)?;
     for (name, plan) in [("fixed", &fixed), ("turning", &turning)] {

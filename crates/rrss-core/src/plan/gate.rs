@@ -506,34 +506,50 @@ pub struct GatePlan<T> {
     duration: T,
 }
 
+/// The overlap of `legs` with `k_mix` (checked against eq. 19's bound and
+/// 1): k_mix, the legs' starts (s) and the total time (s).
+fn timing<T: Real>(legs: &GateLegs<T>, k_mix: T) -> Result<(T, [T; 3], T), Error> {
+    let k = crate::real::finite(k_mix, "k_mix")?;
+    // A rounding-level tolerance, so that a grid point computed as
+    // k_min + i dk is not refused.
+    let slack: T = T::default_epsilon() * c(64.0);
+    if k > T::one() + slack {
+        return Err(Error::out_of_range("k_mix", "must not exceed 1"));
+    }
+    if k < legs.k_mix_min() - slack {
+        return Err(Error::out_of_range(
+            "k_mix",
+            "is below the lower bound 1 - T2/(T1 + T3) of eq. 19: the descent would start before the lift ends",
+        ));
+    }
+    let k = k.min(T::one()).max(legs.k_mix_min());
+    let [t1, t2, t3] = legs.durations();
+    let t21 = k * t1;
+    let t32 = (t21 + t2 - (T::one() - k) * t3).max(t1);
+    let duration = (t32 + t3).max(t21 + t2).max(t1);
+    Ok((k, [T::zero(), t21, t32], duration))
+}
+
 impl<T: Real> GatePlan<T> {
     /// Overlaps the legs with `k_mix` in `[k_mix_min, 1]`; 1 is the
     /// unblended Adept gate.
     pub fn new(legs: GateLegs<T>, k_mix: T) -> Result<Self, Error> {
-        let k = crate::real::finite(k_mix, "k_mix")?;
-        // A rounding-level tolerance, so that a grid point computed as
-        // k_min + i dk is not refused.
-        let slack: T = T::default_epsilon() * c(64.0);
-        if k > T::one() + slack {
-            return Err(Error::out_of_range("k_mix", "must not exceed 1"));
-        }
-        if k < legs.k_mix_min() - slack {
-            return Err(Error::out_of_range(
-                "k_mix",
-                "is below the lower bound 1 - T2/(T1 + T3) of eq. 19: the descent would start before the lift ends",
-            ));
-        }
-        let k = k.min(T::one()).max(legs.k_mix_min());
-        let [t1, t2, t3] = legs.durations();
-        let t21 = k * t1;
-        let t32 = (t21 + t2 - (T::one() - k) * t3).max(t1);
-        let duration = (t32 + t3).max(t21 + t2).max(t1);
+        let (k_mix, starts, duration) = timing(&legs, k_mix)?;
         Ok(GatePlan {
             legs,
-            k_mix: k,
-            starts: [T::zero(), t21, t32],
+            k_mix,
+            starts,
             duration,
         })
+    }
+
+    /// The same legs overlapped with another `k_mix` (as [`GatePlan::new`]),
+    /// in place: a k_mix search moves along its grid without copying the
+    /// legs (about 1.4 KB in f32) for every point. On an error the plan is
+    /// unchanged.
+    pub fn set_k_mix(&mut self, k_mix: T) -> Result<(), Error> {
+        (self.k_mix, self.starts, self.duration) = timing(&self.legs, k_mix)?;
+        Ok(())
     }
 
     /// The overlap ratio.

@@ -455,8 +455,9 @@ pub fn constrained<T: Real>(
         limit: Limit::Clearance,
     };
     let mut witness: Option<(usize, T, Limit)> = None;
+    let mut plan = GatePlan::new(*legs, grid.k(0))?;
     for i in 0..grid.len {
-        let plan = GatePlan::new(*legs, grid.k(i))?;
+        plan.set_k_mix(grid.k(i))?;
         if let Some((cl, win)) = &window {
             let z = match win {
                 Some((ua, ub)) => {

@@ -132,8 +132,7 @@ impl<T: Real> Robot<T> {
         x_s: &Vector4<T>,
         x_ss: &Vector4<T>,
     ) -> Result<PathPoint<T>, Error> {
-        let level = self.joint_level(x, x_s, x_ss)?;
-        let moving = level.terms;
+        let moving = self.with_joint_level(x, x_s, x_ss, |level| Ok(level.terms))?;
         let z = Vector4::zeros();
         let with = |qd: Vector4<T>, qdd: Vector4<T>| {
             let mut k = moving;
@@ -188,12 +187,12 @@ impl<T: Real> Robot<T> {
         xdd: &Vector4<T>,
         xddd: &Vector4<T>,
     ) -> Result<ArmMotion<T>, Error> {
-        let level = self.joint_level(x, xd, xdd)?;
-        let qddd = self.joint_jerk_of(&level, xd, xdd, xddd)?;
-        Ok(ArmMotion {
-            joints: level.terms.state,
-            qddd,
-            torques: self.torques(&level.terms, xd, xdd)?,
+        self.with_joint_level(x, xd, xdd, |level| {
+            Ok(ArmMotion {
+                joints: level.terms.state,
+                qddd: self.joint_jerk_of(level, xd, xdd, xddd)?,
+                torques: self.torques(&level.terms, xd, xdd)?,
+            })
         })
     }
 
@@ -221,8 +220,7 @@ impl<T: Real> Robot<T> {
         xd: &Vector4<T>,
         xdd: &Vector4<T>,
     ) -> Result<Torques<T>, Error> {
-        let level = self.joint_level(x, xd, xdd)?;
-        self.torques(&level.terms, xd, xdd)
+        self.with_joint_level(x, xd, xdd, |level| self.torques(&level.terms, xd, xdd))
     }
 
     /// Arm angles, angular velocities and accelerations (as
@@ -235,8 +233,9 @@ impl<T: Real> Robot<T> {
         xd: &Vector4<T>,
         xdd: &Vector4<T>,
     ) -> Result<(JointState<T>, Torques<T>), Error> {
-        let level = self.joint_level(x, xd, xdd)?;
-        Ok((level.terms.state, self.torques(&level.terms, xd, xdd)?))
+        self.with_joint_level(x, xd, xdd, |level| {
+            Ok((level.terms.state, self.torques(&level.terms, xd, xdd)?))
+        })
     }
 
     /// The torques of the module docs from the terms of a solved joint

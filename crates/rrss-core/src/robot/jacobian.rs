@@ -140,6 +140,7 @@ fn zx<T: Real>(a: &Vector3<T>) -> Vector3<T> {
 
 impl<T: Real> Robot<T> {
     /// The four chains with their direction vectors, for the velocity level.
+    #[inline(always)]
     fn chains(&self, x: &Vector4<T>) -> Result<[Chain<T>; 4], Error> {
         let k = self.solve(x)?;
         Ok(lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z)))
@@ -206,31 +207,40 @@ impl<T: Real> Robot<T> {
         xd: &Vector4<T>,
         xdd: &Vector4<T>,
     ) -> Result<JointState<T>, Error> {
-        Ok(self.joint_level(x, xd, xdd)?.terms.state)
+        self.with_joint_level(x, xd, xdd, |level| Ok(level.terms.state))
     }
 
-    /// [`Robot::joint_state`] with what the dynamics needs of each chain.
+    /// `f` of the joint level at pose `x`, velocity `xd` and acceleration
+    /// `xdd` ([`Robot::joint_state`] with what the dynamics needs of each
+    /// chain), which it borrows where it was built: returning the level
+    /// instead copies its 350 bytes (in f32) out of the `Result` and
+    /// again into the caller's, which cost the Cortex-M4F 1,600 of the
+    /// 7,400 instructions of an arm evaluation in a k_mix search.
     #[inline(always)]
-    pub(super) fn joint_level(
+    pub(super) fn with_joint_level<R>(
         &self,
         x: &Vector4<T>,
         xd: &Vector4<T>,
         xdd: &Vector4<T>,
-    ) -> Result<JointLevel<T>, Error> {
+        f: impl FnOnce(&JointLevel<T>) -> Result<R, Error>,
+    ) -> Result<R, Error> {
         finite_vector(xd, "velocity")?;
         finite_vector(xdd, "acceleration")?;
-        let chains = self.chains(x)?;
         let z = [T::zero(); 4];
-        let mut out = DynamicTerms {
-            state: JointState::default(),
-            jx: Matrix4::zeros(),
-            den: z,
-            sin_alpha: z,
-            cos_alpha: z,
-            p: [(T::zero(), T::zero()); 4],
+        let mut level = JointLevel {
+            terms: DynamicTerms {
+                state: JointState::default(),
+                jx: Matrix4::zeros(),
+                den: z,
+                sin_alpha: z,
+                cos_alpha: z,
+                p: [(T::zero(), T::zero()); 4],
+            },
+            chains: self.chains(x)?,
         };
         let l1 = self.geometry().l1;
-        for (i, k) in chains.iter().enumerate() {
+        let out = &mut level.terms;
+        for (i, k) in level.chains.iter().enumerate() {
             let (qd, qdd, row) = self.chain_rates(k, xd, xdd);
             out.state.q[i] = k.alpha;
             out.state.qd[i] = qd;
@@ -249,10 +259,10 @@ impl<T: Real> Robot<T> {
         for i in 0..4 {
             if !(out.state.qd[i].is_finite() && out.state.qdd[i].is_finite()) {
                 let inputs = [(xd, "velocity"), (xdd, "acceleration")];
-                return Err(self.rate_overflow(&chains, i, &inputs));
+                return Err(self.rate_overflow(&level.chains, i, &inputs));
             }
         }
-        Ok(JointLevel { terms: out, chains })
+        f(&level)
     }
 
     /// Why the rates of chain `i` (0..3) are not finite: a serial

@@ -44,14 +44,13 @@ impl<T: Real> Robot<T> {
         xdd: &Vector4<T>,
         xddd: &Vector4<T>,
     ) -> Result<(JointState<T>, Vector4<T>), Error> {
-        let level = self.joint_level(x, xd, xdd)?;
-        Ok((
-            level.terms.state,
-            self.joint_jerk_of(&level, xd, xdd, xddd)?,
-        ))
+        self.with_joint_level(x, xd, xdd, |level| {
+            Ok((level.terms.state, self.joint_jerk_of(level, xd, xdd, xddd)?))
+        })
     }
 
     /// The arms' jerks at a solved joint level.
+    #[inline(always)]
     pub(super) fn joint_jerk_of(
         &self,
         level: &JointLevel<T>,

@@ -155,7 +155,7 @@ impl<T: Real> Robot<T> {
     /// ```
     pub fn reach(&self, x: &Vector4<T>) -> Result<Reach, Error> {
         let rest = Vector4::zeros();
-        Reach::of(self.joint_level(x, &rest, &rest).map(|_| ()))
+        Reach::of(self.with_joint_level(x, &rest, &rest, |_| Ok(())))
     }
 
     /// [`Robot::reach`] of every pose: `status[k]` of `poses[k]`.
@@ -199,13 +199,14 @@ impl<T: Real> Robot<T> {
         }
         let rest = Vector4::zeros();
         for (k, x) in poses.iter().enumerate() {
-            (status[k], q[k]) = match self.joint_level(x, &rest, &rest) {
-                Ok(level) => (Reach::Ok, level.terms.state.q),
-                Err(e) => (
-                    Reach::of(Err(e)).map_err(|e| (k, e))?,
-                    Vector4::repeat(crate::real::nan::<T>()),
-                ),
-            };
+            (status[k], q[k]) =
+                match self.with_joint_level(x, &rest, &rest, |l| Ok(l.terms.state.q)) {
+                    Ok(q) => (Reach::Ok, q),
+                    Err(e) => (
+                        Reach::of(Err(e)).map_err(|e| (k, e))?,
+                        Vector4::repeat(crate::real::nan::<T>()),
+                    ),
+                };
         }
         Ok(())
     }
