@@ -14,7 +14,10 @@
 //! between two samples shows as a slope that changes from rising to
 //! falling, whatever its height at the samples: such brackets whose
 //! linear extrapolation from either end may beat the largest sample are
-//! refined by golden-section search. A piece's one-sided limits are
+//! refined, |qd| and |qdd| by the secant method on their analytic slopes
+//! (regula falsi on the slope, exact in one step on a quadratic
+//! arc: two or three evaluations each), the jerk and the torque by
+//! golden-section search (twelve). A piece's one-sided limits are
 //! sampled a little inside it (a billionth of it, but at least 16 units in
 //! the last place of the time, [`super::sampling`]) and extrapolated from
 //! there to its end along the slope: in f32, 28.6 s into a plan, 16 units
@@ -32,7 +35,7 @@
 use super::sampling::for_each_sample;
 use super::sampling::Scanned;
 use crate::error::Limit;
-use crate::maximize::golden;
+use crate::maximize::{golden, slope_peak, Sloped};
 use crate::real::{c, Real};
 use crate::robot::{ArmMotion, JointState, Robot, Torques};
 use crate::Error;
@@ -41,9 +44,15 @@ use nalgebra::Vector4;
 
 /// Brackets of local maxima kept for refinement, per quantity and chain.
 const CANDIDATES: usize = 4;
-/// Golden-section steps per refined peak (brackets shrink to 0.618^12 =
-/// 0.3 % of a sample interval).
+/// Golden-section steps per refined peak of a quantity whose slope is a
+/// difference (brackets shrink to 0.618^12 = 0.3 % of a sample interval).
 const REFINE_STEPS: usize = 12;
+/// Most secant steps per refined peak of |qd| or |qdd|, whose slopes are
+/// analytic ([`slope_peak`]; two or three are usual).
+pub(crate) const SLOPE_STEPS: usize = 8;
+/// A refined peak stops when the tangents at its bracket's ends bound it
+/// within this share of its value.
+pub(crate) const SLOPE_TOLERANCE: f64 = 1e-6;
 /// Newton steps to the instant where a motor's speed changes sign.
 const COULOMB_STEPS: usize = 12;
 
@@ -266,7 +275,7 @@ impl<T: Real> Bests<T> {
 
 /// One chain's |qd|, |qdd|, |qddd| and |motor torque| at an instant, in
 /// this order, with their slopes where known.
-type Quantities<T> = [[(T, Option<T>); 4]; 4];
+pub(crate) type Quantities<T> = [[(T, Option<T>); 4]; 4];
 
 /// The arms at an instant, as far as a scan wants them.
 #[derive(Clone, Copy)]
@@ -334,16 +343,20 @@ fn quantities<T: Real>(a: &Arms<T>, next: Option<(&Arms<T>, T)>) -> Quantities<T
     core::array::from_fn(|q| core::array::from_fn(|i| per_chain[i][q]))
 }
 
-/// The largest of each quantity over the chains at time `t` (values only;
-/// zero for those not wanted).
-pub(crate) fn arm_maxima<T: Real, P: Scanned<T> + ?Sized>(
+/// Every chain's quantities at time `t` of `plan`, with the analytic
+/// slopes of |qd| and |qdd| only (zero for the quantities not wanted).
+pub(crate) fn arm_quantities<T: Real, P: Scanned<T> + ?Sized>(
     robot: &Robot<T>,
     plan: &P,
     t: T,
     wants: Wants,
-) -> Result<[T; 4], Error> {
-    let q = quantities(&arms_at(robot, plan, t, wants.torque)?, None);
-    Ok(q.map(|chains| chains.iter().fold(T::zero(), |m, v| m.max(v.0))))
+) -> Result<Quantities<T>, Error> {
+    Ok(quantities(&arms_at(robot, plan, t, wants.torque)?, None))
+}
+
+/// The largest of each quantity over the chains.
+pub(crate) fn maxima<T: Real>(q: &Quantities<T>) -> [T; 4] {
+    q.map(|chains| chains.iter().fold(T::zero(), |m, v| m.max(v.0)))
 }
 
 /// Peak arm velocity, acceleration and jerk and motor torque along `plan`.
@@ -385,13 +398,13 @@ pub fn within_limits<T: Real, P: Scanned<T> + ?Sized>(
     }
 }
 
-/// A bracket of a local maximum of one chain's quantity: the sample times
-/// around it, and how high it may reach (the larger linear extrapolation
-/// from its ends).
+/// A bracket of a local maximum of one chain's quantity: the samples
+/// around it (time, value, slope), and how high it may reach (the larger
+/// linear extrapolation from its ends).
 #[derive(Clone, Copy)]
 struct Candidate<T> {
     reach: T,
-    bracket: (T, T),
+    bracket: (Sloped<T>, Sloped<T>),
 }
 
 /// Samples and refines the peaks of what `wants` asks for beside |qd| and
@@ -413,9 +426,14 @@ pub(crate) fn scan<T: Real, P: Scanned<T> + ?Sized>(
     };
     let followed = [true, true, wants.jerk, wants.torque];
     let second = wants.jerk || wants.torque;
+    let nowhere = Sloped {
+        t: T::zero(),
+        value: T::zero(),
+        slope: T::zero(),
+    };
     let none = Candidate {
         reach: -T::one(),
-        bracket: (T::zero(), T::zero()),
+        bracket: (nowhere, nowhere),
     };
     let mut best = Bests([[(T::zero(), T::zero()); 4]; 4]);
     let mut candidates = [[[none; CANDIDATES]; 4]; 4];
@@ -454,11 +472,23 @@ pub(crate) fn scan<T: Real, P: Scanned<T> + ?Sized>(
                     if d0 > T::zero() && d1 < T::zero() {
                         let dt = t - *t0;
                         let reach = (v0 + d0 * dt).max(value - d1 * dt);
+                        let ends = (
+                            Sloped {
+                                t: *t0,
+                                value: v0,
+                                slope: d0,
+                            },
+                            Sloped {
+                                t,
+                                value,
+                                slope: d1,
+                            },
+                        );
                         keep_largest(
                             &mut candidates[q][i],
                             Candidate {
                                 reach,
-                                bracket: (*t0, t),
+                                bracket: ends,
                             },
                         );
                     }
@@ -497,17 +527,30 @@ pub(crate) fn scan<T: Real, P: Scanned<T> + ?Sized>(
                 best.over_chains(q).0
             };
             for cand in kept {
-                if !(cand.reach >= target * c(0.995)) || !(cand.bracket.1 > cand.bracket.0) {
+                let (lo, hi) = cand.bracket;
+                if !(cand.reach >= target * c(0.995)) || !(hi.t > lo.t) {
                     continue;
                 }
-                let f = |t: T| match arms_at(robot, plan, t, q == 3) {
-                    Ok(a) => quantities(&a, None)[q][i].0,
+                let at_time = |t: T| match arms_at(robot, plan, t, q == 3) {
+                    Ok(a) => quantities(&a, None)[q][i],
                     Err(e) => {
                         failure.set(Some(e));
-                        T::zero()
+                        (T::zero(), Some(T::zero()))
                     }
                 };
-                let (value, at) = golden(&f, cand.bracket.0, cand.bracket.1, REFINE_STEPS);
+                let (value, at) = if q < 2 {
+                    // |qd| and |qdd| come with their analytic slopes.
+                    let f = |t: T| {
+                        let (value, slope) = at_time(t);
+                        let slope = slope.unwrap_or(T::zero());
+                        Sloped { t, value, slope }
+                    };
+                    let stop = bounds.and_then(|b| b[q].0).unwrap_or(target * c(1e6));
+                    let tol = c(SLOPE_TOLERANCE);
+                    slope_peak(f, lo, hi, tol, stop, SLOPE_STEPS)
+                } else {
+                    golden(&|t| at_time(t).0, lo.t, hi.t, REFINE_STEPS)
+                };
                 if let Some(e) = failure.get() {
                     return Err(e);
                 }

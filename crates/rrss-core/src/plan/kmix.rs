@@ -16,11 +16,14 @@
 //!   compromise; kept to reproduce the paper (docs/paper-errata.md).
 //! * [`KMix::Fixed`]: a given value.
 
-use super::arm_peaks::{arm_maxima, peaks_of, scan, violation, ArmLimits, ArmPeaks, Scan, Wants};
+use super::arm_peaks::{
+    arm_quantities, maxima, peaks_of, scan, violation, ArmLimits, ArmPeaks, Quantities, Scan,
+    Wants, SLOPE_STEPS, SLOPE_TOLERANCE,
+};
 use super::gate::{GateLegs, GatePlan};
 use super::sampling::GRID;
 use crate::error::Limit;
-use crate::maximize::golden;
+use crate::maximize::{golden, slope_peak, Sloped};
 use crate::real::{c, finite, positive, Real};
 use crate::robot::Robot;
 use crate::Error;
@@ -428,11 +431,11 @@ impl<T: Real> Constraints<T> {
 /// limit. The clearance is checked exactly; the arm limits by
 /// [`arm_peaks`](fn@super::arm_peaks). A rejected point remembers when
 /// (relative to its nearest corner) and which limit it broke, and the next
-/// point is tried there first: at that instant, then by a short
-/// golden-section search for the peak around it (`violated_near`), so
-/// that infeasible points usually cost one to a dozen arm evaluations
-/// instead of a scan (on the standard move 435 evaluations in all, 604
-/// with the instant alone). Only a violation actually found rejects a
+/// point is tried there first: at that instant, then by a short search
+/// for the peak around it along the slope (`violated_near`), so that
+/// infeasible points usually cost one to five arm evaluations instead of
+/// a scan (on the standard move 279 evaluations in all, 142 of them the
+/// scan that accepts 0.77; 604 with the instant alone). Only a violation actually found rejects a
 /// point and only the full scan accepts one: the choice is that of
 /// scanning every point, except that a point whose true peak exceeds its
 /// limit by less than the scan's error (which the scan would pass) may be
@@ -500,11 +503,15 @@ pub fn constrained<T: Real>(
 }
 
 /// A limit `plan` breaks at time `t` or near it, and where, if one is
-/// found there: the arms at `t`, then the largest of the quantity of
-/// `limit` (over the chains) within one sampling interval of the plan
-/// ([`GRID`]) around `t`, by golden-section search. Every value compared
-/// is the plan's at an instant, so a limit returned is truly broken;
-/// `None` proves nothing (the full scan decides).
+/// found there: the arms at `t`, then the peak of the quantity of `limit`
+/// within one sampling interval of the plan ([`GRID`]) around `t`. For
+/// |qd| and |qdd|, on the chain largest at `t`: up to two steps of half an
+/// interval the way its slope points, until the slope turns, and the
+/// secant method on the slope in that bracket ([`slope_peak`]); for the
+/// jerk and the torque (slopes not known at an instant), golden-section
+/// search over the chains' largest. Every value compared is the plan's at
+/// an instant, so a limit returned is truly broken; `None` proves nothing
+/// (the full scan decides).
 fn violated_near<T: Real>(
     robot: &Robot<T>,
     plan: &GatePlan<T>,
@@ -517,22 +524,60 @@ fn violated_near<T: Real>(
         return None;
     }
     let wants = limits.wants();
-    if let Ok(m) = arm_maxima(robot, plan, t, wants) {
-        if let Some(found) = violation(limits, &m) {
-            return Some((found, t));
-        }
+    let at = |t: T| arm_quantities(robot, plan, t, wants).ok();
+    let broken = |t: T, qs: &Quantities<T>| violation(limits, &maxima(qs)).map(|l| (l, t));
+    let here = at(t)?;
+    if let Some(found) = broken(t, &here) {
+        return Some(found);
     }
     let (q, bound) = limits.bound_on(limit)?;
     let w = total / c(GRID as f64);
     let (lo, hi) = ((t - w).max(T::zero()), (t + w).min(total));
-    let f = |t: T| arm_maxima(robot, plan, t, wants).map_or(T::zero(), |m| m[q]);
-    let (peak, at) = golden(&f, lo, hi, WITNESS_STEPS);
-    (peak > bound).then_some((limit, at))
+    if q >= 2 {
+        let f = |t: T| at(t).map_or(T::zero(), |qs| maxima(&qs)[q]);
+        let (peak, at) = golden(&f, lo, hi, WITNESS_STEPS);
+        return (peak > bound).then_some((limit, at));
+    }
+    let chain = (0..4).fold(0, |m, i| if here[q][i].0 > here[q][m].0 { i } else { m });
+    let sloped = |t: T, qs: &Quantities<T>| Sloped {
+        t,
+        value: qs[q][chain].0,
+        slope: qs[q][chain].1.unwrap_or(T::zero()),
+    };
+    let mut from = sloped(t, &here);
+    let rising = from.slope > T::zero();
+    let step = if rising { w * c(0.5) } else { -w * c(0.5) };
+    for k in 1..=2 {
+        let tk = (t + step * c(k as f64)).max(lo).min(hi);
+        let qs = at(tk)?;
+        if let Some(found) = broken(tk, &qs) {
+            return Some(found);
+        }
+        let to = sloped(tk, &qs);
+        if (to.slope > T::zero()) != rising {
+            let (a, b) = if rising { (from, to) } else { (to, from) };
+            let f = |t: T| {
+                at(t).map_or(
+                    Sloped {
+                        t,
+                        value: T::zero(),
+                        slope: T::zero(),
+                    },
+                    |qs| sloped(t, &qs),
+                )
+            };
+            let tol = c(SLOPE_TOLERANCE);
+            let (peak, when) = slope_peak(f, a, b, tol, bound, SLOPE_STEPS);
+            return (peak > bound).then_some((limit, when));
+        }
+        from = to;
+    }
+    None
 }
 
-/// Golden-section steps around a witness ([`violated_near`]): the
-/// bracket of two sampling intervals shrinks to 0.618^10 of it, 1.6 %
-/// of an interval.
+/// Golden-section steps around a witness of the jerk or the torque
+/// ([`violated_near`]): the bracket of two sampling intervals shrinks to
+/// 0.618^10 of it, 1.6 % of an interval.
 const WITNESS_STEPS: usize = 10;
 
 /// Chooses k_mix by `rule` and returns the plan with the arm peaks the
