@@ -180,6 +180,8 @@ impl<T: Real> Robot<T> {
     /// [`Robot::joint_jerk`] and [`Robot::inverse_dynamics`] of a pose `x`
     /// with velocity `xd`, acceleration `xdd` and jerk `xddd` (m, rad and
     /// their derivatives), the kinematics solved once.
+    // Out of line, as `joint_jerk`.
+    #[inline(never)]
     pub fn arm_motion(
         &self,
         x: &Vector4<T>,

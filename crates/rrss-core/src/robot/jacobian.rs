@@ -103,6 +103,18 @@ pub(super) struct Chain<T> {
 }
 
 impl<T: Real> Chain<T> {
+    /// All zeros, to be overwritten.
+    fn zero() -> Self {
+        let z = T::zero();
+        Chain {
+            alpha: z,
+            dir: (z, z),
+            sa: z,
+            ca: z,
+            p: Vector3::zeros(),
+            q: Vector3::zeros(),
+        }
+    }
     /// v x u = du/dalpha.
     fn v_cross_u(&self) -> Vector3<T> {
         Vector3::new(-self.dir.0 * self.sa, -self.dir.1 * self.sa, -self.ca)
@@ -140,10 +152,20 @@ fn zx<T: Real>(a: &Vector3<T>) -> Vector3<T> {
 
 impl<T: Real> Robot<T> {
     /// The four chains with their direction vectors, for the velocity level.
-    #[inline(always)]
     fn chains(&self, x: &Vector4<T>) -> Result<[Chain<T>; 4], Error> {
+        let mut chains = [Chain::zero(); 4];
+        self.chains_into(x, &mut chains)?;
+        Ok(chains)
+    }
+
+    /// [`Robot::chains`] into `out`, where the caller keeps them: returned
+    /// in a `Result` they are copied out of it (176 bytes in f32, a few
+    /// hundred instructions of an arm evaluation on the Cortex-M4F), and
+    /// inlined the inverse kinematics would be repeated in every caller.
+    fn chains_into(&self, x: &Vector4<T>, out: &mut [Chain<T>; 4]) -> Result<(), Error> {
         let k = self.solve(x)?;
-        Ok(lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z)))
+        *out = lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z));
+        Ok(())
     }
 
     /// A chain solved at arm angle `alpha` with the terms `c` of eq. (4)
@@ -236,8 +258,9 @@ impl<T: Real> Robot<T> {
                 cos_alpha: z,
                 p: [(T::zero(), T::zero()); 4],
             },
-            chains: self.chains(x)?,
+            chains: [Chain::zero(); 4],
         };
+        self.chains_into(x, &mut level.chains)?;
         let l1 = self.geometry().l1;
         let out = &mut level.terms;
         for (i, k) in level.chains.iter().enumerate() {

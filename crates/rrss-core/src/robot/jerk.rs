@@ -37,6 +37,10 @@ impl<T: Real> Robot<T> {
     /// and jerk `xddd` (m, rad and their derivatives); see the module docs.
     ///
     /// Fails like [`Robot::joint_state`].
+    // Out of line: a caller gains nothing from a copy of its several
+    // thousand instructions but flash (11 KB a scalar type on the
+    // Cortex-M4F).
+    #[inline(never)]
     pub fn joint_jerk(
         &self,
         x: &Vector4<T>,
@@ -50,7 +54,6 @@ impl<T: Real> Robot<T> {
     }
 
     /// The arms' jerks at a solved joint level.
-    #[inline(always)]
     pub(super) fn joint_jerk_of(
         &self,
         level: &JointLevel<T>,
