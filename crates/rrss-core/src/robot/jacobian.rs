@@ -153,19 +153,8 @@ fn zx<T: Real>(a: &Vector3<T>) -> Vector3<T> {
 impl<T: Real> Robot<T> {
     /// The four chains with their direction vectors, for the velocity level.
     fn chains(&self, x: &Vector4<T>) -> Result<[Chain<T>; 4], Error> {
-        let mut chains = [Chain::zero(); 4];
-        self.chains_into(x, &mut chains)?;
-        Ok(chains)
-    }
-
-    /// [`Robot::chains`] into `out`, where the caller keeps them: returned
-    /// in a `Result` they are copied out of it (176 bytes in f32, a few
-    /// hundred instructions of an arm evaluation on the Cortex-M4F), and
-    /// inlined the inverse kinematics would be repeated in every caller.
-    fn chains_into(&self, x: &Vector4<T>, out: &mut [Chain<T>; 4]) -> Result<(), Error> {
         let k = self.solve(x)?;
-        *out = lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z));
-        Ok(())
+        Ok(lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z)))
     }
 
     /// A chain solved at arm angle `alpha` with the terms `c` of eq. (4)
@@ -246,8 +235,6 @@ impl<T: Real> Robot<T> {
         xdd: &Vector4<T>,
         f: impl FnOnce(&JointLevel<T>) -> Result<R, Error>,
     ) -> Result<R, Error> {
-        finite_vector(xd, "velocity")?;
-        finite_vector(xdd, "acceleration")?;
         let z = [T::zero(); 4];
         let mut level = JointLevel {
             terms: DynamicTerms {
@@ -260,7 +247,24 @@ impl<T: Real> Robot<T> {
             },
             chains: [Chain::zero(); 4],
         };
-        self.chains_into(x, &mut level.chains)?;
+        self.joint_level_into(x, xd, xdd, &mut level)?;
+        f(&level)
+    }
+
+    /// Solves the joint level of [`Robot::with_joint_level`] into `level`.
+    /// Out of line: inlined, the inverse kinematics and the rates would be
+    /// repeated in every caller (100 KB of the Cortex-M4F firmware).
+    fn joint_level_into(
+        &self,
+        x: &Vector4<T>,
+        xd: &Vector4<T>,
+        xdd: &Vector4<T>,
+        level: &mut JointLevel<T>,
+    ) -> Result<(), Error> {
+        finite_vector(xd, "velocity")?;
+        finite_vector(xdd, "acceleration")?;
+        let k = self.solve(x)?;
+        level.chains = lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z));
         let l1 = self.geometry().l1;
         let out = &mut level.terms;
         for (i, k) in level.chains.iter().enumerate() {
@@ -285,7 +289,7 @@ impl<T: Real> Robot<T> {
                 return Err(self.rate_overflow(&level.chains, i, &inputs));
             }
         }
-        f(&level)
+        Ok(())
     }
 
     /// Why the rates of chain `i` (0..3) are not finite: a serial
