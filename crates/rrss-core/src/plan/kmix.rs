@@ -435,11 +435,11 @@ impl<T: Real> Constraints<T> {
 /// for the peak around it along the slope (`violated_near`), so that
 /// infeasible points usually cost one to five arm evaluations instead of
 /// a scan (on the standard move 279 evaluations in all, 142 of them the
-/// scan that accepts 0.77; 604 with the instant alone). Only a violation actually found rejects a
-/// point and only the full scan accepts one: the choice is that of
-/// scanning every point, except that a point whose true peak exceeds its
-/// limit by less than the scan's error (which the scan would pass) may be
-/// rejected. Points whose path leaves the workspace count as infeasible;
+/// scan that accepts 0.77; 604 with the instant alone). Only a violation
+/// actually found rejects a point and only the full scan accepts one: the
+/// choice is that of scanning every point, except that a point whose true
+/// peak exceeds its limit by less than the scan's error (which the scan
+/// would pass) may be rejected. Points whose path leaves the workspace count as infeasible;
 /// if none is feasible the error names the limit (or the kinematic
 /// failure) at k_mix = 1.
 pub fn constrained<T: Real>(
