@@ -266,7 +266,20 @@ impl<T: Real> Robot<T> {
         let k = self.solve(x)?;
         level.chains = lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z));
         let l1 = self.geometry().l1;
-        let out = &mut level.terms;
+        // Filled here and stored whole: filled field by field into the
+        // caller's zeroed level, the wider loads that follow could not
+        // take their values from the narrower stores (on the benchmarks'
+        // x86-64 guest `joint_state_and_torques` took 2.5 times as long;
+        // on the Cortex-M4F the store is a 6 % dearer k_mix search).
+        let z = [T::zero(); 4];
+        let mut out = DynamicTerms {
+            state: JointState::default(),
+            jx: Matrix4::zeros(),
+            den: z,
+            sin_alpha: z,
+            cos_alpha: z,
+            p: [(T::zero(), T::zero()); 4],
+        };
         for (i, k) in level.chains.iter().enumerate() {
             let (qd, qdd, row) = self.chain_rates(k, xd, xdd);
             out.state.q[i] = k.alpha;
@@ -289,6 +302,7 @@ impl<T: Real> Robot<T> {
                 return Err(self.rate_overflow(&level.chains, i, &inputs));
             }
         }
+        level.terms = out;
         Ok(())
     }
 
