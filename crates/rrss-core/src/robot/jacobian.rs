@@ -102,6 +102,21 @@ pub(super) struct Chain<T> {
     pub(super) q: Vector3<T>,
 }
 
+impl<T: Real> DynamicTerms<T> {
+    /// All zeros, to be overwritten.
+    fn zero() -> Self {
+        let z = [T::zero(); 4];
+        DynamicTerms {
+            state: JointState::default(),
+            jx: Matrix4::zeros(),
+            den: z,
+            sin_alpha: z,
+            cos_alpha: z,
+            p: [(T::zero(), T::zero()); 4],
+        }
+    }
+}
+
 impl<T: Real> Chain<T> {
     /// All zeros, to be overwritten.
     fn zero() -> Self {
@@ -235,16 +250,8 @@ impl<T: Real> Robot<T> {
         xdd: &Vector4<T>,
         f: impl FnOnce(&JointLevel<T>) -> Result<R, Error>,
     ) -> Result<R, Error> {
-        let z = [T::zero(); 4];
         let mut level = JointLevel {
-            terms: DynamicTerms {
-                state: JointState::default(),
-                jx: Matrix4::zeros(),
-                den: z,
-                sin_alpha: z,
-                cos_alpha: z,
-                p: [(T::zero(), T::zero()); 4],
-            },
+            terms: DynamicTerms::zero(),
             chains: [Chain::zero(); 4],
         };
         self.joint_level_into(x, xd, xdd, &mut level)?;
@@ -270,16 +277,8 @@ impl<T: Real> Robot<T> {
         // caller's zeroed level, the wider loads that follow could not
         // take their values from the narrower stores (on the benchmarks'
         // x86-64 guest `joint_state_and_torques` took 2.5 times as long;
-        // on the Cortex-M4F the store is a 6 % dearer k_mix search).
-        let z = [T::zero(); 4];
-        let mut out = DynamicTerms {
-            state: JointState::default(),
-            jx: Matrix4::zeros(),
-            den: z,
-            sin_alpha: z,
-            cos_alpha: z,
-            p: [(T::zero(), T::zero()); 4],
-        };
+        // on the Cortex-M4F the store adds 1 % to a k_mix search).
+        let mut out = DynamicTerms::zero();
         for (i, k) in level.chains.iter().enumerate() {
             let (qd, qdd, row) = self.chain_rates(k, xd, xdd);
             out.state.q[i] = k.alpha;
