@@ -150,7 +150,12 @@ def test_entropy_rules_pick_extremes_of_the_sweep(standard):
 
 def test_constrained_is_the_smallest_feasible_grid_point(standard):
     sweep = rrss.sweep_kmix(*standard, a_max=A_MAX)
-    qdd_max = float(np.percentile(sweep["peak_qdd"], 40))
+    # A limit halfway between two neighbouring peaks of the sweep: at a limit
+    # equal to a grid point's scanned peak, the true peak may exceed it by the
+    # scan's error and the rule may reject that point (kmix::constrained).
+    peaks = np.unique(sweep["peak_qdd"])
+    i = int(0.4 * len(peaks))
+    qdd_max = float(0.5 * (peaks[i] + peaks[i + 1]))
     plan = rrss.plan_gate(*standard, a_max=A_MAX, k_mix="constrained", qdd_max=qdd_max)
     assert plan.peaks.qdd <= qdd_max
     assert plan.sweep is None
