@@ -26,7 +26,7 @@
 //! to 0.1 %. Where the weight and friction alone exceed the limit no
 //! scale helps: that is an error naming `torque_max`.
 
-use super::arm_peaks::{arm_peaks, motion_at, ArmLimits, ArmPeaks};
+use super::arm_peaks::{arm_peaks, motion_at, peaks_of, ArmLimits, ArmPeaks};
 use super::gate::{GateLegs, GateMove, GatePlan, GateSpec};
 use super::sampling::for_each_sample;
 use crate::error::{LegId, Limit};
@@ -76,7 +76,11 @@ pub fn fastest<T: Real>(
         return Err(Error::out_of_range("rotation_v_max", NO_CRUISE));
     }
     let reference = GatePlan::new(GateLegs::plan(gate, spec)?, k_mix)?;
-    let p = arm_peaks(robot, &reference)?;
+    // The reference's peaks of what is limited only (the jerk and the
+    // torque cost a second evaluation per sample and their own refining;
+    // the torque's scale comes from the samples themselves): the same
+    // |qd| and |qdd| peaks, bit for bit, at about half the cost.
+    let p = peaks_of(robot, &reference, limits.wants())?;
     // The kinematic limits in closed form (module docs).
     let huge = T::max_value().unwrap_or(T::one());
     let ratio = |limit: T, peak: T| if peak > T::zero() { limit / peak } else { huge };
