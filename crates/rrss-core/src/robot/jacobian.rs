@@ -130,6 +130,7 @@ impl<T: Real> Chain<T> {
             q: Vector3::zeros(),
         }
     }
+
     /// v x u = du/dalpha.
     fn v_cross_u(&self) -> Vector3<T> {
         Vector3::new(-self.dir.0 * self.sa, -self.dir.1 * self.sa, -self.ca)
@@ -240,8 +241,8 @@ impl<T: Real> Robot<T> {
     /// `xdd` ([`Robot::joint_state`] with what the dynamics needs of each
     /// chain), which it borrows where it was built: returning the level
     /// instead copies its 350 bytes (in f32) out of the `Result` and
-    /// again into the caller's, which cost the Cortex-M4F 1,600 of the
-    /// 7,400 instructions of an arm evaluation in a k_mix search.
+    /// again into the caller's, which cost the Cortex-M4F a third of an
+    /// arm evaluation in a k_mix search.
     #[inline(always)]
     pub(super) fn with_joint_level<R>(
         &self,
