@@ -321,6 +321,24 @@ fn a_lift_to_exactly_the_place_height_has_no_descent() {
 }
 
 #[test]
+fn set_k_mix_is_a_new_plan_in_place_and_an_error_changes_nothing() {
+    let mut rng = Rng::new(34);
+    for _ in 0..200 {
+        let (plan, _) = random_plan(&mut rng);
+        let legs = *plan.legs();
+        let k = legs.k_mix_min() + (1.0 - legs.k_mix_min()) * rng.unit();
+        let mut moved = plan;
+        moved.set_k_mix(k).unwrap();
+        assert_eq!(moved, GatePlan::new(legs, k).unwrap());
+        for bad in [f64::NAN, 1.0 + 1e-6, legs.k_mix_min() - 1e-3] {
+            let before = moved;
+            assert_eq!(moved.set_k_mix(bad), GatePlan::new(legs, bad).map(|_| ()));
+            assert_eq!(moved, before);
+        }
+    }
+}
+
+#[test]
 fn timing_follows_eq_18_to_20_generalized_to_unequal_legs() {
     let mut rng = Rng::new(33);
     for _ in 0..1000 {
