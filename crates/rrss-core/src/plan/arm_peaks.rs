@@ -330,17 +330,17 @@ fn quantities<T: Real>(a: &Arms<T>, next: Option<(&Arms<T>, T)>) -> Quantities<T
         next.and_then(|(_, step)| later.map(|l| (l.abs() - now.abs()) / step))
     };
     let n = next.map(|(n, _)| n);
-    let torque = |a: &Arms<T>, i: usize| a.torques.map(|t| t.motor[i]);
-    let per_chain: [[(T, Option<T>); 4]; 4] = core::array::from_fn(|i| {
-        let tau = torque(a, i).unwrap_or(T::zero());
-        [
-            (j.qd[i].abs(), Some(sign(j.qd[i]) * j.qdd[i])),
-            (j.qdd[i].abs(), Some(sign(j.qdd[i]) * a.qddd[i])),
-            (a.qddd[i].abs(), slope(a.qddd[i], n.map(|n| n.qddd[i]))),
-            (tau.abs(), slope(tau, n.and_then(|n| torque(n, i)))),
-        ]
-    });
-    core::array::from_fn(|q| core::array::from_fn(|i| per_chain[i][q]))
+    // By reference: `Option::map` on the value copies the whole torques.
+    let torque = |a: &Arms<T>, i: usize| a.torques.as_ref().map(|t| t.motor[i]);
+    [
+        core::array::from_fn(|i| (j.qd[i].abs(), Some(sign(j.qd[i]) * j.qdd[i]))),
+        core::array::from_fn(|i| (j.qdd[i].abs(), Some(sign(j.qdd[i]) * a.qddd[i]))),
+        core::array::from_fn(|i| (a.qddd[i].abs(), slope(a.qddd[i], n.map(|n| n.qddd[i])))),
+        core::array::from_fn(|i| {
+            let tau = torque(a, i).unwrap_or(T::zero());
+            (tau.abs(), slope(tau, n.and_then(|n| torque(n, i))))
+        }),
+    ]
 }
 
 /// Every chain's quantities at time `t` of `plan`, with the analytic
