@@ -275,10 +275,11 @@ impl<T: Real> Robot<T> {
         level.chains = lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z));
         let l1 = self.geometry().l1;
         // Filled here and stored whole: filled field by field into the
-        // caller's zeroed level, the wider loads that follow could not
-        // take their values from the narrower stores (on the benchmarks'
-        // x86-64 guest `joint_state_and_torques` took 2.5 times as long;
-        // on the Cortex-M4F the store adds 1 % to a k_mix search).
+        // caller's zeroed level, `joint_state_and_torques` took 2.5 times
+        // as long in the benchmarks' x86-64 binary (by the look of it,
+        // the wider loads that follow could not take their values from
+        // the narrower stores); on the Cortex-M4F the whole store adds
+        // 1 % to a k_mix search.
         let mut out = DynamicTerms::zero();
         for (i, k) in level.chains.iter().enumerate() {
             let (qd, qdd, row) = self.chain_rates(k, xd, xdd);
