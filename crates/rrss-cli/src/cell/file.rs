@@ -110,6 +110,27 @@ impl<'t> Located<'t> {
         }
     }
 
+    /// The two values of key `table.key`, `default` where it is not
+    /// written; any other count is an error that says `expected`.
+    fn pair(
+        &self,
+        table: &str,
+        key: &str,
+        values: Option<&[f64]>,
+        default: [f64; 2],
+        expected: &str,
+    ) -> Result<[f64; 2]> {
+        match values {
+            None => Ok(default),
+            Some(&[a, b]) => Ok([a, b]),
+            Some(v) => Err(self.key(
+                table,
+                key,
+                format!("expected {expected}, got {} value(s)", v.len()),
+            )),
+        }
+    }
+
     /// The one-line error of key `table.key`.
     fn key(&self, table: &str, key: &str, why: impl std::fmt::Display) -> anyhow::Error {
         anyhow!("{}: key `{table}.{key}`: {why}", self.at(table, key))
@@ -275,28 +296,20 @@ impl Setup {
         if !z.is_finite() {
             return Err(loc.key("belt", "z", "must be finite"));
         }
-        let direction = match b.direction.as_deref() {
-            None => [1.0, 0.0],
-            Some([x, y]) => [*x, *y],
-            Some(v) => {
-                return Err(loc.key(
-                    "belt",
-                    "direction",
-                    format!("expected [x, y], got {} value(s)", v.len()),
-                ))
-            }
-        };
-        let window = match b.window.as_deref() {
-            None => [-0.1, 0.1],
-            Some([a, e]) => [*a, *e],
-            Some(v) => {
-                return Err(loc.key(
-                    "belt",
-                    "window",
-                    format!("expected [start, end] (m), got {} value(s)", v.len()),
-                ))
-            }
-        };
+        let direction = loc.pair(
+            "belt",
+            "direction",
+            b.direction.as_deref(),
+            [1.0, 0.0],
+            "[x, y]",
+        )?;
+        let window = loc.pair(
+            "belt",
+            "window",
+            b.window.as_deref(),
+            [-0.1, 0.1],
+            "[start, end] (m)",
+        )?;
         let speed_key = if args.speed.is_some() {
             None
         } else {
