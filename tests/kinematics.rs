@@ -373,6 +373,54 @@ fn conditioning_agrees_with_eigenvalues() {
     assert!(c.parallel > 0.0 && c.parallel <= 1.0);
 }
 
+/// The inverse kinematics tells a non-finite pose apart only where a
+/// check fails (its hot path has no finite check of its own): every pose
+/// with a NaN or infinite coordinate must still be named as such, in
+/// every combination and at poses where a fork direction is exactly 0
+/// (theta = 0: inf * 0 = NaN), and a huge finite position (whose squares
+/// overflow in f32) must be out of reach, not non-finite.
+fn non_finite_poses_are_named<T: rrss_core::Real + From<f32>>() {
+    let robot = Robot::<T>::default();
+    let t = |x: f32| -> T { x.into() };
+    let bases = [[0.0, 0.0, -0.45, 0.0], [0.05, -0.03, -0.5, 0.3]];
+    let bad = [f32::NAN, f32::INFINITY, f32::NEG_INFINITY];
+    let pose_error = Err(Error::NonFinite {
+        param: Param::new("pose"),
+    });
+    for base in bases {
+        // Every nonempty set of components, each bad in every way.
+        for mask in 1u32..16 {
+            let slots: Vec<usize> = (0..4).filter(|i| mask & (1 << i) != 0).collect();
+            for choice in 0..3usize.pow(slots.len() as u32) {
+                let mut x = base;
+                let mut c = choice;
+                for &i in &slots {
+                    x[i] = bad[c % 3];
+                    c /= 3;
+                }
+                let pose = Vector4::new(t(x[0]), t(x[1]), t(x[2]), t(x[3]));
+                assert_eq!(robot.inverse(&pose), pose_error, "{x:?}");
+            }
+        }
+        for i in 0..3 {
+            let mut x = base;
+            x[i] = 1e30;
+            let pose = Vector4::new(t(x[0]), t(x[1]), t(x[2]), t(x[3]));
+            let got = robot.inverse(&pose);
+            assert!(
+                matches!(got, Err(Error::Unreachable { .. })),
+                "{x:?}: {got:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn non_finite_poses_are_named_in_f64_and_f32() {
+    non_finite_poses_are_named::<f64>();
+    non_finite_poses_are_named::<f32>();
+}
+
 #[test]
 fn errors_name_the_chain_and_reason() {
     let robot = Robot::default();

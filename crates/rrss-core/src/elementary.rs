@@ -111,14 +111,18 @@ pub(crate) fn atan2_with<T: Real, M: MulAdd>(y: T, x: T) -> T {
     if x < zero {
         (k, sb) = (T::pi() - k, -sb);
     }
-    if y < zero {
-        (k, sb) = (-k, -sb);
-    }
     // atan(b) = b - b z P(z), times the sign, plus the offset.
     // k + sb first: in this order the Cortex-M4F code is 2 instructions
     // shorter per chain.
     let k_sb = k + sb;
-    M::mul_sub(sb, z * polynomial::<T, M>(z, coefficients), k_sb)
+    let a2 = M::mul_sub(sb, z * polynomial::<T, M>(z, coefficients), k_sb);
+    // The sign of y last, on the result: the same bits as negating k and
+    // s (rounding to nearest is symmetric), one negation instead of two.
+    if y < zero {
+        -a2
+    } else {
+        a2
+    }
 }
 
 /// `sum_k coefficients[k] z^k`, as the even and odd halves in `z^2`

@@ -168,6 +168,39 @@ pub struct Robot<T> {
     /// x and y of p_i at theta = 0, O' to P'_i in the platform frame (m).
     pub(crate) platform_x: [T; 4],
     pub(crate) platform_y: [T; 4],
+    /// The constants of eq. (4) that depend on the robot alone.
+    pub(crate) closure: ClosureConstants<T>,
+}
+
+/// The constants of eq. (4) (robot/inverse.rs) that depend on the robot
+/// alone, cached in it (the same bits as computed at each pose).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ClosureConstants<T> {
+    /// 2 l1 (m).
+    pub(crate) two_l1: T,
+    /// l1^2 - l2^2 (m^2), the part of C common to every pose.
+    pub(crate) l1l1_l2l2: T,
+    /// Branch sign s: -1 elbow out, +1 elbow in.
+    pub(crate) sign: T,
+    /// The serial-singularity margin on `D^2` (m^4): transmission
+    /// `D / (2 l1 l2) >= min_transmission`, squared.
+    pub(crate) margin2: T,
+}
+
+impl<T: Real> ClosureConstants<T> {
+    pub(crate) fn new(g: &Geometry<T>, limits: &RobotLimits<T>) -> Self {
+        let two_l1 = g.l1 + g.l1;
+        let margin = limits.min_transmission * two_l1 * g.l2;
+        ClosureConstants {
+            two_l1,
+            l1l1_l2l2: g.l1 * g.l1 - g.l2 * g.l2,
+            sign: match limits.branch {
+                Branch::ElbowOut => -T::one(),
+                Branch::ElbowIn => T::one(),
+            },
+            margin2: margin * margin,
+        }
+    }
 }
 
 /// Joint limits, branch and singularity margins of a robot.
@@ -294,6 +327,7 @@ impl<T: Real> Robot<T> {
             anchor_y,
             platform_x,
             platform_y,
+            closure: ClosureConstants::new(&g, &limits),
         }
     }
 

@@ -36,7 +36,6 @@
 //! axes the platform could not turn at all (that is what the forks add:
 //! one revolute per chain, three translations and one rotation in all).
 
-use super::geometry::Branch;
 use super::Robot;
 use crate::elementary::{atan2, sin_cos};
 use crate::lanes::{lanes, MulAdd, Separate};
@@ -115,19 +114,15 @@ impl<T: Real> Robot<T> {
     /// block solver's, [`super::block`]).
     #[inline(always)]
     pub(super) fn pose_terms_with<M: MulAdd>(&self, r: Vector3<T>, st: T, ct: T) -> PoseTerms<T> {
-        let g = self.geometry();
-        let two_l1 = g.l1 + g.l1;
+        let k = &self.closure;
         PoseTerms {
             r,
             st,
             ct,
-            two_l1,
-            f: -two_l1 * r.z,
-            cz: M::mul_add(r.z, r.z, g.l1 * g.l1 - g.l2 * g.l2),
-            sign: match self.limits().branch {
-                Branch::ElbowOut => -T::one(),
-                Branch::ElbowIn => T::one(),
-            },
+            two_l1: k.two_l1,
+            f: -k.two_l1 * r.z,
+            cz: M::mul_add(r.z, r.z, k.l1l1_l2l2),
+            sign: k.sign,
         }
     }
 
@@ -172,13 +167,11 @@ impl<T: Real> Robot<T> {
         }
     }
 
-    /// The serial-singularity margin on `D^2`: transmission
+    /// The serial-singularity margin on `D^2` (m^4): transmission
     /// `D / (2 l1 l2) >= min_transmission`, squared.
     #[inline(always)]
     pub(super) fn reach_margin2(&self) -> T {
-        let g = self.geometry();
-        let margin = self.limits().min_transmission * (g.l1 + g.l1) * g.l2;
-        margin * margin
+        self.closure.margin2
     }
 
     /// The first failing check of chain `i` (0..3) before its angle, with
@@ -221,16 +214,29 @@ impl<T: Real> Robot<T> {
     /// the velocity level needs is kept. Errors name the first chain that
     /// is out of reach or too close to a serial singularity, then the
     /// first outside its joint limits.
+    ///
+    /// The reach checks cost one comparison per chain where they pass
+    /// (this is the setpoint stream's hot path) and are told apart only
+    /// where one fails. The pose is checked to be finite there too, and first: a
+    /// pose with an infinite or NaN coordinate always fails the reach
+    /// check, as `D^2` is then NaN. (A NaN theta makes its sine and cosine
+    /// NaN, and with them m_x; an infinite x or y makes m_x or m_y
+    /// infinite, so C and E are infinite or NaN; an infinite z makes C and
+    /// F infinite; either way `D^2 = R^2 - C^2` is `inf - inf` or NaN.)
     #[inline(always)]
     pub(super) fn solve(&self, x: &Vector4<T>) -> Result<Solved<T>, Error> {
-        finite_vector(x, "pose")?;
         let (st, ct) = sin_cos(x.w);
         let r = x.xyz();
         let terms = self.pose_terms(r, st, ct);
         let k: [Closure<T>; 4] = lanes(|i| self.chain_closure(i, &terms));
         let margin2 = self.reach_margin2();
-        for (i, k) in k.iter().enumerate() {
-            self.check_reach(i, k.d2, margin2)?;
+        // margin2 >= 0, so `d2 >= margin2` passes both checks of
+        // `check_reach` (and fails for a NaN d2).
+        if !k.iter().all(|k| k.d2 >= margin2) {
+            finite_vector(x, "pose")?;
+            for (i, k) in k.iter().enumerate() {
+                self.check_reach(i, k.d2, margin2)?;
+            }
         }
         let alpha: [T; 4] = lanes(|i| atan2(k[i].rs, k[i].rc));
         for (i, &a) in alpha.iter().enumerate() {
