@@ -2,6 +2,7 @@
 //! differences and a seeded property sweep, in f32 and f64.
 
 use rrss_core::motion::law::{fraction_from_lambda1, lambda1_from_fraction, LAW_NAMES};
+use rrss_core::motion::Segment;
 use rrss_core::{Error, Law, Param, Profile, Real};
 use rrss_tests::{cases, Rng};
 use std::f64::consts::PI;
@@ -732,4 +733,67 @@ fn a_piece_shorter_than_the_times_resolution_keeps_the_limits() {
             assert_eq!(m.s, p.position(t));
         }
     }
+}
+
+/// The segment that holds `t` by a plain linear scan over the public
+/// segments (the last whose start is at most `t`), and its local time,
+/// clamped to its own duration.
+fn by_linear_scan<T: Real>(p: &Profile<T>, t: T) -> (&Segment<T>, T) {
+    let segs = p.segments();
+    let i = segs.iter().rposition(|s| t >= s.start).unwrap_or(0);
+    let u = t - segs[i].start;
+    let len = p.segment_durations()[i];
+    (&segs[i], if u > len { len } else { u })
+}
+
+/// `Profile::position` and `Profile::state` take the segment of a linear
+/// scan and evaluate it at its local time, bit for bit (`position` with
+/// Horner's scheme from the highest coefficient the segment needs, found
+/// by a binary search): at every start, one ulp either side, and at
+/// seeded random times, for every law with and without a cruise.
+fn profile_evaluates_the_scanned_segment<T: Real>(n: usize, ulp: f64) {
+    let bits = |x: T| f(x).to_bits();
+    let mut rng = Rng::new(0x5e9_1005);
+    let mut laws = all_laws::<T>();
+    laws.extend([0.0, 0.05, 0.5, 1.0].map(|l| Law::Corrected345 { lambda1: t(l) }));
+    let mut checked = 0;
+    for law in laws {
+        for v_max in [None, Some(0.5)] {
+            let p = Profile::from_acceleration(law, t(0.3), t(20.0), v_max.map(t)).unwrap();
+            let d = f(p.duration());
+            let mut times: Vec<f64> = (0..n).map(|_| rng.range(0.0, d)).collect();
+            for s in p.segments() {
+                let s = f(s.start);
+                times.extend([s, s * (1.0 - ulp), s * (1.0 + ulp) + ulp * d]);
+            }
+            for tt in times {
+                let tt: T = t(tt);
+                if !(tt > T::zero() && tt < p.duration()) {
+                    continue;
+                }
+                let (seg, u) = by_linear_scan(&p, tt);
+                assert_eq!(
+                    bits(p.position(tt)),
+                    bits(seg.position(u)),
+                    "{law:?} t {}",
+                    f(tt)
+                );
+                let (m, e) = (p.state(tt), seg.state(u));
+                assert_eq!(
+                    [m.s, m.v, m.a, m.j].map(bits),
+                    [e.s, e.v, e.a, e.j].map(bits),
+                    "{law:?} t {}",
+                    f(tt)
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 10 * n, "{checked} times checked");
+}
+
+#[test]
+fn profile_evaluates_the_scanned_segment_f64_and_f32() {
+    profile_evaluates_the_scanned_segment::<f64>(cases(100_000) / 50, 1e-15);
+    profile_evaluates_the_scanned_segment::<f32>(cases(100_000) / 50, 1e-7);
 }

@@ -31,7 +31,7 @@
 //! `tests/harness.rs`, checks this on random profiles across the range).
 
 use super::law::Law;
-use super::segment::{locate, Builder, MotionState, Segment, MAX_SEGMENTS};
+use super::segment::{locate, Builder, Lookup, MotionState, Segment, MAX_SEGMENTS};
 use crate::error::{Error, Param};
 use crate::lanes::BLOCK;
 use crate::real::{c, non_negative, positive, Real};
@@ -220,6 +220,9 @@ pub struct Profile<T> {
     /// `[0, duration]` of its local time only.
     lengths: [T; MAX_SEGMENTS],
     len: usize,
+    /// The segment search and shapes of [`Profile::position`] and
+    /// [`Profile::state`].
+    lookup: Lookup<T>,
 }
 
 /// Peak magnitudes of a profile (m/s, m/s^2, m/s^3).
@@ -266,6 +269,7 @@ impl<T: Real> Profile<T> {
             segments: [Segment::empty(); MAX_SEGMENTS],
             lengths: [T::zero(); MAX_SEGMENTS],
             len: 0,
+            lookup: Lookup::new(&[]),
         }
     }
 
@@ -277,6 +281,7 @@ impl<T: Real> Profile<T> {
             segments: b.segments,
             lengths: b.durations,
             len: b.len,
+            lookup: Lookup::new(&b.segments[..b.len]),
         }
     }
 
@@ -440,13 +445,15 @@ impl<T: Real> Profile<T> {
         &self.lengths[..self.len]
     }
 
-    /// The segment that holds time `t` (s) and its local time there,
-    /// clamped to the segment's own duration.
+    /// The index of the segment that holds time `t` (s, `0 < t <
+    /// duration`), the segment and its local time there, clamped to the
+    /// segment's own duration. A profile without segments (a rest) gives
+    /// an empty segment, whose state is zero.
     #[inline(always)]
-    fn local(&self, t: T) -> Option<(&Segment<T>, T)> {
-        let i = locate(self.segments(), t)?;
-        let (seg, &length) = (self.segments().get(i)?, self.lengths.get(i)?);
-        Some((seg, within(t - seg.start, length)))
+    fn local(&self, t: T) -> (usize, &Segment<T>, T) {
+        let i = self.lookup.find(t);
+        let seg = &self.segments[i];
+        (i, seg, within(t - seg.start, self.lengths[i]))
     }
 
     /// Exact state at time `t` (s). Before the start (and for NaN) the
@@ -462,10 +469,8 @@ impl<T: Real> Profile<T> {
                 ..MotionState::default_zero()
             };
         }
-        match self.local(t) {
-            Some((seg, u)) => seg.state(u),
-            None => MotionState::default_zero(),
-        }
+        let (_, seg, u) = self.local(t);
+        seg.state(u)
     }
 
     /// Distance travelled at time `t` (s): `state(t).s`, computed alone.
@@ -477,7 +482,8 @@ impl<T: Real> Profile<T> {
         if t >= self.duration {
             return self.distance;
         }
-        self.local(t).map_or(T::zero(), |(seg, u)| seg.position(u))
+        let (i, seg, u) = self.local(t);
+        seg.position_as(u, self.lookup.shape(i))
     }
 
     /// [`Profile::position`] at every time of `t` (s) into `s` (m), which

@@ -130,12 +130,7 @@ impl<T: Real> Segment<T> {
     /// The position polynomial at local time `u` (Horner's scheme).
     #[inline(always)]
     fn polynomial(&self, u: T) -> T {
-        let p = &self.poly;
-        let mut s = p[7];
-        for &ck in p[..7].iter().rev() {
-            s = s * u + ck;
-        }
-        s
+        horner::<T, 7>(&self.poly, u)
     }
 
     /// Position only at local time `u`: the first component of
@@ -150,6 +145,113 @@ impl<T: Real> Segment<T> {
             s += h.amplitude * (h.omega * u + h.phase).sin_cos().0;
         }
         s
+    }
+
+    /// [`Segment::position`] evaluated as its `shape` allows: the same
+    /// value, bit for bit.
+    #[inline(always)]
+    pub(crate) fn position_as(&self, u: T, shape: Shape) -> T {
+        match shape {
+            Shape::Quadratic => horner::<T, 2>(&self.poly, u),
+            Shape::Quintic => horner::<T, 5>(&self.poly, u),
+            Shape::Septic => self.polynomial(u),
+            Shape::Harmonic => self.position(u),
+        }
+    }
+}
+
+/// `sum_k p_k u^k` for k up to `N`, by Horner's scheme from `p_N`.
+///
+/// When the coefficients above `N` are zero this is the value of the
+/// scheme from `p_7`, bit for bit, for finite `u`: up to the highest
+/// nonzero coefficient that scheme only carries signed zeros, which adding
+/// that coefficient removes; below it both take the same steps.
+#[inline(always)]
+fn horner<T: Real, const N: usize>(p: &[T; 8], u: T) -> T {
+    let mut s = p[N];
+    for &ck in p[..N].iter().rev() {
+        s = s * u + ck;
+    }
+    s
+}
+
+/// How the position of a segment is evaluated: Horner's scheme from its
+/// degree-2, degree-5 or degree-7 coefficient (the trapezoid's constant
+/// acceleration, the 3-4-5 pieces, the rest), or with its harmonic term.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Shape {
+    Quadratic,
+    Quintic,
+    Septic,
+    Harmonic,
+}
+
+impl Shape {
+    /// The cheapest shape that evaluates `seg` with the bits of
+    /// [`Segment::position`].
+    fn of<T: Real>(seg: &Segment<T>) -> Self {
+        let zero = T::zero();
+        if seg.harmonic.amplitude != zero {
+            return Shape::Harmonic;
+        }
+        // All zero: from p_7, like `Segment::position`, whose signed
+        // zero the shorter schemes would not reproduce.
+        match seg.poly.iter().rposition(|&ck| ck != zero) {
+            Some(0..=2) => Shape::Quadratic,
+            Some(3..=5) => Shape::Quintic,
+            _ => Shape::Septic,
+        }
+    }
+}
+
+/// What evaluating a chain of segments at one time needs, kept beside
+/// them: their start times for a branch-free binary search and the shape
+/// of each.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Lookup<T> {
+    /// The segments' start times (s), then +inf up to 8 entries.
+    starts: [T; 8],
+    shapes: [Shape; MAX_SEGMENTS],
+}
+
+impl<T: Real> Lookup<T> {
+    /// The lookup of `segments` (at most [`MAX_SEGMENTS`], in time order).
+    pub(crate) fn new(segments: &[Segment<T>]) -> Self {
+        let mut lookup = Lookup {
+            starts: [c(f64::INFINITY); 8],
+            shapes: [Shape::Septic; MAX_SEGMENTS],
+        };
+        for ((start, shape), seg) in lookup
+            .starts
+            .iter_mut()
+            .zip(lookup.shapes.iter_mut())
+            .zip(segments)
+        {
+            (*start, *shape) = (seg.start, Shape::of(seg));
+        }
+        lookup
+    }
+
+    /// The index of the segment that holds time `t` (s, finite), as
+    /// [`locate`]: the last whose start is at most `t`, 0 if none. Three
+    /// comparisons whatever the index (the starts are sorted and the
+    /// padding is never passed), where the linear scan takes up to six.
+    #[inline(always)]
+    pub(crate) fn find(&self, t: T) -> usize {
+        let s = &self.starts;
+        let mut i = 0;
+        for step in [4, 2, 1] {
+            if t >= s[i + step] {
+                i += step;
+            }
+        }
+        i.min(MAX_SEGMENTS - 1)
+    }
+
+    /// The shape of segment `i` (< [`MAX_SEGMENTS`]).
+    #[inline(always)]
+    pub(crate) fn shape(&self, i: usize) -> Shape {
+        self.shapes[i]
     }
 }
 
