@@ -474,7 +474,7 @@ impl<T: Real> Profile<T> {
     }
 
     /// Distance travelled at time `t` (s): `state(t).s`, computed alone.
-    #[inline]
+    #[inline(always)]
     pub fn position(&self, t: T) -> T {
         if !(t > T::zero()) {
             return T::zero();

@@ -209,16 +209,23 @@ impl Shape {
 /// of each.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Lookup<T> {
-    /// The segments' start times (s), then +inf up to 8 entries.
-    starts: [T; 8],
+    /// The segments' start times (s), then +inf.
+    starts: [T; MAX_SEGMENTS],
     shapes: [Shape; MAX_SEGMENTS],
 }
+
+/// The steps of [`Lookup::find`]'s search over `MAX_SEGMENTS = 7` slots:
+/// after the step of 3 the index lies in a range of 4 or 3 slots, after
+/// the step of 2 in one of 2, after the step of 1 it is found; the steps
+/// add up to 6, the last slot, so no index goes past the table.
+const SEARCH_STEPS: [usize; 3] = [3, 2, 1];
+const _: () = assert!(MAX_SEGMENTS == 7);
 
 impl<T: Real> Lookup<T> {
     /// The lookup of `segments` (at most [`MAX_SEGMENTS`], in time order).
     pub(crate) fn new(segments: &[Segment<T>]) -> Self {
         let mut lookup = Lookup {
-            starts: [c(f64::INFINITY); 8],
+            starts: [c(f64::INFINITY); MAX_SEGMENTS],
             shapes: [Shape::Septic; MAX_SEGMENTS],
         };
         for ((start, shape), seg) in lookup
@@ -234,18 +241,18 @@ impl<T: Real> Lookup<T> {
 
     /// The index of the segment that holds time `t` (s, finite), as
     /// [`locate`]: the last whose start is at most `t`, 0 if none. Three
-    /// comparisons whatever the index (the starts are sorted and the
-    /// padding is never passed), where the linear scan takes up to six.
+    /// comparisons whatever the index (the starts are sorted, and the
+    /// +inf padding is never passed), where the linear scan takes up to
+    /// six.
     #[inline(always)]
     pub(crate) fn find(&self, t: T) -> usize {
-        let s = &self.starts;
         let mut i = 0;
-        for step in [4, 2, 1] {
-            if t >= s[i + step] {
+        for step in SEARCH_STEPS {
+            if t >= self.starts[i + step] {
                 i += step;
             }
         }
-        i.min(MAX_SEGMENTS - 1)
+        i
     }
 
     /// The shape of segment `i` (< [`MAX_SEGMENTS`]).

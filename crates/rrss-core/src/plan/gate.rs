@@ -626,9 +626,11 @@ impl<T: Real> GatePlan<T> {
             return gate.place;
         }
         let mut pose = gate.pick;
-        for (leg, &start) in self.legs.legs.iter().zip(self.starts.iter()) {
-            pose += leg.direction * leg.profile.position(t - start);
-        }
+        let [lift, traverse, descent] = &self.legs.legs;
+        let [t1, t2, t3] = self.starts;
+        pose += lift.direction * lift.profile.position(t - t1);
+        pose += traverse.direction * traverse.profile.position(t - t2);
+        pose += descent.direction * descent.profile.position(t - t3);
         pose
     }
 

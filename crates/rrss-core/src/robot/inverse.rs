@@ -269,6 +269,14 @@ impl<T: Real> Robot<T> {
     /// assert!(q.iter().all(|a| a.cos() > 0.0));
     /// ```
     pub fn inverse(&self, x: &Vector4<T>) -> Result<Vector4<T>, Error> {
+        self.inverse_inlined(x)
+    }
+
+    /// [`Robot::inverse`], inlined into its caller: the positions-only
+    /// setpoint's, where the call and the copies of its result were a
+    /// twentieth of the setpoint on the Cortex-M4F.
+    #[inline(always)]
+    pub(crate) fn inverse_inlined(&self, x: &Vector4<T>) -> Result<Vector4<T>, Error> {
         Ok(Vector4::from(self.solve(x)?.alpha))
     }
 }

@@ -115,7 +115,7 @@ impl<T: Real> sealed::Eval<T> for Positions<T> {
         Ok(Positions {
             t,
             pose,
-            q: robot.inverse(&pose)?,
+            q: robot.inverse_inlined(&pose)?,
         })
     }
 }
