@@ -182,9 +182,6 @@ pub(crate) fn sin_cos<T: Real>(theta: T) -> (T, T) {
     // its ulp).
     let single = T::default_epsilon() > c(1e-10);
     let (pio2_1, pio2_1t, range) = if single { PIO2_F32 } else { PIO2_F64 };
-    if !(theta.abs() <= c(range)) {
-        return theta.sin_cos();
-    }
     // Nearest integer by the 1.5 * 2^(p-1) trick (no libcall for round):
     // adding it leaves no fraction bits, and ties go to even.
     let magic: T = c(if single {
@@ -193,9 +190,13 @@ pub(crate) fn sin_cos<T: Real>(theta: T) -> (T, T) {
         6_755_399_441_055_744.0
     });
     // Within +-pi/4 (the platform's usual range) there is nothing to
-    // reduce; the branch is predictable and shortens the dependency chain.
+    // reduce, and the range check is not needed either: one comparison.
+    // The branch is predictable and shortens the dependency chain.
     let (k, r) = if theta.abs() <= T::frac_pi_4() {
         (T::zero(), theta)
+    } else if !(theta.abs() <= c(range)) {
+        // Beyond the range of the two-part pi/2, and NaN.
+        return theta.sin_cos();
     } else {
         let k = (theta * c(core::f64::consts::FRAC_2_PI) + magic) - magic;
         (k, (theta - k * c(pio2_1)) - k * c(pio2_1t))

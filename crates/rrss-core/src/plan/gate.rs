@@ -621,6 +621,13 @@ impl<T: Real> GatePlan<T> {
     /// Pose only at time `t` (s): `state(t).pose`, computed alone.
     #[inline]
     pub fn pose(&self, t: T) -> Vector4<T> {
+        self.pose_inlined(t)
+    }
+
+    /// [`GatePlan::pose`], inlined into its caller: the positions-only
+    /// setpoint's (through [`crate::stream::Trajectory::pose`]).
+    #[inline(always)]
+    pub(crate) fn pose_inlined(&self, t: T) -> Vector4<T> {
         let gate = &self.legs.gate;
         if t >= self.duration {
             return gate.place;

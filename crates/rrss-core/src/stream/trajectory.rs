@@ -81,8 +81,9 @@ impl<T: Real> Trajectory<T> for GatePlan<T> {
     fn state(&self, t: T) -> CartesianState<T> {
         GatePlan::state(self, t)
     }
+    #[inline(always)]
     fn pose(&self, t: T) -> Vector4<T> {
-        GatePlan::pose(self, t)
+        self.pose_inlined(t)
     }
     #[inline(always)]
     fn pose_block(&self, t: &[T; BLOCK], block: &mut PoseBlock<T>) {
