@@ -15,9 +15,9 @@
 # fails, or any setpoint differs beyond the tolerances. With
 # EMBEDDED_STRICT=1 it also fails when one f32 positions-only setpoint (with
 # libm's or the FPU's square root) costs 1,500 instructions or more (mean or
-# worst case of any plan). The 800-instruction goal with the FPU's square
-# root and the 150,000-instruction goal of a constrained f32 plan are
-# reported, not enforced.
+# worst case of any plan), or, with the FPU's square root, more than 800 at
+# worst (issue 16). The 150,000-instruction goal of a constrained f32 plan
+# is reported, not enforced (not met).
 #
 # It then runs the same firmware as a servo controller (-append servo) and
 # checks, on the target and here from the printed setpoints, that no period
@@ -175,17 +175,16 @@ for tag in f32 f32hw; do
 done
 echo "target (mean and worst case of every plan): $verdict"
 
-# Issue 16's target with the FPU's square root: reported, not enforced
-# (not met: the rest is the core's IK and motion-law code, see
-# docs/embedded.md).
-say "goal: one f32 positions-only setpoint with vsqrt.f32 <= 800 instructions at worst"
+# Issue 16's target with the FPU's square root, enforced with
+# EMBEDDED_STRICT=1 (docs/embedded.md, "The 800-instruction target").
+say "target: one f32 positions-only setpoint with vsqrt.f32 <= 800 instructions at worst"
 hw_worst=0
 for plan in fixed constrained turning; do
     hw_worst=$(awk -v a="$hw_worst" -v b="$(worst_of f32hw "$plan")" 'BEGIN { print (b > a) ? b : a }')
 done
-hw_goal=$(awk -v w="$hw_worst" 'BEGIN { print (w <= 800) ? "MET" : "NOT MET" }')
-echo "  worst of all plans: $hw_worst instructions (libm sqrt: $f32_worst on the standard move): $hw_goal"
-[ "$hw_goal" = MET ] || echo "  $(awk -v w="$hw_worst" 'BEGIN { printf "%.1f", w - 800 }') instructions more than the goal"
+hw_target=$(awk -v w="$hw_worst" 'BEGIN { print (w <= 800) ? "MET" : "NOT MET" }')
+echo "  worst of all plans: $hw_worst instructions (libm sqrt: $f32_worst on the standard move): $hw_target"
+[ "$hw_target" = MET ] || echo "  $(awk -v w="$hw_worst" 'BEGIN { printf "%.1f", w - 800 }') instructions more than the target"
 
 # Issue 16's planning target: a constrained plan inside one 1 ms servo
 # period at 168 MHz, f32 under 150,000 instructions. Reported, not enforced
@@ -298,7 +297,7 @@ echo "servo: no missed period, continuity, every target planned: $servo_verdict"
 say "summary"
 echo "embedded: firmware ran under QEMU, setpoints match the host; flash $FLASH B, static RAM $RAM B;"
 echo "          f32 positions-only setpoint, standard move: mean $f32_mean / worst $f32_worst instructions"
-echo "          (with vsqrt.f32: mean $f32hw_mean / worst $f32hw_worst; goal <= 800 at worst: $hw_goal)"
+echo "          (with vsqrt.f32: mean $f32hw_mean / worst $f32hw_worst; target <= 800 at worst: $hw_target)"
 echo "          (target < 1500 for the mean and worst case of every plan: $verdict)"
 echo "          constrained f32 plan with vsqrt.f32: $plan_hw instructions (goal < 150000: $plan_goal)"
 echo "          minimal firmware (f32 planning and streaming): flash $MIN_FLASH B, static RAM $MIN_RAM B (aim < 48 KiB: $min_goal)"
@@ -306,6 +305,9 @@ echo "          servo run: $(grep '^servo periods ' "$SERVO_OUT" | cut -d' ' -f3
 echo "          full output in $OUT_DIR"
 if [ "${EMBEDDED_STRICT:-0}" = 1 ] && [ "$verdict" != MET ]; then
     die "EMBEDDED_STRICT=1 and the 1500-instruction target is not met"
+fi
+if [ "${EMBEDDED_STRICT:-0}" = 1 ] && [ "$hw_target" != MET ]; then
+    die "EMBEDDED_STRICT=1 and the 800-instruction target with vsqrt.f32 is not met ($hw_worst at worst)"
 fi
 if [ "${EMBEDDED_STRICT:-0}" = 1 ] && [ "$servo_verdict" != MET ]; then
     die "EMBEDDED_STRICT=1 and the servo run missed a period, broke continuity or failed a target"

@@ -72,8 +72,10 @@ function flush(    k, m, i, j, best, bk, shown) {
     }
     if (n > shown) printf "  %7d  %5.1f%%  (other)\n", n - shown, 100 * (n - shown) / n
     code = 0; nf = 0
-    for (k in cnt) if (k !~ /cortex_m_rt_main/) { code += symsize[k]; nf++ }
-    printf "  code: %d bytes in the %d functions it ran (besides main)\n", code, nf
+    # Not the caller of the traced operation: main, or the profiling run
+    # inlined into a function of its own (the call and its loop).
+    for (k in cnt) if (k !~ /cortex_m_rt_main|13rrss_embedded7profile/) { code += symsize[k]; nf++ }
+    printf "  code: %d bytes in the %d functions it ran (besides the caller)\n", code, nf
     delete keys
 }
 ' "$LABELS" target/profile/sizes.txt "$TRACE"
