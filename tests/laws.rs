@@ -746,11 +746,12 @@ fn by_linear_scan<T: Real>(p: &Profile<T>, t: T) -> (&Segment<T>, T) {
     (&segs[i], if u > len { len } else { u })
 }
 
-/// `Profile::position` and `Profile::state` take the segment of a linear
-/// scan and evaluate it at its local time, bit for bit (`position` with
-/// Horner's scheme from the highest coefficient the segment needs, found
-/// by a binary search): at every start, one ulp either side, and at
-/// seeded random times, for every law with and without a cruise.
+/// `Profile::position` and `Profile::state` take the segment of a plain
+/// scan of the segments and evaluate it at its local time, bit for bit
+/// (`position` with Horner's scheme from the highest coefficient the
+/// segment needs; both find it in a start table of their own): at every
+/// start, one ulp either side, and at seeded random times, for every law
+/// with and without a cruise.
 fn profile_evaluates_the_scanned_segment<T: Real>(n: usize, ulp: f64) {
     let bits = |x: T| f(x).to_bits();
     let mut rng = Rng::new(0x5e9_1005);

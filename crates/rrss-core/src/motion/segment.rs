@@ -205,21 +205,14 @@ impl Shape {
 }
 
 /// What evaluating a chain of segments at one time needs, kept beside
-/// them: their start times for a branch-free binary search and the shape
-/// of each.
+/// them: their start times, in a table of their own for the search, and
+/// the shape of each.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Lookup<T> {
     /// The segments' start times (s), then +inf.
     starts: [T; MAX_SEGMENTS],
     shapes: [Shape; MAX_SEGMENTS],
 }
-
-/// The steps of [`Lookup::find`]'s search over `MAX_SEGMENTS = 7` slots:
-/// after the step of 3 the index lies in a range of 4 or 3 slots, after
-/// the step of 2 in one of 2, after the step of 1 it is found; the steps
-/// add up to 6, the last slot, so no index goes past the table.
-const SEARCH_STEPS: [usize; 3] = [3, 2, 1];
-const _: () = assert!(MAX_SEGMENTS == 7);
 
 impl<T: Real> Lookup<T> {
     /// The lookup of `segments` (at most [`MAX_SEGMENTS`], in time order).
@@ -240,17 +233,21 @@ impl<T: Real> Lookup<T> {
     }
 
     /// The index of the segment that holds time `t` (s, finite), as
-    /// [`locate`]: the last whose start is at most `t`, 0 if none. Three
-    /// comparisons whatever the index (the starts are sorted, and the
-    /// +inf padding is never passed), where the linear scan takes up to
-    /// six.
+    /// [`locate`]: the last whose start is at most `t`, 0 if none.
+    ///
+    /// A scan that stops at the first later start, as `locate`'s, but over
+    /// a table of 4-byte starts instead of the 48-byte segments, with no
+    /// length to check (the +inf padding stops it). A CPU that speculates
+    /// predicts where it stops and loads the segment at once: a
+    /// branch-free binary search (a chain of three dependent loads and
+    /// comparisons) made one evaluation of a profile twice as slow on the
+    /// x86-64 host, and cost the Cortex-M4F more at the standard move's
+    /// worst setpoint than this scan.
     #[inline(always)]
     pub(crate) fn find(&self, t: T) -> usize {
         let mut i = 0;
-        for step in SEARCH_STEPS {
-            if t >= self.starts[i + step] {
-                i += step;
-            }
+        while i + 1 < MAX_SEGMENTS && t >= self.starts[i + 1] {
+            i += 1;
         }
         i
     }
