@@ -155,7 +155,7 @@ impl<T: Real> Geometry<T> {
 
 /// Validated robot: geometry, assembly branch, joint limits and
 /// singularity margins, its dynamic model and drives, with the constant
-/// vectors of eq. (1) cached.
+/// vectors of eq. (1) and the robot's constants of eq. (4) cached.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Robot<T> {
     geometry: Geometry<T>,
