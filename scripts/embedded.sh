@@ -197,7 +197,10 @@ plan_hw=$(plan_of f32hw)
 [ -n "$plan_hw" ] || die "no f32hw plan_constrained count in the firmware output"
 plan_goal=$(awk -v n="$plan_hw" 'BEGIN { print (n < 150000) ? "MET" : "NOT MET" }')
 echo "  constrained plan: $plan_hw instructions (libm sqrt: $(plan_of f32)): $plan_goal"
-[ "$plan_goal" = MET ] || echo "  $(awk -v n="$plan_hw" 'BEGIN { printf "%.1f", n / 150000 }') times the goal"
+if [ "$plan_goal" != MET ]; then
+    echo "  $(awk -v n="$plan_hw" 'BEGIN { printf "%.1f", n / 150000 }') times the goal; what it would take: docs/embedded.md,"
+    echo "  \"Planning in one servo period\" (one evaluation per rejected grid point is already above it)"
+fi
 
 # ------------------------------------------------------------------ minimal
 # The f32 planning and streaming path alone (src/bin/minimal.rs: a
