@@ -236,8 +236,8 @@ impl<T: Real> Lookup<T> {
     /// [`locate`]: the last whose start is at most `t`, 0 if none.
     ///
     /// A scan that stops at the first later start, as `locate`'s, but over
-    /// a table of 4-byte starts instead of the 48-byte segments, with no
-    /// length to check (the +inf padding stops it). A CPU that speculates
+    /// a table of the starts alone (one scalar a step, where the segments
+    /// are twelve), with no length to check (the +inf padding stops it). A CPU that speculates
     /// predicts where it stops and loads the segment at once: a
     /// branch-free binary search (a chain of three dependent loads and
     /// comparisons) made one evaluation of a profile twice as slow on the
