@@ -76,6 +76,17 @@ pub(crate) struct Sloped<T> {
     pub(crate) slope: T,
 }
 
+impl<T: Real> Sloped<T> {
+    /// Value and slope 0 at `t`: where a function could not be evaluated.
+    pub(crate) fn flat(t: T) -> Self {
+        Sloped {
+            t,
+            value: T::zero(),
+            slope: T::zero(),
+        }
+    }
+}
+
 /// The local maximum of a smooth `f` (value and slope at a time) between
 /// `lo`, where it rises, and `hi`, where it falls, by the secant method
 /// on the slope (regula falsi, with the Illinois halving so that one end

@@ -499,14 +499,13 @@ impl<T: Real> Profile<T> {
             return;
         }
         match self.polynomial_segment(t) {
-            Some((seg, length)) => {
-                // Horner's scheme from the highest nonzero coefficient:
-                // the value of `polynomial`, bit for bit (for finite u,
-                // which `inside` guarantees, the zero terms above it sum
-                // to a signed zero that adding that coefficient removes),
-                // in fewer steps (degree 5 or 2 for the trapezoids).
+            Some((i, seg, length)) => {
+                // Horner's scheme from the degree the segment's shape
+                // needs: the value of `position`, bit for bit (for finite
+                // u, which `inside` guarantees; see `Shape`), in fewer
+                // steps (degree 5 or 2 for the trapezoids).
                 let p = &seg.poly;
-                let top = p.iter().rposition(|&ck| ck != zero).unwrap_or(7);
+                let top = self.lookup.shape(i).degree();
                 let mut u = [zero; BLOCK];
                 for (s, t) in s.chunks_mut(BLOCK).zip(t.chunks(BLOCK)) {
                     for (u, &t) in u.iter_mut().zip(t) {
@@ -546,12 +545,14 @@ impl<T: Real> Profile<T> {
     /// harmonic term, with its duration: where `position` and `state`
     /// evaluate its polynomial for each of them.
     #[inline(always)]
-    fn polynomial_segment(&self, t: &[T]) -> Option<(&Segment<T>, T)> {
+    fn polynomial_segment(&self, t: &[T]) -> Option<(usize, &Segment<T>, T)> {
         let zero = T::zero();
         let segments = self.segments();
         let &t0 = t.first()?;
-        let i = segments.iter().rposition(|seg| t0 >= seg.start)?;
-        let seg = &segments[i];
+        // The segment of t0 where 0 < t0 < duration; `inside` refuses the
+        // rest (and a rest profile has no segments to get).
+        let i = self.lookup.find(t0);
+        let seg = segments.get(i)?;
         let end = segments.get(i + 1).map_or(self.duration, |n| n.start);
         // `position` and `state` take this segment for t in [start, end)
         // with t > 0 and t < duration (false for NaN).
@@ -559,7 +560,7 @@ impl<T: Real> Profile<T> {
             all & (t > zero) & (t >= seg.start) & (t < end)
         });
         let &length = self.segment_durations().get(i)?;
-        (inside && seg.harmonic.amplitude == zero).then_some((seg, length))
+        (inside && seg.harmonic.amplitude == zero).then_some((i, seg, length))
     }
 
     /// Position, velocity and acceleration of [`Profile::state`] at each
@@ -579,7 +580,7 @@ impl<T: Real> Profile<T> {
             (out[0][k], out[1][k], out[2][k]) = (m.s, m.v, m.a);
         };
         match self.polynomial_segment(t) {
-            Some((seg, length)) => {
+            Some((_, seg, length)) => {
                 for (k, &t) in t.iter().enumerate() {
                     put(k, seg.polynomial_state(within(t - seg.start, length)));
                 }

@@ -187,6 +187,15 @@ pub(crate) enum Shape {
 }
 
 impl Shape {
+    /// The degree Horner's scheme starts from.
+    pub(crate) fn degree(self) -> usize {
+        match self {
+            Shape::Quadratic => 2,
+            Shape::Quintic => 5,
+            Shape::Septic | Shape::Harmonic => 7,
+        }
+    }
+
     /// The cheapest shape that evaluates `seg` with the bits of
     /// [`Segment::position`].
     fn of<T: Real>(seg: &Segment<T>) -> Self {
@@ -232,8 +241,9 @@ impl<T: Real> Lookup<T> {
         lookup
     }
 
-    /// The index of the segment that holds time `t` (s, finite), as
-    /// [`locate`]: the last whose start is at most `t`, 0 if none.
+    /// The index of the segment that holds time `t` (s), as [`locate`]:
+    /// the last whose start is at most `t`, 0 if none (and for NaN);
+    /// always below [`MAX_SEGMENTS`], a padding slot only for `t = +inf`.
     ///
     /// A scan that stops at the first later start, as `locate`'s, but over
     /// a table of the starts alone (one scalar a step, where the segments

@@ -426,11 +426,7 @@ pub(crate) fn scan<T: Real, P: Scanned<T> + ?Sized>(
     };
     let followed = [true, true, wants.jerk, wants.torque];
     let second = wants.jerk || wants.torque;
-    let nowhere = Sloped {
-        t: T::zero(),
-        value: T::zero(),
-        slope: T::zero(),
-    };
+    let nowhere = Sloped::flat(T::zero());
     let none = Candidate {
         reach: -T::one(),
         bracket: (nowhere, nowhere),

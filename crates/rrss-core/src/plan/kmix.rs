@@ -556,16 +556,7 @@ fn violated_near<T: Real>(
         let to = sloped(tk, &qs);
         if (to.slope > T::zero()) != rising {
             let (a, b) = if rising { (from, to) } else { (to, from) };
-            let f = |t: T| {
-                at(t).map_or(
-                    Sloped {
-                        t,
-                        value: T::zero(),
-                        slope: T::zero(),
-                    },
-                    |qs| sloped(t, &qs),
-                )
-            };
+            let f = |t: T| at(t).map_or(Sloped::flat(t), |qs| sloped(t, &qs));
             let tol = c(SLOPE_TOLERANCE);
             let (peak, when) = slope_peak(f, a, b, tol, bound, SLOPE_STEPS);
             return (peak > bound).then_some((limit, when));
