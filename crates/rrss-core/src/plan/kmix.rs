@@ -526,6 +526,24 @@ fn violated_near<T: Real>(
     let wants = limits.wants();
     let at = |t: T| arm_quantities(robot, plan, t, wants).ok();
     let broken = |t: T, qs: &Quantities<T>| violation(limits, &maxima(qs)).map(|l| (l, t));
+    // Most points break the velocity or acceleration limit at the instant
+    // itself: that needs the joint state alone, without the arm jerk and
+    // the plan's (about half an evaluation). The first broken limit is the
+    // same as the full check's, which tries these two first.
+    let s = plan.state(t);
+    let joints = robot
+        .joint_state(&s.pose, &s.velocity, &s.acceleration)
+        .ok()?;
+    let largest = |v: &nalgebra::Vector4<T>| v.iter().fold(T::zero(), |m, x| m.max(x.abs()));
+    let motion = [
+        largest(&joints.qd),
+        largest(&joints.qdd),
+        T::zero(),
+        T::zero(),
+    ];
+    if let Some(limit) = violation(limits, &motion) {
+        return Some((limit, t));
+    }
     let here = at(t)?;
     if let Some(found) = broken(t, &here) {
         return Some(found);
