@@ -273,37 +273,39 @@ impl<T: Real> Robot<T> {
         finite_vector(xdd, "acceleration")?;
         let k = self.solve(x)?;
         level.chains = lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z));
-        let l1 = self.geometry().l1;
-        // Filled here and stored whole: filled field by field into the
-        // caller's zeroed level, `joint_state_and_torques` took 2.5 times
-        // as long in the benchmarks' x86-64 binary (by the look of it,
-        // the wider loads that follow could not take their values from
-        // the narrower stores); on the Cortex-M4F the whole store adds
-        // 1 % to a k_mix search.
-        let mut out = DynamicTerms::zero();
-        for (i, k) in level.chains.iter().enumerate() {
-            let (qd, qdd, row) = self.chain_rates(k, xd, xdd);
-            out.state.q[i] = k.alpha;
-            out.state.qd[i] = qd;
-            out.state.qdd[i] = qdd;
-            out.jx.set_row(i, &row);
-            out.den[i] = k.den(l1);
-            (out.sin_alpha[i], out.cos_alpha[i]) = (k.sa, k.ca);
-            out.p[i] = (k.p.x, k.p.y);
-        }
-        if parallel_measure(&out.jx) < self.limits().min_parallel {
+        let (l1, chains) = (self.geometry().l1, &level.chains);
+        let rates = lanes(|i| self.chain_rates(&chains[i], xd, xdd));
+        // Stored whole, each field once, not filled field by field: that
+        // made `joint_state_and_torques` 2.5 times as slow in the
+        // benchmarks' x86-64 binary (by the look of it, the wider loads
+        // that follow could not take their values from the narrower
+        // stores); nor built in a zeroed copy first (its clearing and copy
+        // cost the Cortex-M4F 2.5 % of a k_mix search).
+        level.terms = DynamicTerms {
+            state: JointState {
+                q: Vector4::from(lanes(|i| chains[i].alpha)),
+                qd: Vector4::from(lanes(|i| rates[i].0)),
+                qdd: Vector4::from(lanes(|i| rates[i].1)),
+            },
+            jx: Matrix4::from_rows(&lanes(|i| rates[i].2)),
+            den: lanes(|i| chains[i].den(l1)),
+            sin_alpha: lanes(|i| chains[i].sa),
+            cos_alpha: lanes(|i| chains[i].ca),
+            p: lanes(|i| (chains[i].p.x, chains[i].p.y)),
+        };
+        let state = &level.terms.state;
+        if parallel_measure(&level.terms.jx) < self.limits().min_parallel {
             return Err(Error::ParallelSingularity);
         }
         // With min_transmission = 0 a chain may sit exactly on its serial
         // singularity (D = 0), where its rates are not finite; elsewhere
         // only rates too large for the scalar type make them overflow.
         for i in 0..4 {
-            if !(out.state.qd[i].is_finite() && out.state.qdd[i].is_finite()) {
+            if !(state.qd[i].is_finite() && state.qdd[i].is_finite()) {
                 let inputs = [(xd, "velocity"), (xdd, "acceleration")];
                 return Err(self.rate_overflow(&level.chains, i, &inputs));
             }
         }
-        level.terms = out;
         Ok(())
     }
 
