@@ -1,5 +1,6 @@
 //! The time-optimal bound of the standard move's path and the fastest
-//! move searches (common and per-leg accelerations), in f64.
+//! move searches (common and per-leg accelerations, under every limit and
+//! under the arm velocity and acceleration alone), in f64.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rrss_core::plan::time_optimal::{Node, DEFAULT_NODES};
@@ -29,15 +30,19 @@ fn optimal(c: &mut Criterion) {
             })
         });
     }
-    let limits = ArmLimits {
+    // The comparison's limits (arm jerk and motor torque too), and the
+    // arm velocity and acceleration alone.
+    let all = ArmLimits {
         qddd_max: Some(20_000.0),
         ..motors
     };
     let mut group = c.benchmark_group("plan/fastest-move");
     group.sample_size(10);
-    for (name, a) in [
-        ("common", Accelerations::Common),
-        ("per-leg", Accelerations::PerLeg),
+    for (name, a, limits) in [
+        ("common", Accelerations::Common, all),
+        ("per-leg", Accelerations::PerLeg, all),
+        ("common-arms", Accelerations::Common, arms),
+        ("per-leg-arms", Accelerations::PerLeg, arms),
     ] {
         group.bench_function(format!("{name}/f64"), |b| {
             b.iter(|| fastest_move(&robot, black_box(&gate), &spec, &limits, None, a).unwrap())

@@ -126,6 +126,51 @@ fn the_common_search_finds_the_best_k_mix_of_a_fine_scan() {
     }
 }
 
+/// The searches compare their points with the peaks the limits bound
+/// alone; the result is what `fastest` gives at its k_mix, all peaks
+/// included. With arm limits only, so that the unlimited jerk and torque
+/// are left out of the search and must be filled in for the result.
+#[test]
+fn a_search_result_is_fastest_at_its_k_mix_with_every_peak() {
+    let robot = Robot::default();
+    let gate = GateMove::standard(robot.limits().work_plane_z);
+    let arms = ArmLimits::default();
+    let mut rng = Rng::new(0x5ea7c4);
+    for law in [
+        Law::corrected345(),
+        Law::from_name("modified-sine").unwrap(),
+    ] {
+        for _ in 0..2 {
+            let spec = GateSpec::uniform(law, rng.range(10.0, 40.0));
+            let with_jerk = ArmLimits {
+                qddd_max: Some(2e4),
+                ..arms
+            };
+            for limits in [arms, with_jerk] {
+                let found =
+                    fastest_move(&robot, &gate, &spec, &limits, None, Accelerations::Common)
+                        .unwrap()
+                        .fastest;
+                let direct = fastest(&robot, &gate, &spec, found.plan.k_mix(), &limits).unwrap();
+                assert_eq!(found, direct, "{}", law.name());
+                assert_eq!(
+                    found.peaks,
+                    rrss_core::arm_peaks(&robot, &found.plan).unwrap()
+                );
+                assert!(found.peaks.qddd.is_some() && found.peaks.torque.is_some());
+                let per_leg =
+                    fastest_move(&robot, &gate, &spec, &limits, None, Accelerations::PerLeg)
+                        .unwrap()
+                        .fastest;
+                assert_eq!(
+                    per_leg.peaks,
+                    rrss_core::arm_peaks(&robot, &per_leg.plan).unwrap()
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn random_moves_keep_their_limits_and_per_leg_is_never_slower() {
     let robot = Robot::default();

@@ -63,6 +63,25 @@ pub fn fastest<T: Real>(
     k_mix: T,
     limits: &ArmLimits<T>,
 ) -> Result<Fastest<T>, Error> {
+    let mut found = fastest_within(robot, gate, spec, k_mix, limits)?;
+    found.peaks = arm_peaks(robot, &found.plan)?;
+    Ok(found)
+}
+
+/// [`fastest`] with the peaks of what `limits` bound alone (the others
+/// `None`): the same scale, spec, plan and binding limit, and the same
+/// values of the peaks it has, bit for bit (a scan follows each quantity
+/// on its own), at a fraction of the cost (the unlimited jerk and torque
+/// cost a second evaluation per sample and their own refining, about ten
+/// times the velocity and acceleration). For a search that compares
+/// many candidates by their time ([`super::search::fastest_move`]).
+pub(crate) fn fastest_within<T: Real>(
+    robot: &Robot<T>,
+    gate: &GateMove<T>,
+    spec: &GateSpec<T>,
+    k_mix: T,
+    limits: &ArmLimits<T>,
+) -> Result<Fastest<T>, Error> {
     limits.validate()?;
     const NO_CRUISE: &str =
         "is not allowed: the fastest-feasible scaling needs legs without velocity limits";
@@ -114,7 +133,7 @@ pub fn fastest<T: Real>(
     let at = |scale: T| -> Result<Scaled<T>, Error> {
         let spec = spec.scaled(scale);
         let plan = GatePlan::new(GateLegs::plan(gate, &spec)?, k_mix)?;
-        Ok((spec, plan, arm_peaks(robot, &plan)?))
+        Ok((spec, plan, peaks_of(robot, &plan, limits.wants())?))
     };
     let (mut spec, mut plan, mut peaks) = at(scale)?;
     // The scaled plan's own scan may find a kinematic peak above its limit

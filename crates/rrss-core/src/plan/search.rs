@@ -3,11 +3,15 @@
 //! paper, which gives all three legs one acceleration and picks k_mix by
 //! a heuristic).
 //!
-//! Every point the search visits is a plan of [`fastest`]: the spec's
-//! shape (its laws and the ratios of its accelerations) at one k_mix,
-//! scaled as fast as the limits allow. Every point is therefore feasible
-//! and the result is the fastest point visited; the search only decides
-//! which shapes to try.
+//! Every point the search visits is a plan of
+//! [`fastest`](super::scaling::fastest): the spec's shape (its laws and
+//! the ratios of its accelerations) at one k_mix, scaled as fast as the
+//! limits allow. Every point is therefore feasible and the result is the
+//! fastest point visited; the search only decides which shapes to try.
+//! The points are compared by their time, each scanned for the peaks its
+//! limits bound alone (the same scale and plan as `fastest`'s); only the
+//! result is scanned for the unlimited jerk and torque too, which cost
+//! about ten times as much.
 //!
 //! k_mix is searched as `v`, its height above the smallest k_mix of the
 //! shape that keeps the [`Clearance`] (or `k_mix_min` without one): the
@@ -32,10 +36,10 @@
 //!   from one leg to another. It is a local search: it can stop at a
 //!   local minimum, but never above the common result it starts from.
 
-use super::arm_peaks::ArmLimits;
+use super::arm_peaks::{arm_peaks, ArmLimits};
 use super::gate::{GateLegs, GateMove, GatePlan, GateSpec};
 use super::kmix::{clearance_z, Clearance};
-use super::scaling::{fastest, Fastest};
+use super::scaling::{fastest_within, Fastest};
 use crate::error::Limit;
 use crate::maximize::golden;
 use crate::real::{c, Real};
@@ -54,7 +58,7 @@ const STEP: (f64, f64) = (0.5, 0.1);
 const FINEST: f64 = 0.01;
 /// Bisections of the k_mix floor (2^-40 of [0, 1]).
 const FLOOR_STEPS: usize = 40;
-/// Cap on the per-leg search's evaluations of [`fastest`].
+/// Cap on the per-leg search's evaluations of [`fastest`](super::scaling::fastest).
 const MAX_EVALUATIONS: usize = 400;
 
 /// What [`fastest_move`] may change besides k_mix.
@@ -73,7 +77,7 @@ pub struct FastestMove<T> {
     /// Its `scale` is the factor on the spec's traverse (and rotation)
     /// acceleration; the legs' own are in its `spec`.
     pub fastest: Fastest<T>,
-    /// Evaluations of [`fastest`] the search made.
+    /// Evaluations of [`fastest`](super::scaling::fastest) the search made.
     pub evaluations: usize,
 }
 
@@ -140,6 +144,8 @@ pub fn fastest_move<T: Real>(
     if accelerations == Accelerations::PerLeg {
         best = search.pattern(best, best.plan.k_mix() - floor);
     }
+    // The points compare by their time; the one found gets all its peaks.
+    best.peaks = arm_peaks(robot, &best.plan)?;
     Ok(FastestMove {
         fastest: best,
         evaluations: search.evaluations.get(),
@@ -167,7 +173,8 @@ impl<T: Real> Search<'_, T> {
         spec.descent.a_max *= w.exp();
         let legs = GateLegs::plan(self.gate, &spec)?;
         let k = (self.k_floor(&legs)? + v).min(T::one());
-        fastest(self.robot, self.gate, &spec, k, self.limits)
+        // Only the peaks the limits bound: the rest are the result's alone.
+        fastest_within(self.robot, self.gate, &spec, k, self.limits)
     }
 
     /// The smallest k_mix of `legs` that keeps the clearance, to
