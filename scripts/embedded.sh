@@ -199,7 +199,7 @@ plan_goal=$(awk -v n="$plan_hw" 'BEGIN { print (n < 150000) ? "MET" : "NOT MET" 
 echo "  constrained plan: $plan_hw instructions (libm sqrt: $(plan_of f32)): $plan_goal"
 if [ "$plan_goal" != MET ]; then
     echo "  $(awk -v n="$plan_hw" 'BEGIN { printf "%.1f", n / 150000 }') times the goal; what it would take: docs/embedded.md,"
-    echo "  \"Planning in one servo period\" (one evaluation per rejected grid point is already above it)"
+    echo "  \"Planning in one servo period\" (one joint state per rejected grid point is about its size alone)"
 fi
 
 # ------------------------------------------------------------------ minimal

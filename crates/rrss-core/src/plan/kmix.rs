@@ -431,10 +431,11 @@ impl<T: Real> Constraints<T> {
 /// limit. The clearance is checked exactly; the arm limits by
 /// [`arm_peaks`](fn@super::arm_peaks). A rejected point remembers when
 /// (relative to its nearest corner) and which limit it broke, and the next
-/// point is tried there first: at that instant, then by a short search
-/// for the peak around it along the slope (`violated_near`), so that
-/// infeasible points usually cost one to five arm evaluations instead of
-/// a scan (on the standard move 279 evaluations in all, 142 of them the
+/// point is tried there first: at that instant (the joint state alone,
+/// then with the jerk), then by a short search for the peak around it
+/// along the slope (`violated_near`), so that infeasible points usually
+/// cost one to five arm evaluations instead of a scan (on the standard
+/// move 292 evaluations in all, 77 of them joint states alone and 142 the
 /// scan that accepts 0.77; 604 with the instant alone). Only a violation
 /// actually found rejects a point and only the full scan accepts one: the
 /// choice is that of scanning every point, except that a point whose true
@@ -503,7 +504,8 @@ pub fn constrained<T: Real>(
 }
 
 /// A limit `plan` breaks at time `t` or near it, and where, if one is
-/// found there: the arms at `t`, then the peak of the quantity of `limit`
+/// found there: the arms' velocity and acceleration at `t`, then all the
+/// limited quantities at `t`, then the peak of the quantity of `limit`
 /// within one sampling interval of the plan ([`GRID`]) around `t`. For
 /// |qd| and |qdd|, on the chain largest at `t`: up to two steps of half an
 /// interval the way its slope points, until the slope turns, and the
@@ -534,13 +536,7 @@ fn violated_near<T: Real>(
     let joints = robot
         .joint_state(&s.pose, &s.velocity, &s.acceleration)
         .ok()?;
-    let largest = |v: &nalgebra::Vector4<T>| v.iter().fold(T::zero(), |m, x| m.max(x.abs()));
-    let motion = [
-        largest(&joints.qd),
-        largest(&joints.qdd),
-        T::zero(),
-        T::zero(),
-    ];
+    let motion = [joints.qd.amax(), joints.qdd.amax(), T::zero(), T::zero()];
     if let Some(limit) = violation(limits, &motion) {
         return Some((limit, t));
     }
