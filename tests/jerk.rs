@@ -128,3 +128,62 @@ fn the_arm_jerk_of_a_rest_state_is_zero_and_errors_name_the_jerk() {
     let e = robot.joint_jerk(&x, &z, &z, &bad).unwrap_err();
     assert!(e.to_string().contains("jerk"), "{e}");
 }
+
+/// The arm jerk of arbitrary states, not only those of a plan: along the
+/// cubic `x(t) = x + xd t + xdd t^2 / 2 + xddd t^3 / 6` through a random
+/// pose of the workspace, with fast turns (up to 10 rad/s, 300 rad/s^2,
+/// 2e4 rad/s^3 about z, where every term of the fork's rotation counts),
+/// against third differences of the angles the IK gives along it.
+#[test]
+fn the_arm_jerk_of_any_state_agrees_with_third_differences() {
+    let robot = Robot::default();
+    let mut rng = Rng::new(93);
+    let mut checked = 0;
+    while checked < cases(100_000) / 50 {
+        let r = |rng: &mut Rng, a: f64| rng.range(-a, a);
+        let x = Vector4::new(
+            r(&mut rng, 0.12),
+            r(&mut rng, 0.12),
+            -0.45 + r(&mut rng, 0.03),
+            r(&mut rng, 0.3),
+        );
+        let xd = Vector4::new(
+            r(&mut rng, 2.0),
+            r(&mut rng, 2.0),
+            r(&mut rng, 1.0),
+            r(&mut rng, 10.0),
+        );
+        let xdd = Vector4::new(
+            r(&mut rng, 50.0),
+            r(&mut rng, 50.0),
+            r(&mut rng, 30.0),
+            r(&mut rng, 300.0),
+        );
+        let xddd = Vector4::new(
+            r(&mut rng, 3e3),
+            r(&mut rng, 3e3),
+            r(&mut rng, 2e3),
+            r(&mut rng, 2e4),
+        );
+        let at = |t: f64| x + xd * t + xdd * (t * t / 2.0) + xddd * (t * t * t / 6.0);
+        let h = 1e-4;
+        let angles: Option<Vec<_>> = [-2.0, -1.0, -0.5, 0.5, 1.0, 2.0]
+            .iter()
+            .map(|k| robot.inverse(&at(k * h)).ok())
+            .collect();
+        let (Some(a), Ok((j, qddd))) = (angles, robot.joint_jerk(&x, &xd, &xdd, &xddd)) else {
+            continue;
+        };
+        // Central third differences at steps h and h/2, O(h^2), extrapolated.
+        let third = |m2: usize, m1: usize, p1: usize, p2: usize, h: f64| {
+            (a[p2] - a[p1] * 2.0 + a[m1] * 2.0 - a[m2]) / (2.0 * h * h * h)
+        };
+        let fd = (third(1, 2, 3, 4, h / 2.0) * 4.0 - third(0, 1, 4, 5, h)) / 3.0;
+        let scale = qddd.amax().max(j.qdd.amax() * 100.0);
+        assert!(
+            (fd - qddd).amax() <= 1e-5 * scale,
+            "x {x:?} xd {xd:?} xdd {xdd:?} xddd {xddd:?}: analytic {qddd:?}, differences {fd:?}"
+        );
+        checked += 1;
+    }
+}

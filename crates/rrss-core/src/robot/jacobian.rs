@@ -141,7 +141,7 @@ impl<T: Real> Chain<T> {
     }
     /// Components of the rod vector q along the fork's radial direction
     /// h = (c_i, s_i, 0) and its axis v.
-    fn q_hv(&self) -> (T, T) {
+    pub(super) fn q_hv(&self) -> (T, T) {
         let (c, s) = self.dir;
         (self.q.x * c + self.q.y * s, self.q.y * c - self.q.x * s)
     }
@@ -274,7 +274,10 @@ impl<T: Real> Robot<T> {
         let k = self.solve(x)?;
         level.chains = lanes(|i| self.chain(&k.closures[i], k.alpha[i], k.z));
         let (l1, chains) = (self.geometry().l1, &level.chains);
-        let rates = lanes(|i| self.chain_rates(&chains[i], xd, xdd));
+        // By hand, not through `lanes`: there the closure stayed out of line
+        // on the Cortex-M4F (80 instructions an evaluation).
+        let rate = |i: usize| self.chain_rates(&chains[i], xd, xdd);
+        let rates = [rate(0), rate(1), rate(2), rate(3)];
         // Stored whole, each field once, not filled field by field: that
         // made `joint_state_and_torques` 2.5 times as slow in the
         // benchmarks' x86-64 binary (by the look of it, the wider loads

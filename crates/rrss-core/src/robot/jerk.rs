@@ -11,25 +11,36 @@
 //! q''' = r''' + theta''' z x p - 3 theta' theta'' p - theta'^3 z x p - l1 u'''
 //! ```
 //!
-//! The arm direction `u(phi, alpha) = (cos phi cos a, sin phi cos a, -sin a)`
-//! depends on the fork angle `phi = theta + gamma_i` and the arm angle, so
-//! by the chain rule `u''' = u_a alpha''' + R` with
+//! The arm direction `u = cos(alpha) h - sin(alpha) z` turns with the
+//! fork angle `phi = theta + gamma_i` (its radial direction `h = (cos phi,
+//! sin phi, 0)` and axis `v = (-sin phi, cos phi, 0)`, `h' = phi' v`,
+//! `v' = -phi' h`), so its derivatives have components along `h`, `v`
+//! and `z` alone, and a vector `A h + B v + C z` has the derivative
+//! `(A' - B phi') h + (B' + A phi') v + C' z`. From `u`, with `a` the arm
+//! angle and `f` the fork angle (`ca`, `sa`: cos and sin of alpha):
 //!
 //! ```text
-//! R = u_fff phi'^3 + 3 u_ffa phi'^2 a' + 3 u_faa phi' a'^2 + u_aaa a'^3
-//!   + 3 u_ff phi' phi'' + 3 u_fa (phi'' a' + phi' a'') + 3 u_aa a' a''
-//!   + u_f phi'''
+//! u'   = -sa a' h + ca f' v - ca a' z
+//! u''  = -(ca (a'^2 + f'^2) + sa a'') h + (ca f'' - 2 sa a' f') v
+//!        + (sa a'^2 - ca a'') z
+//! u''' = u_a a''' + R,  u_a = -sa h - ca z,
+//! R    = (sa a' (a'^2 + 3 f'^2) - 3 ca (a' a'' + f' f'')) h
+//!      + (ca (f''' - f'^3 - 3 a'^2 f') - 3 sa (a' f'' + a'' f')) v
+//!      + a' (ca a'^2 + 3 sa a'') z
 //! ```
 //!
-//! (subscripts are partial derivatives). With `Q = q''' + l1 u_a alpha'''`,
-//! the part without the unknown, `alpha''' = (q.Q + 3 q'.q'') / (l1 q.u_a)`,
-//! and `l1 q.u_a = l1 q.(v x u)` is the denominator of eq. (5).
+//! With `Q = q''' + l1 u_a alpha'''`, the part without the unknown,
+//! `alpha''' = (q.Q + 3 q'.q'') / (l1 q.u_a)`, and `l1 q.u_a = l1 q.(v x u)`
+//! is the denominator of eq. (5). Every dot product is taken in the fork's
+//! frame `(h, v, z)`, where `q` has the components `(q_h, q_v, q_z)` of
+//! [`super::jacobian`] and `z x p = -p_v h + p_h v` for the horizontal
+//! platform point `p`.
 
 use super::jacobian::{Chain, JointLevel, JointState};
 use super::Robot;
 use crate::real::{c, finite_vector, Real};
 use crate::Error;
-use nalgebra::{Vector3, Vector4};
+use nalgebra::Vector4;
 
 impl<T: Real> Robot<T> {
     /// Arm angles and their first three time derivatives (rad, rad/s,
@@ -87,39 +98,46 @@ impl<T: Real> Robot<T> {
         let l1 = self.geometry().l1;
         let (cf, sf) = k.dir;
         let (ca, sa) = (k.ca, k.sa);
-        let v = |x: T, y: T, z: T| Vector3::new(x, y, z);
-        let zero = T::zero();
-        let three: T = c(3.0);
-        // Partial derivatives of u(phi, alpha).
-        let u_f = v(-sf * ca, cf * ca, zero);
-        let u_a = v(-cf * sa, -sf * sa, -ca);
-        let u_ff = v(-cf * ca, -sf * ca, zero);
-        let u_fa = v(sf * sa, -cf * sa, zero);
-        let u_aa = v(-cf * ca, -sf * ca, sa);
-        let u_fff = v(sf * ca, -cf * ca, zero);
-        let u_ffa = v(cf * sa, sf * sa, zero);
-        let u_faa = v(sf * ca, -cf * ca, zero);
-        let u_aaa = v(cf * sa, sf * sa, ca);
+        let (two, three): (T, T) = (c(2.0), c(3.0));
+        // A horizontal vector's components along h and v.
+        let hv = |x: T, y: T| (x * cf + y * sf, y * cf - x * sf);
         let (f1, f2, f3) = (xd.w, xdd.w, xddd.w);
-        let ud = u_f * f1 + u_a * ad;
-        let udd = u_ff * (f1 * f1)
-            + u_fa * (c::<T>(2.0) * f1 * ad)
-            + u_aa * (ad * ad)
-            + u_f * f2
-            + u_a * add;
-        let rest = u_fff * (f1 * f1 * f1)
-            + u_ffa * (three * f1 * f1 * ad)
-            + u_faa * (three * f1 * ad * ad)
-            + u_aaa * (ad * ad * ad)
-            + u_ff * (three * f1 * f2)
-            + u_fa * (three * (f2 * ad + f1 * add))
-            + u_aa * (three * ad * add)
-            + u_f * f3;
-        let p = k.p;
-        let zxp = v(-p.y, p.x, zero);
-        let qd = xd.xyz() + zxp * f1 - ud * l1;
-        let qdd = xdd.xyz() + zxp * f2 - p * (f1 * f1) - udd * l1;
-        let known = xddd.xyz() + zxp * (f3 - f1 * f1 * f1) - p * (three * f1 * f2) - rest * l1;
-        (k.q.dot(&known) + three * qd.dot(&qdd)) / (l1 * k.q.dot(&u_a))
+        let (ph, pv) = hv(k.p.x, k.p.y);
+        let (qh, qv) = k.q_hv();
+        // u', u'' and R of u''' (module docs), as (h, v, z) components.
+        let ud = (-sa * ad, ca * f1, -ca * ad);
+        let udd = (
+            -(ca * (ad * ad + f1 * f1) + sa * add),
+            ca * f2 - two * sa * ad * f1,
+            sa * ad * ad - ca * add,
+        );
+        let rest = (
+            sa * ad * (ad * ad + three * f1 * f1) - three * ca * (ad * add + f1 * f2),
+            ca * (f3 - f1 * f1 * f1 - three * ad * ad * f1) - three * sa * (ad * f2 + add * f1),
+            ad * (ca * ad * ad + three * sa * add),
+        );
+        // q' = r' + f' z x p - l1 u', q'' = r'' + f'' z x p - f'^2 p - l1 u''
+        // and the known part of q''' = r''' + (f''' - f'^3) z x p
+        // - 3 f' f'' p - l1 u''' (module docs), with z x p = (-p_v, p_h, 0).
+        let (rd, rdd, rddd) = (hv(xd.x, xd.y), hv(xdd.x, xdd.y), hv(xddd.x, xddd.y));
+        let qd = (
+            rd.0 - pv * f1 - l1 * ud.0,
+            rd.1 + ph * f1 - l1 * ud.1,
+            xd.z - l1 * ud.2,
+        );
+        let ff = f1 * f1;
+        let qdd = (
+            rdd.0 - pv * f2 - ph * ff - l1 * udd.0,
+            rdd.1 + ph * f2 - pv * ff - l1 * udd.1,
+            xdd.z - l1 * udd.2,
+        );
+        let (spin, sweep) = (f3 - ff * f1, three * f1 * f2);
+        let known = (
+            rddd.0 - pv * spin - ph * sweep - l1 * rest.0,
+            rddd.1 + ph * spin - pv * sweep - l1 * rest.1,
+            xddd.z - l1 * rest.2,
+        );
+        let dot = |a: (T, T, T), b: (T, T, T)| a.0 * b.0 + a.1 * b.1 + a.2 * b.2;
+        (dot((qh, qv, k.q.z), known) + three * dot(qd, qdd)) / k.den(l1)
     }
 }
