@@ -278,13 +278,15 @@ impl<T: Real> Robot<T> {
         // on the Cortex-M4F (80 instructions an evaluation).
         let rate = |i: usize| self.chain_rates(&chains[i], xd, xdd);
         let rates = [rate(0), rate(1), rate(2), rate(3)];
-        // Stored whole, each field once, not filled field by field: that
-        // made `joint_state_and_torques` 2.5 times as slow in the
-        // benchmarks' x86-64 binary (by the look of it, the wider loads
-        // that follow could not take their values from the narrower
-        // stores); nor built in a zeroed copy first (its clearing and copy
-        // cost the Cortex-M4F 2.5 % of a k_mix search).
-        level.terms = DynamicTerms {
+        // Built here, from nothing (no zeroed copy to fill: its clearing
+        // cost the Cortex-M4F 2.5 % of a k_mix search), and stored whole at
+        // the end. Written straight into the caller's level, field by
+        // field, the f64 joint state and the full-state setpoint took 20 %
+        // longer on the x86-64 benchmark hosts, and filled field by field
+        // there `joint_state_and_torques` 2.5 times as long: by the look of
+        // it the wider loads that follow cannot take their values from the
+        // narrower stores.
+        let terms = DynamicTerms {
             state: JointState {
                 q: Vector4::from(lanes(|i| chains[i].alpha)),
                 qd: Vector4::from(lanes(|i| rates[i].0)),
@@ -296,8 +298,8 @@ impl<T: Real> Robot<T> {
             cos_alpha: lanes(|i| chains[i].ca),
             p: lanes(|i| (chains[i].p.x, chains[i].p.y)),
         };
-        let state = &level.terms.state;
-        if parallel_measure(&level.terms.jx) < self.limits().min_parallel {
+        let state = &terms.state;
+        if parallel_measure(&terms.jx) < self.limits().min_parallel {
             return Err(Error::ParallelSingularity);
         }
         // With min_transmission = 0 a chain may sit exactly on its serial
@@ -309,6 +311,7 @@ impl<T: Real> Robot<T> {
                 return Err(self.rate_overflow(&level.chains, i, &inputs));
             }
         }
+        level.terms = terms;
         Ok(())
     }
 
