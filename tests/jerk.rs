@@ -64,11 +64,27 @@ fn smooth_time(rng: &mut Rng, plan: &GatePlan<f64>, gap: f64) -> f64 {
     }
 }
 
+/// The third derivative at `t` of `f` (arm angles along a path), from
+/// central third differences at steps `h` and `h / 2` (O(h^2) each),
+/// extrapolated to O(h^4); `None` where `f` is.
+fn third_derivative(
+    f: impl Fn(f64) -> Option<Vector4<f64>>,
+    t: f64,
+    h: f64,
+) -> Option<Vector4<f64>> {
+    let third = |h: f64| -> Option<Vector4<f64>> {
+        Some(
+            (f(t + 2.0 * h)? - f(t + h)? * 2.0 + f(t - h)? * 2.0 - f(t - 2.0 * h)?)
+                / (2.0 * h * h * h),
+        )
+    };
+    Some((third(h / 2.0)? * 4.0 - third(h)?) / 3.0)
+}
+
 #[test]
 fn analytic_arm_jerk_agrees_with_third_differences_of_the_angles() {
     let robot = Robot::default();
     let mut rng = Rng::new(91);
-    let angles = |plan: &GatePlan<f64>, t: f64| robot.inverse(&plan.pose(t)).unwrap();
     for _ in 0..cases(100_000) / 500 {
         let plan = random_plan(&mut rng, &robot);
         for _ in 0..10 {
@@ -78,14 +94,7 @@ fn analytic_arm_jerk_agrees_with_third_differences_of_the_angles() {
             let (j, qddd) = robot
                 .joint_jerk(&s.pose, &s.velocity, &s.acceleration, &plan.jerk(t))
                 .unwrap();
-            // Central third differences, O(h^2), extrapolated to O(h^4).
-            let third = |h: f64| {
-                (angles(&plan, t + 2.0 * h) - angles(&plan, t + h) * 2.0
-                    + angles(&plan, t - h) * 2.0
-                    - angles(&plan, t - 2.0 * h))
-                    / (2.0 * h * h * h)
-            };
-            let fd = (third(h / 2.0) * 4.0 - third(h)) / 3.0;
+            let fd = third_derivative(|t| robot.inverse(&plan.pose(t)).ok(), t, h).unwrap();
             // Relative to the move's jerk scale at this instant.
             let scale = qddd.amax().max(j.qdd.amax() / plan.duration());
             assert!(
@@ -140,45 +149,18 @@ fn the_arm_jerk_of_any_state_agrees_with_third_differences() {
     let mut rng = Rng::new(93);
     let mut checked = 0;
     while checked < cases(100_000) / 50 {
-        let r = |rng: &mut Rng, a: f64| rng.range(-a, a);
-        let x = Vector4::new(
-            r(&mut rng, 0.12),
-            r(&mut rng, 0.12),
-            -0.45 + r(&mut rng, 0.03),
-            r(&mut rng, 0.3),
-        );
-        let xd = Vector4::new(
-            r(&mut rng, 2.0),
-            r(&mut rng, 2.0),
-            r(&mut rng, 1.0),
-            r(&mut rng, 10.0),
-        );
-        let xdd = Vector4::new(
-            r(&mut rng, 50.0),
-            r(&mut rng, 50.0),
-            r(&mut rng, 30.0),
-            r(&mut rng, 300.0),
-        );
-        let xddd = Vector4::new(
-            r(&mut rng, 3e3),
-            r(&mut rng, 3e3),
-            r(&mut rng, 2e3),
-            r(&mut rng, 2e4),
-        );
+        let mut v = |a: [f64; 4]| Vector4::from(a.map(|a| rng.range(-a, a)));
+        let x = v([0.12, 0.12, 0.03, 0.3]) + Vector4::new(0.0, 0.0, -0.45, 0.0);
+        let (xd, xdd) = (v([2.0, 2.0, 1.0, 10.0]), v([50.0, 50.0, 30.0, 300.0]));
+        let xddd = v([3e3, 3e3, 2e3, 2e4]);
         let at = |t: f64| x + xd * t + xdd * (t * t / 2.0) + xddd * (t * t * t / 6.0);
-        let h = 1e-4;
-        let angles: Option<Vec<_>> = [-2.0, -1.0, -0.5, 0.5, 1.0, 2.0]
-            .iter()
-            .map(|k| robot.inverse(&at(k * h)).ok())
-            .collect();
-        let (Some(a), Ok((j, qddd))) = (angles, robot.joint_jerk(&x, &xd, &xdd, &xddd)) else {
+        let angles = |t: f64| robot.inverse(&at(t)).ok();
+        let (Some(fd), Ok((j, qddd))) = (
+            third_derivative(angles, 0.0, 1e-4),
+            robot.joint_jerk(&x, &xd, &xdd, &xddd),
+        ) else {
             continue;
         };
-        // Central third differences at steps h and h/2, O(h^2), extrapolated.
-        let third = |m2: usize, m1: usize, p1: usize, p2: usize, h: f64| {
-            (a[p2] - a[p1] * 2.0 + a[m1] * 2.0 - a[m2]) / (2.0 * h * h * h)
-        };
-        let fd = (third(1, 2, 3, 4, h / 2.0) * 4.0 - third(0, 1, 4, 5, h)) / 3.0;
         let scale = qddd.amax().max(j.qdd.amax() * 100.0);
         assert!(
             (fd - qddd).amax() <= 1e-5 * scale,
