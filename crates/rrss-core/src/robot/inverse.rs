@@ -190,11 +190,13 @@ impl<T: Real> Robot<T> {
     }
 
     /// Whether [`Robot::check_reach`] and [`Robot::check_angle`] both pass
-    /// for a chain, without branches (the block solver's test).
+    /// for a chain, without branches (the block solver's test). `margin2
+    /// >= 0`, so `d2 >= margin2` passes both of `check_reach`'s conditions
+    /// (and fails for a NaN `d2`).
     #[inline(always)]
     pub(super) fn chain_passes(&self, d2: T, alpha: T, margin2: T) -> bool {
         let lim = self.limits();
-        (d2 >= T::zero() && d2 >= margin2) & (alpha >= lim.alpha_min && alpha <= lim.alpha_max)
+        (d2 >= margin2) & (alpha >= lim.alpha_min && alpha <= lim.alpha_max)
     }
 
     /// The joint-limit check of chain `i` (0..3) at angle `alpha` (rad).
@@ -230,8 +232,7 @@ impl<T: Real> Robot<T> {
         let terms = self.pose_terms(r, st, ct);
         let k: [Closure<T>; 4] = lanes(|i| self.chain_closure(i, &terms));
         let margin2 = self.reach_margin2();
-        // margin2 >= 0, so `d2 >= margin2` passes both checks of
-        // `check_reach` (and fails for a NaN d2).
+        // The reach test of `chain_passes`, one comparison a chain.
         if !k.iter().all(|k| k.d2 >= margin2) {
             finite_vector(x, "pose")?;
             for (i, k) in k.iter().enumerate() {
